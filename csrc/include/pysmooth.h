@@ -1,0 +1,215 @@
+/*
+ * pysmooth.h -- the one public header of the pysmooth C library.
+ *
+ * Signal processing on meshes, graphs and grids (Taubin, Zhang, Golub,
+ * "Optimal surface smoothing as filter design"; Gross, Kleiner, "Wiener
+ * Splines").  Portable C99.
+ *
+ * Conventions, valid for every function below unless its comment says
+ * otherwise:
+ *  - Every function returns an int error code: PS_OK (0) or one of the
+ *    PS_E* codes; ps_strerror() turns a code into a sentence.  Nothing
+ *    aborts, nothing prints.
+ *  - All buffers are owned by the caller.  Sizes are given in elements.
+ *    No function keeps a pointer after it returns.
+ *  - There is no global mutable state: every function is reentrant and
+ *    thread-safe as long as two threads do not write the same buffer.
+ *  - Signals are row-major (n, d) arrays of doubles: row i holds the d
+ *    values of vertex i (coordinates, colours, scalars, ...).
+ *
+ * The block between PS_CDEF_BEGIN and PS_CDEF_END is also read by the cffi
+ * build of the Python package, so it holds only plain declarations and
+ * integer #defines.
+ */
+#ifndef PYSMOOTH_H
+#define PYSMOOTH_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* PS_CDEF_BEGIN */
+
+/* ---------------------------------------------------------------- errors */
+
+#define PS_VERSION_MAJOR 0
+#define PS_VERSION_MINOR 1
+
+#define PS_OK 0
+#define PS_EINVAL 1       /* an argument is out of its documented range    */
+#define PS_ENULL 2        /* a required pointer is NULL                    */
+#define PS_EINDEX 3       /* a vertex index is negative or >= n            */
+#define PS_ENONFINITE 4   /* an input value is NaN or infinite             */
+#define PS_ECAPACITY 5    /* an output buffer is smaller than needed       */
+#define PS_ENOTTRI 6      /* the operation needs triangles only            */
+#define PS_EDEGENERATE 7  /* zero-length edge or non-positive weight sum   */
+#define PS_ECANCELLED 8   /* the progress callback asked to stop           */
+#define PS_ENOMEM 9       /* an allocation failed (FFT/spline plans only)  */
+
+/* A sentence describing the error code; never NULL, static storage. */
+const char *ps_strerror(int code);
+
+/* The library version as MAJOR * 1000 + MINOR (API and ABI version). */
+int ps_version(void);
+
+/* Progress callback: called by long kernels between chunks of work with
+ * the number of mat-vecs done and the total.  Return 0 to go on, non-zero
+ * to stop: the kernel then returns PS_ECANCELLED (outputs are undefined). */
+typedef int (*ps_progress_fn)(void *ctx, int64_t done, int64_t total);
+
+/* -------------------------------------------------------------- operator */
+
+/*
+ * The Laplacian operator K = diag(s) - W, stored as CSR of the off-diagonal
+ * weights W plus the diagonal s (DESIGN.md section 3: s_i is the sum of the
+ * weights of row i, 0 for an empty neighbourhood).
+ *   (K x)_i = s_i x_i - sum_j w_ij x_j
+ * If val is NULL every entry of row i has the weight rowscale[i] (uniform
+ * weights); otherwise val[k] is the weight of entry k and rowscale is
+ * unused (may be NULL).  col entries of a row are distinct, != the row.
+ */
+typedef struct ps_operator {
+    int64_t n;               /* number of rows (vertices)                 */
+    const int64_t *rowptr;   /* n + 1 offsets into col / val              */
+    const int32_t *col;      /* rowptr[n] column indices                  */
+    const double *val;       /* rowptr[n] weights, or NULL (uniform)      */
+    const double *rowscale;  /* n weights per row when val is NULL        */
+    const double *diag;      /* n diagonal entries s_i                    */
+} ps_operator;
+
+#define PS_WEIGHTS_UNIFORM 0        /* w_ij = 1 / |i*|                     */
+#define PS_WEIGHTS_COTANGENT 1      /* w_ij = A_ij / sum_j A_ij, cotangents */
+#define PS_WEIGHTS_INVERSE_LENGTH 2 /* w_ij ~ 1 / |x_i - x_j| (Fujiwara)   */
+
+#define PS_BOUNDARY_GRAPH 0   /* plain first-order neighbourhoods         */
+#define PS_BOUNDARY_FIXED 1   /* vertices on a boundary edge do not move  */
+#define PS_BOUNDARY_MESHLAB 2 /* VCG's Taubin/Laplacian rule (see below)  */
+
+/*
+ * Face-vertex incidence of a polygon mesh, in CSR form: face f uses the
+ * vertices fvert[fstart[f] .. fstart[f+1]-1], in order; its edges join
+ * consecutive vertices and the last to the first.
+ */
+typedef struct ps_faces {
+    int64_t nfaces;
+    const int64_t *fstart;  /* nfaces + 1 offsets, fstart[0] == 0        */
+    const int32_t *fvert;   /* fstart[nfaces] vertex indices             */
+} ps_faces;
+
+/*
+ * Upper bound of the number of CSR entries ps_laplacian_from_faces may
+ * write: twice the number of face edges.  Reads faces->fstart only.
+ */
+int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound);
+
+/*
+ * Size in bytes of the scratch buffer ps_laplacian_from_faces and
+ * ps_laplacian_from_edges need for n vertices and capacity cap entries.
+ */
+size_t ps_laplacian_work_size(int64_t n, int64_t cap);
+
+/*
+ * Builds the operator of a polygon mesh with n vertices.
+ *  vertices  n x 3 coordinates; needed for COTANGENT and INVERSE_LENGTH,
+ *            may be NULL for UNIFORM.
+ *  weights   PS_WEIGHTS_*; COTANGENT needs triangles (else PS_ENOTTRI).
+ *  boundary  PS_BOUNDARY_*.  A boundary edge is an edge in exactly one
+ *            face; edges in two or more faces are interior.
+ *            MESHLAB: uniform weights counting an edge once per incident
+ *            face, except that a vertex on a boundary edge averages itself
+ *            and its neighbours across boundary edges only:
+ *            (Kx)_i = x_i - (x_i + sum_b x_b) / (1 + nb).  Only UNIFORM
+ *            weights are accepted with MESHLAB.
+ *  fixed     n flags or NULL; a non-zero flag empties row i (vertex fixed).
+ *  cap       capacity of col / val (use ps_faces_entry_bound).
+ * Writes rowptr (n+1), col and val (rowptr[n] <= cap entries), rowscale (n),
+ * diag (n), mass (n, may be NULL: the diagonal M in which K is
+ * self-adjoint, the row sums of the symmetric A with W = M^-1 A; for
+ * MESHLAB, or with fixed or boundary-fixed rows, M does not exist and mass
+ * is filled with the row sums anyway), boundary_flag (n, may be NULL: 1 for
+ * vertices on a boundary edge) and *uniform (1 when every row has equal
+ * weights, so val may be dropped and rowscale used instead).
+ * Self-edges (repeated vertex in a face) are dropped; repeated faces count
+ * as separate faces.  Vertices no face uses get empty rows.
+ * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX, PS_ENONFINITE, PS_ENOTTRI,
+ * PS_ECAPACITY, PS_EDEGENERATE (zero-length edge with INVERSE_LENGTH, or a
+ * cotangent row whose weights sum to <= 0).
+ */
+int ps_laplacian_from_faces(int64_t n, const ps_faces *faces,
+                            const double *vertices, int weights, int boundary,
+                            const unsigned char *fixed, int64_t cap,
+                            void *work, size_t work_size,
+                            int64_t *rowptr, int32_t *col, double *val,
+                            double *rowscale, double *diag, double *mass,
+                            unsigned char *boundary_flag, int *uniform);
+
+/*
+ * Builds the operator of a graph with n vertices and ne undirected edges
+ * edges[2e], edges[2e+1].  weights: UNIFORM or INVERSE_LENGTH (vertices
+ * n x 3 needed).  boundary GRAPH or FIXED (FIXED: vertices of degree one,
+ * such as the ends of an open curve, do not move).  Duplicate edges and
+ * self-edges are dropped.  cap >= 2 * ne.  Outputs as ps_laplacian_from_faces.
+ */
+int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
+                            const double *vertices, int weights, int boundary,
+                            const unsigned char *fixed, int64_t cap,
+                            void *work, size_t work_size,
+                            int64_t *rowptr, int32_t *col, double *val,
+                            double *rowscale, double *diag, double *mass,
+                            unsigned char *boundary_flag, int *uniform);
+
+/* Checks an operator: sizes, monotone rowptr, indices in range, finite
+ * weights.  Returns PS_OK or the first error found. */
+int ps_operator_check(const ps_operator *K);
+
+/* ----------------------------------------------------------------- apply */
+
+/* y = K x for (n, d) signals.  x and y must not overlap. */
+int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y);
+
+/*
+ * Product form (the lambda-mu algorithm, Fig. 3 of the paper):
+ *   y = prod_{j=0}^{nsteps-1} (I - s[j] K) x
+ * x (n, d) is read, y (n, d) receives the result, work is n * d scratch.
+ * x may equal y.  progress may be NULL; it is called about every
+ * `chunk` factors (chunk <= 0: never).
+ */
+int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
+                      const double *s, const double *x, double *y,
+                      double *work, ps_progress_fn progress, void *ctx,
+                      int64_t chunk);
+
+/*
+ * Chebyshev series with the three-term recurrence (Fig. 9 of the paper):
+ *   y = sum_{j=0}^{degree} c[j] T_j(I - alpha K) x
+ * alpha = 2 / kmax maps k in [0, kmax] onto t = 1 - alpha k in [-1, 1];
+ * alpha = 1/2 is the paper's convention T_j(1 - k/2).
+ * Each degree is one fused pass over memory.  x is read, y receives the
+ * result (x may equal y), work is 2 * n * d scratch.  Progress as above.
+ */
+int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
+                        const double *c, double alpha, const double *x,
+                        double *y, double *work, ps_progress_fn progress,
+                        void *ctx, int64_t chunk);
+
+/* float32 signals, same contracts (operator weights stay double, sums are
+ * accumulated in float). */
+int ps_filter_product_f32(const ps_operator *K, int64_t d, int64_t nsteps,
+                          const double *s, const float *x, float *y,
+                          float *work, ps_progress_fn progress, void *ctx,
+                          int64_t chunk);
+int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
+                            const double *c, double alpha, const float *x,
+                            float *y, float *work, ps_progress_fn progress,
+                            void *ctx, int64_t chunk);
+
+/* PS_CDEF_END */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* PYSMOOTH_H */

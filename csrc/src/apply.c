@@ -1,0 +1,136 @@
+/*
+ * apply.c -- y = f(K) x for a design given in product form (Fig. 3) or as a
+ * Chebyshev series (Fig. 9), on double and float signals.  The kernels are
+ * in apply_impl.h, instantiated here once per signal type.
+ */
+#include "pysmooth.h"
+
+#include <math.h>
+#include <string.h>
+
+#define REAL double
+#define SUFFIX _f64
+#include "apply_impl.h"
+#undef REAL
+#undef SUFFIX
+
+#define REAL float
+#define SUFFIX _f32
+#include "apply_impl.h"
+#undef REAL
+#undef SUFFIX
+
+/* Checks shared by every kernel: pointers and sizes, not the whole operator
+ * (use ps_operator_check once after building it). */
+static int check_signal(const ps_operator *K, int64_t d, const void *x,
+                        const void *y)
+{
+    if (K == NULL || x == NULL || y == NULL)
+        return PS_ENULL;
+    if (K->n < 0 || d < 1)
+        return PS_EINVAL;
+    if (K->rowptr == NULL || K->diag == NULL || (K->val == NULL && K->rowscale == NULL))
+        return PS_ENULL;
+    if (K->n > 0 && K->rowptr[K->n] > 0 && K->col == NULL)
+        return PS_ENULL;
+    if (K->n > 0 && d > INT64_MAX / K->n)
+        return PS_EINVAL;
+    return PS_OK;
+}
+
+static int check_coefficients(int64_t count, const double *c)
+{
+    if (count < 0)
+        return PS_EINVAL;
+    if (count > 0 && c == NULL)
+        return PS_ENULL;
+    for (int64_t j = 0; j < count; j++)
+        if (!isfinite(c[j]))
+            return PS_ENONFINITE;
+    return PS_OK;
+}
+
+int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
+{
+    int err = check_signal(K, d, x, y);
+    if (err)
+        return err;
+    if (x == y)
+        return PS_EINVAL;
+    double sum[8];
+    for (int64_t i = 0; i < K->n; i++) {
+        for (int64_t c0 = 0; c0 < d; c0 += 8) {
+            const int64_t nc = d - c0 < 8 ? d - c0 : 8;
+            gather_f64(K, i, d, c0, nc, x, sum);
+            for (int64_t c = 0; c < nc; c++)
+                y[i * d + c0 + c] = K->diag[i] * x[i * d + c0 + c] - sum[c];
+        }
+    }
+    return PS_OK;
+}
+
+int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
+                      const double *s, const double *x, double *y,
+                      double *work, ps_progress_fn progress, void *ctx,
+                      int64_t chunk)
+{
+    int err = check_signal(K, d, x, y);
+    if (!err)
+        err = check_coefficients(nsteps, s);
+    if (!err && nsteps > 0 && work == NULL)
+        err = PS_ENULL;
+    if (err)
+        return err;
+    return filter_product_f64(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
+}
+
+int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
+                        const double *c, double alpha, const double *x,
+                        double *y, double *work, ps_progress_fn progress,
+                        void *ctx, int64_t chunk)
+{
+    int err = check_signal(K, d, x, y);
+    if (!err)
+        err = check_coefficients(degree < 0 ? -1 : degree + 1, c);
+    if (!err && !(isfinite(alpha)))
+        err = PS_ENONFINITE;
+    if (!err && degree > 0 && work == NULL)
+        err = PS_ENULL;
+    if (err)
+        return err;
+    return filter_chebyshev_f64(K, d, degree, c, alpha, x, y, work, progress,
+                                ctx, chunk);
+}
+
+int ps_filter_product_f32(const ps_operator *K, int64_t d, int64_t nsteps,
+                          const double *s, const float *x, float *y,
+                          float *work, ps_progress_fn progress, void *ctx,
+                          int64_t chunk)
+{
+    int err = check_signal(K, d, x, y);
+    if (!err)
+        err = check_coefficients(nsteps, s);
+    if (!err && nsteps > 0 && work == NULL)
+        err = PS_ENULL;
+    if (err)
+        return err;
+    return filter_product_f32(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
+}
+
+int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
+                            const double *c, double alpha, const float *x,
+                            float *y, float *work, ps_progress_fn progress,
+                            void *ctx, int64_t chunk)
+{
+    int err = check_signal(K, d, x, y);
+    if (!err)
+        err = check_coefficients(degree < 0 ? -1 : degree + 1, c);
+    if (!err && !(isfinite(alpha)))
+        err = PS_ENONFINITE;
+    if (!err && degree > 0 && work == NULL)
+        err = PS_ENULL;
+    if (err)
+        return err;
+    return filter_chebyshev_f32(K, d, degree, c, alpha, x, y, work, progress,
+                                ctx, chunk);
+}

@@ -1,0 +1,172 @@
+/*
+ * apply_impl.h -- the filter kernels, written once for one signal type.
+ * Included by apply.c with REAL (double or float) and SUFFIX (the suffix of
+ * the function names) defined.  Not a public header.
+ *
+ * Every kernel is one pass over the rows: for row i it gathers the
+ * neighbour values, forms (K x)_i and writes its outputs for row i only, so
+ * each degree of a filter costs one sweep over the operator and the signal.
+ */
+#define PS_CAT2(a, b) a##b
+#define PS_CAT(a, b) PS_CAT2(a, b)
+#define FN(name) PS_CAT(name, SUFFIX)
+
+/* sum_j w_ij x_j for columns [c0, c0 + nc) of row i, nc <= PS_BLOCK. */
+static inline void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
+                              int64_t c0, int64_t nc, const REAL *x,
+                              double *sum)
+{
+    const int64_t k0 = K->rowptr[i], k1 = K->rowptr[i + 1];
+    for (int64_t c = 0; c < nc; c++)
+        sum[c] = 0.0;
+    if (K->val == NULL) {
+        for (int64_t k = k0; k < k1; k++) {
+            const REAL *xj = x + (int64_t)K->col[k] * d + c0;
+            for (int64_t c = 0; c < nc; c++)
+                sum[c] += xj[c];
+        }
+        for (int64_t c = 0; c < nc; c++)
+            sum[c] *= K->rowscale[i];
+    } else {
+        for (int64_t k = k0; k < k1; k++) {
+            const REAL *xj = x + (int64_t)K->col[k] * d + c0;
+            const double wk = K->val[k];
+            for (int64_t c = 0; c < nc; c++)
+                sum[c] += wk * xj[c];
+        }
+    }
+}
+
+/* (K x)_i for all d columns into kx[0..d) (d <= PS_BLOCK) or, for wider
+ * signals, block by block through the callers below. */
+#define PS_BLOCK 8
+
+/* One lambda-mu factor: y = x - s K x. */
+static void FN(product_step)(const ps_operator *K, int64_t d, double s,
+                             const REAL *x, REAL *y)
+{
+    double sum[PS_BLOCK];
+    for (int64_t i = 0; i < K->n; i++) {
+        const double di = K->diag[i];
+        for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
+            const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
+            FN(gather)(K, i, d, c0, nc, x, sum);
+            const REAL *xi = x + i * d + c0;
+            REAL *yi = y + i * d + c0;
+            for (int64_t c = 0; c < nc; c++) {
+                const double kx = di * xi[c] - sum[c];
+                yi[c] = (REAL)(xi[c] - s * kx);
+            }
+        }
+    }
+}
+
+/* One Chebyshev degree, fused: with S = I - alpha K,
+ *   t_new = 2 S t1 - t0   (written over t0),   acc += c t_new. */
+static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
+                               double c, const REAL *t1, REAL *t0, REAL *acc)
+{
+    double sum[PS_BLOCK];
+    for (int64_t i = 0; i < K->n; i++) {
+        const double di = K->diag[i];
+        for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
+            const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
+            FN(gather)(K, i, d, c0, nc, t1, sum);
+            const REAL *t1i = t1 + i * d + c0;
+            REAL *t0i = t0 + i * d + c0;
+            REAL *ai = acc + i * d + c0;
+            for (int64_t cc = 0; cc < nc; cc++) {
+                const double kx = di * t1i[cc] - sum[cc];
+                const double tn = 2.0 * (t1i[cc] - alpha * kx) - t0i[cc];
+                t0i[cc] = (REAL)tn;
+                ai[cc] = (REAL)(ai[cc] + c * tn);
+            }
+        }
+    }
+}
+
+/* First Chebyshev degree: t1 = S t0, acc = c0 t0 + c1 t1. */
+static void FN(chebyshev_first)(const ps_operator *K, int64_t d, double alpha,
+                                double cz, double c1, const REAL *t0,
+                                REAL *t1, REAL *acc)
+{
+    double sum[PS_BLOCK];
+    for (int64_t i = 0; i < K->n; i++) {
+        const double di = K->diag[i];
+        for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
+            const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
+            FN(gather)(K, i, d, c0, nc, t0, sum);
+            const REAL *t0i = t0 + i * d + c0;
+            REAL *t1i = t1 + i * d + c0;
+            REAL *ai = acc + i * d + c0;
+            for (int64_t cc = 0; cc < nc; cc++) {
+                const double kx = di * t0i[cc] - sum[cc];
+                const double tn = t0i[cc] - alpha * kx;
+                t1i[cc] = (REAL)tn;
+                ai[cc] = (REAL)(cz * t0i[cc] + c1 * tn);
+            }
+        }
+    }
+}
+
+static int FN(filter_product)(const ps_operator *K, int64_t d, int64_t nsteps,
+                              const double *s, const REAL *x, REAL *y,
+                              REAL *work, ps_progress_fn progress, void *ctx,
+                              int64_t chunk)
+{
+    const size_t bytes = (size_t)K->n * (size_t)d * sizeof(REAL);
+    const REAL *src = x;
+    if (nsteps == 0) {
+        if (y != x)
+            memmove(y, x, bytes);
+        return PS_OK;
+    }
+    if (x == y) { /* the gather must not read what this step writes */
+        memcpy(work, x, bytes);
+        src = work;
+    }
+    /* Alternate the destinations so that the last factor lands in y. */
+    int to_y = (src == work) ? 1 : (int)(nsteps % 2);
+    for (int64_t j = 0; j < nsteps; j++) {
+        REAL *dst = to_y ? y : work;
+        FN(product_step)(K, d, s[j], src, dst);
+        src = dst;
+        to_y = !to_y;
+        if (progress != NULL && chunk > 0 && ((j + 1) % chunk == 0 || j + 1 == nsteps))
+            if (progress(ctx, j + 1, nsteps))
+                return PS_ECANCELLED;
+    }
+    if (src != y)
+        memcpy(y, src, bytes);
+    return PS_OK;
+}
+
+static int FN(filter_chebyshev)(const ps_operator *K, int64_t d,
+                                int64_t degree, const double *c, double alpha,
+                                const REAL *x, REAL *y, REAL *work,
+                                ps_progress_fn progress, void *ctx,
+                                int64_t chunk)
+{
+    const int64_t nd = K->n * d;
+    REAL *t0 = work, *t1 = work + nd;
+    if (degree == 0) {
+        for (int64_t k = 0; k < nd; k++)
+            y[k] = (REAL)(c[0] * x[k]);
+        return PS_OK;
+    }
+    memcpy(t0, x, (size_t)nd * sizeof(REAL)); /* y may alias x */
+    FN(chebyshev_first)(K, d, alpha, c[0], c[1], t0, t1, y);
+    for (int64_t j = 2; j <= degree; j++) {
+        FN(chebyshev_step)(K, d, alpha, c[j], t1, t0, y);
+        REAL *t = t0; t0 = t1; t1 = t; /* newest term becomes t1 */
+        if (progress != NULL && chunk > 0 && (j % chunk == 0 || j == degree))
+            if (progress(ctx, j, degree))
+                return PS_ECANCELLED;
+    }
+    return PS_OK;
+}
+
+#undef PS_BLOCK
+#undef FN
+#undef PS_CAT
+#undef PS_CAT2

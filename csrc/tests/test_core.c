@@ -1,0 +1,324 @@
+/* test_core.c -- unit tests of the operator builders and filter kernels
+ * against small hand-computed cases and naive reference loops. */
+#include "pysmooth.h"
+#include "check.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct built {
+    int64_t n, rowptr[16];
+    int32_t col[64];
+    double val[64], rowscale[16], diag[16], mass[16];
+    unsigned char bflag[16];
+    int uniform;
+    ps_operator K;
+} built;
+
+static char work_buf[4096];
+
+static int build_faces(built *b, int64_t n, int64_t nf, const int64_t *fs,
+                       const int32_t *fv, const double *v, int weights,
+                       int boundary, const unsigned char *fixed)
+{
+    ps_faces faces = {nf, fs, fv};
+    b->n = n;
+    int err = ps_laplacian_from_faces(n, &faces, v, weights, boundary, fixed, 64,
+                                      work_buf, sizeof work_buf, b->rowptr,
+                                      b->col, b->val, b->rowscale, b->diag,
+                                      b->mass, b->bflag, &b->uniform);
+    ps_operator K = {n, b->rowptr, b->col, b->val, b->rowscale, b->diag};
+    b->K = K;
+    return err;
+}
+
+/* Dense K from an operator, for reference computations. */
+static void dense(const ps_operator *K, double *A)
+{
+    memset(A, 0, (size_t)(K->n * K->n) * sizeof(double));
+    for (int64_t i = 0; i < K->n; i++) {
+        A[i * K->n + i] = K->diag[i];
+        for (int64_t k = K->rowptr[i]; k < K->rowptr[i + 1]; k++)
+            A[i * K->n + K->col[k]] -= K->val ? K->val[k] : K->rowscale[i];
+    }
+}
+
+/* tetrahedron: every vertex has three neighbours, no boundary */
+static const int64_t tet_fs[] = {0, 3, 6, 9, 12};
+static const int32_t tet_fv[] = {0, 1, 2, 0, 3, 1, 1, 3, 2, 2, 3, 0};
+static const double tet_v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+
+/* two triangles sharing edge 1-2: a square with an open boundary */
+static const int64_t sq_fs[] = {0, 3, 6};
+static const int32_t sq_fv[] = {0, 1, 2, 2, 1, 3};
+static const double sq_v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+
+static void test_uniform(check_state *st)
+{
+    built b;
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, NULL, PS_WEIGHTS_UNIFORM,
+                          PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    CHECK(st, b.rowptr[4] == 12);
+    CHECK(st, b.uniform == 1);
+    CHECK(st, ps_operator_check(&b.K) == PS_OK);
+    for (int i = 0; i < 4; i++) {
+        CHECK(st, b.diag[i] == 1.0);
+        CHECK(st, b.mass[i] == 3.0);
+        CHECK(st, b.bflag[i] == 0);
+        CHECK_CLOSE(st, b.rowscale[i], 1.0 / 3.0, 1e-16);
+    }
+    /* rows are sorted and hold the other three vertices */
+    CHECK(st, b.col[0] == 1 && b.col[1] == 2 && b.col[2] == 3);
+}
+
+static void test_meshlab_rule(check_state *st)
+{
+    built b;
+    CHECK(st, build_faces(&b, 4, 2, sq_fs, sq_fv, NULL, PS_WEIGHTS_UNIFORM,
+                          PS_BOUNDARY_MESHLAB, NULL) == PS_OK);
+    /* every vertex is on the boundary: the shared edge 1-2 is dropped and
+     * vertex 1 averages itself with 0 and 3: diag 2/3, weights 1/3 */
+    for (int i = 0; i < 4; i++) {
+        CHECK(st, b.bflag[i] == 1);
+        CHECK(st, b.rowptr[i + 1] - b.rowptr[i] == 2);
+        CHECK_CLOSE(st, b.diag[i], 2.0 / 3.0, 1e-16);
+    }
+    CHECK(st, b.col[b.rowptr[1]] == 0 && b.col[b.rowptr[1] + 1] == 3);
+
+    /* tetrahedron: closed, so MESHLAB equals the plain graph rule */
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, NULL, PS_WEIGHTS_UNIFORM,
+                          PS_BOUNDARY_MESHLAB, NULL) == PS_OK);
+    CHECK(st, b.rowptr[4] == 12 && b.uniform == 1);
+}
+
+static void test_fixed(check_state *st)
+{
+    built b;
+    unsigned char fixed[4] = {0, 1, 0, 0};
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, NULL, PS_WEIGHTS_UNIFORM,
+                          PS_BOUNDARY_GRAPH, fixed) == PS_OK);
+    CHECK(st, b.rowptr[2] - b.rowptr[1] == 0);
+    CHECK(st, b.diag[1] == 0.0);
+    CHECK(st, b.diag[0] == 1.0);
+    /* boundary "fixed" on the open square empties every row */
+    CHECK(st, build_faces(&b, 4, 2, sq_fs, sq_fv, NULL, PS_WEIGHTS_UNIFORM,
+                          PS_BOUNDARY_FIXED, NULL) == PS_OK);
+    CHECK(st, b.rowptr[4] == 0);
+}
+
+static void test_cotangent(check_state *st)
+{
+    built b;
+    CHECK(st, build_faces(&b, 4, 2, sq_fs, sq_fv, sq_v, PS_WEIGHTS_COTANGENT,
+                          PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    /* right isosceles triangles: the diagonal 1-2 faces two right angles
+     * (cot 0), the sides face 45 degree angles (cot 1, half of it each) */
+    for (int64_t k = b.rowptr[1]; k < b.rowptr[2]; k++) {
+        if (b.col[k] == 2)
+            CHECK_CLOSE(st, b.val[k], 0.0, 1e-15);
+        else
+            CHECK_CLOSE(st, b.val[k], 0.5, 1e-15);
+    }
+    CHECK_CLOSE(st, b.mass[1], 1.0, 1e-15);
+    int64_t quad_fs[] = {0, 4};
+    int32_t quad_fv[] = {0, 1, 3, 2};
+    CHECK(st, build_faces(&b, 4, 1, quad_fs, quad_fv, sq_v,
+                          PS_WEIGHTS_COTANGENT, PS_BOUNDARY_GRAPH,
+                          NULL) == PS_ENOTTRI);
+    CHECK(st, build_faces(&b, 4, 1, quad_fs, quad_fv, NULL,
+                          PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH,
+                          NULL) == PS_OK);
+    CHECK(st, b.rowptr[4] == 8);
+}
+
+static void test_errors(check_state *st)
+{
+    built b;
+    int32_t bad[] = {0, 1, 7};
+    int64_t fs[] = {0, 3};
+    CHECK(st, build_faces(&b, 4, 1, fs, bad, NULL, PS_WEIGHTS_UNIFORM,
+                          PS_BOUNDARY_GRAPH, NULL) == PS_EINDEX);
+    bad[2] = -1;
+    CHECK(st, build_faces(&b, 4, 1, fs, bad, NULL, PS_WEIGHTS_UNIFORM,
+                          PS_BOUNDARY_GRAPH, NULL) == PS_EINDEX);
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, NULL, 9,
+                          PS_BOUNDARY_GRAPH, NULL) == PS_EINVAL);
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, NULL,
+                          PS_WEIGHTS_COTANGENT, PS_BOUNDARY_GRAPH,
+                          NULL) == PS_ENULL);
+    double nanv[12];
+    memcpy(nanv, tet_v, sizeof nanv);
+    nanv[4] = NAN;
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, nanv,
+                          PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH,
+                          NULL) == PS_ENONFINITE);
+    double same[12] = {0};
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, same,
+                          PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH,
+                          NULL) == PS_EDEGENERATE);
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, tet_v,
+                          PS_WEIGHTS_COTANGENT, PS_BOUNDARY_MESHLAB,
+                          NULL) == PS_EINVAL);
+    ps_faces faces = {4, tet_fs, tet_fv};
+    int64_t rp[5];
+    int32_t col[4];
+    double val[4], rs[4], dg[4];
+    CHECK(st, ps_laplacian_from_faces(4, &faces, NULL, 0, 0, NULL, 4, work_buf,
+                                      sizeof work_buf, rp, col, val, rs, dg,
+                                      NULL, NULL, NULL) == PS_ECAPACITY);
+    CHECK(st, ps_laplacian_from_faces(4, &faces, NULL, 0, 0, NULL, 64, work_buf,
+                                      8, rp, col, val, rs, dg, NULL, NULL,
+                                      NULL) == PS_ECAPACITY);
+    CHECK(st, strcmp(ps_strerror(PS_EINDEX), ps_strerror(PS_OK)) != 0);
+    CHECK(st, ps_strerror(12345) != NULL);
+    CHECK(st, ps_version() == PS_VERSION_MAJOR * 1000 + PS_VERSION_MINOR);
+}
+
+static void test_edges(check_state *st)
+{
+    /* open polyline 0-1-2-3 with a duplicate and a self edge */
+    int32_t e[] = {0, 1, 1, 2, 2, 3, 2, 1, 3, 3};
+    int64_t rp[5];
+    int32_t col[10];
+    double val[10], rs[4], dg[4], mass[4];
+    unsigned char bf[4];
+    int uni;
+    CHECK(st, ps_laplacian_from_edges(4, 5, e, NULL, PS_WEIGHTS_UNIFORM,
+                                      PS_BOUNDARY_FIXED, NULL, 10, work_buf,
+                                      sizeof work_buf, rp, col, val, rs, dg,
+                                      mass, bf, &uni) == PS_OK);
+    CHECK(st, bf[0] == 1 && bf[3] == 1 && bf[1] == 0);
+    CHECK(st, rp[1] - rp[0] == 0 && rp[2] - rp[1] == 2 && rp[4] == 4);
+    CHECK(st, dg[0] == 0.0 && dg[1] == 1.0 && mass[1] == 2.0);
+}
+
+/* naive dense reference of the kernels on the tetrahedron with fixed row */
+static void test_kernels(check_state *st)
+{
+    built b;
+    unsigned char fixed[4] = {0, 0, 1, 0};
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, tet_v,
+                          PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH,
+                          fixed) == PS_OK);
+    const int64_t n = 4, d = 2;
+    double A[16], x[8], y[8], ref[8], tmp[8], work[16];
+    dense(&b.K, A);
+    for (int k = 0; k < 8; k++)
+        x[k] = sin(1.0 + 3.0 * k);
+    /* matvec */
+    CHECK(st, ps_matvec(&b.K, d, x, y) == PS_OK);
+    for (int i = 0; i < n; i++)
+        for (int c = 0; c < d; c++) {
+            double s = 0;
+            for (int j = 0; j < n; j++)
+                s += A[i * n + j] * x[j * d + c];
+            CHECK_CLOSE(st, y[i * d + c], s, 1e-14);
+        }
+    CHECK(st, ps_matvec(&b.K, d, x, x) == PS_EINVAL);
+    /* product form with 3 factors, in place and out of place */
+    double s3[3] = {0.5, -0.53, 0.25};
+    memcpy(ref, x, sizeof ref);
+    for (int f = 0; f < 3; f++) {
+        for (int i = 0; i < n; i++)
+            for (int c = 0; c < d; c++) {
+                double kx = 0;
+                for (int j = 0; j < n; j++)
+                    kx += A[i * n + j] * ref[j * d + c];
+                tmp[i * d + c] = ref[i * d + c] - s3[f] * kx;
+            }
+        memcpy(ref, tmp, sizeof ref);
+    }
+    CHECK(st, ps_filter_product(&b.K, d, 3, s3, x, y, work, NULL, NULL, 0) == PS_OK);
+    for (int k = 0; k < 8; k++)
+        CHECK_CLOSE(st, y[k], ref[k], 1e-14);
+    memcpy(y, x, sizeof y);
+    CHECK(st, ps_filter_product(&b.K, d, 3, s3, y, y, work, NULL, NULL, 0) == PS_OK);
+    for (int k = 0; k < 8; k++)
+        CHECK_CLOSE(st, y[k], ref[k], 1e-14);
+    memcpy(y, x, sizeof y);
+    CHECK(st, ps_filter_product(&b.K, d, 2, s3, y, y, work, NULL, NULL, 0) == PS_OK);
+    /* Chebyshev series, degree 4, against T_j built densely */
+    double c[5] = {0.3, -0.2, 0.15, 0.1, -0.05}, alpha = 2.0 / 3.0;
+    double T0[8], T1[8], T2[8];
+    memcpy(T0, x, sizeof T0);
+    for (int k = 0; k < 8; k++)
+        ref[k] = c[0] * T0[k];
+    for (int i = 0; i < n; i++)
+        for (int cc = 0; cc < d; cc++) {
+            double kx = 0;
+            for (int j = 0; j < n; j++)
+                kx += A[i * n + j] * T0[j * d + cc];
+            T1[i * d + cc] = T0[i * d + cc] - alpha * kx;
+        }
+    for (int k = 0; k < 8; k++)
+        ref[k] += c[1] * T1[k];
+    for (int deg = 2; deg <= 4; deg++) {
+        for (int i = 0; i < n; i++)
+            for (int cc = 0; cc < d; cc++) {
+                double kx = 0;
+                for (int j = 0; j < n; j++)
+                    kx += A[i * n + j] * T1[j * d + cc];
+                T2[i * d + cc] = 2.0 * (T1[i * d + cc] - alpha * kx) - T0[i * d + cc];
+            }
+        for (int k = 0; k < 8; k++)
+            ref[k] += c[deg] * T2[k];
+        memcpy(T0, T1, sizeof T0);
+        memcpy(T1, T2, sizeof T1);
+    }
+    CHECK(st, ps_filter_chebyshev(&b.K, d, 4, c, alpha, x, y, work, NULL, NULL, 0) == PS_OK);
+    for (int k = 0; k < 8; k++)
+        CHECK_CLOSE(st, y[k], ref[k], 1e-14);
+    float xf[8], yf[8], wf[16];
+    for (int k = 0; k < 8; k++)
+        xf[k] = (float)x[k];
+    CHECK(st, ps_filter_chebyshev_f32(&b.K, d, 4, c, alpha, xf, yf, wf, NULL, NULL, 0) == PS_OK);
+    for (int k = 0; k < 8; k++)
+        CHECK_CLOSE(st, yf[k], ref[k], 1e-5);
+    /* the fixed vertex keeps c(0)-scaled values: sum c_j T_j(1) = sum c */
+    CHECK_CLOSE(st, y[2 * d], 0.3 * x[2 * d] * (0.3 - 0.2 + 0.15 + 0.1 - 0.05) / 0.3, 1e-14);
+    /* errors */
+    CHECK(st, ps_filter_chebyshev(&b.K, d, -1, c, alpha, x, y, work, NULL, NULL, 0) == PS_EINVAL);
+    CHECK(st, ps_filter_chebyshev(&b.K, 0, 4, c, alpha, x, y, work, NULL, NULL, 0) == PS_EINVAL);
+    CHECK(st, ps_filter_chebyshev(&b.K, d, 4, NULL, alpha, x, y, work, NULL, NULL, 0) == PS_ENULL);
+    c[2] = NAN;
+    CHECK(st, ps_filter_chebyshev(&b.K, d, 4, c, alpha, x, y, work, NULL, NULL, 0) == PS_ENONFINITE);
+    CHECK(st, ps_filter_product(NULL, d, 3, s3, x, y, work, NULL, NULL, 0) == PS_ENULL);
+}
+
+static int cancel_after_two(void *ctx, int64_t done, int64_t total)
+{
+    (void)total;
+    *(int64_t *)ctx = done;
+    return done >= 2;
+}
+
+static void test_progress(check_state *st)
+{
+    built b;
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, NULL, PS_WEIGHTS_UNIFORM,
+                          PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    double x[4] = {1, 2, 3, 4}, y[4], work[8], s[6] = {.5, -.5, .5, -.5, .5, -.5};
+    int64_t seen = 0;
+    CHECK(st, ps_filter_product(&b.K, 1, 6, s, x, y, work, cancel_after_two,
+                                &seen, 1) == PS_ECANCELLED);
+    CHECK(st, seen == 2);
+    double c[6] = {1, 0, 0, 0, 0, 0};
+    seen = 0;
+    CHECK(st, ps_filter_chebyshev(&b.K, 1, 5, c, 1.0, x, y, work,
+                                  cancel_after_two, &seen, 1) == PS_ECANCELLED);
+    CHECK(st, seen == 2);
+}
+
+int main(void)
+{
+    check_state st = {0, 0};
+    test_uniform(&st);
+    test_meshlab_rule(&st);
+    test_fixed(&st);
+    test_cotangent(&st);
+    test_errors(&st);
+    test_edges(&st);
+    test_kernels(&st);
+    test_progress(&st);
+    return check_summary(&st, "C core tests");
+}
