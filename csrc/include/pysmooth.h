@@ -206,6 +206,144 @@ int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
                             float *y, float *work, ps_progress_fn progress,
                             void *ctx, int64_t chunk);
 
+/* ---- fft ---- */
+
+/*
+ * Exact discrete Fourier transforms of any length n >= 1 (mixed radix
+ * 2/3/4/5/odd up to 53, Bluestein's chirp-z with a 5-smooth inner length for
+ * larger prime factors; never a zero padding that changes the period).
+ * Complex arrays are interleaved (re, im) doubles.  sign = -1 is the forward
+ * transform X_k = sum_j x_j exp(-2 pi i j k / n), sign = +1 the backward
+ * one without the 1/n; every transform multiplies its output by `scale`.
+ * A plan holds the twiddles, is made once and is read-only afterwards, so
+ * one plan may be executed by several threads at once, each with its own
+ * work buffer of ps_fft_work_size(plan) doubles.
+ *
+ * Batches: the transforms run along one axis of a strided array viewed as
+ * (outer, n, inner); element (o, j, i) is at o*s_outer + j*s_axis + i*s_inner
+ * (strides in elements: complex elements for complex arrays, doubles for
+ * real ones).  Any axis of any n-D array is such a view.
+ */
+#define PS_FFT_COMPLEX 0   /* plan for complex-to-complex transforms      */
+#define PS_FFT_REAL 1      /* plan for real-to-complex and back           */
+
+typedef struct ps_fft_plan ps_fft_plan;
+
+/* Makes a plan of length n (1 <= n <= 2^40) and kind PS_FFT_*; *plan is
+ * NULL on error.  Errors: PS_ENULL, PS_EINVAL, PS_ENOMEM. */
+int ps_fft_plan_create(int64_t n, int kind, ps_fft_plan **plan);
+
+/* Frees a plan (NULL is accepted). */
+void ps_fft_plan_destroy(ps_fft_plan *plan);
+
+/* The length n of a plan (0 for NULL). */
+int64_t ps_fft_plan_length(const ps_fft_plan *plan);
+
+/* Doubles of scratch every transform with this plan needs (0 for NULL). */
+size_t ps_fft_work_size(const ps_fft_plan *plan);
+
+/* In-place complex transform of outer * inner lines of length n (COMPLEX
+ * plan).  Errors: PS_ENULL, PS_EINVAL (kind, sign, negative counts),
+ * PS_ECAPACITY (work_size too small). */
+int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+               int64_t s_outer, int64_t s_axis, int64_t s_inner,
+               double *data, int sign, double scale, double *work,
+               size_t work_size);
+
+/* Forward transform of real lines of length n (REAL plan) into their first
+ * n/2 + 1 complex coefficients (as numpy.fft.rfft).  in and out must not
+ * overlap.  Errors as ps_fft_c2c. */
+int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+               int64_t is_outer, int64_t is_axis, int64_t is_inner,
+               const double *in, int64_t os_outer, int64_t os_axis,
+               int64_t os_inner, double *out, double scale, double *work,
+               size_t work_size);
+
+/* Backward transform of n/2 + 1 Hermitian coefficients per line into n
+ * real values (REAL plan), without 1/n (scale = 1/n gives numpy.fft.irfft).
+ * The imaginary parts of X_0 and, for even n, X_{n/2} are ignored.  in and
+ * out must not overlap.  Errors as ps_fft_c2c. */
+int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+               int64_t is_outer, int64_t is_axis, int64_t is_inner,
+               const double *in, int64_t os_outer, int64_t os_axis,
+               int64_t os_inner, double *out, double scale, double *work,
+               size_t work_size);
+
+/* ---- spline ---- */
+
+/*
+ * Cardinal (uniform, unit knot spacing) B-splines of degree 1..15, centred:
+ * s(u) = sum_i c_i beta^n(u - i), so knot i carries coefficient c_i and the
+ * data sample f_i = s(i).  Boundary rules of the coefficient sequence:
+ *   PERIODIC  c_{i+N} = c_i                      (scipy mode "grid-wrap")
+ *   MIRROR    c_{-i} = c_i, c_{N-1+i} = c_{N-1-i} (scipy mode "mirror")
+ * Every axis a spline is computed along needs N >= degree + 1 samples.
+ * Arrays are C-contiguous (outer, N, inner) views: one axis of an n-D
+ * array with the product of the earlier axes as outer, of the later ones
+ * as inner.
+ */
+#define PS_BSPLINE_MAX_DEGREE 15
+#define PS_SPLINE_PERIODIC 0
+#define PS_SPLINE_MIRROR 1
+
+/* Exact integer samples beta^n(k) = num[k] / *den for k = 0 .. degree/2
+ * (beta^n(-k) = beta^n(k), zero beyond); *den = degree! * 2^degree.
+ * Errors: PS_ENULL, PS_EINVAL (degree out of 1..15). */
+int ps_bspline_samples(int degree, int64_t *num, int64_t *den);
+
+/* The symbol Phi_D(f) = beta(0) + 2 sum_k beta(k) cos(2 pi k f) (eq. 17),
+ * the eigenvalues of the periodic interpolation matrix at f = p/N, for nf
+ * frequencies f (cycles per knot).  Errors: PS_ENULL, PS_EINVAL. */
+int ps_bspline_symbol(int degree, int64_t nf, const double *f, double *out);
+
+/* Condition number of the interpolation matrix, Phi_D(0) / Phi_D(1/2)
+ * (Table 1), to double precision from the exact samples. */
+int ps_bspline_condition_number(int degree, double *kappa);
+
+/* The degree/2 poles of 1 / Phi_D(z) inside the unit circle, in (-1, 0),
+ * ordered by decreasing magnitude, into poles (capacity >= degree/2);
+ * *npoles receives degree/2.  Errors: PS_ENULL, PS_EINVAL. */
+int ps_bspline_poles(int degree, double *poles, int *npoles);
+
+/* In-place interpolation prefilter (data samples -> coefficients) along
+ * the middle axis of a C-contiguous (outer, n, inner) array by the
+ * recursive causal / anti-causal filters of the poles: O(n) per line, exact
+ * initial values for PERIODIC and MIRROR boundaries (the truncated sums stop
+ * where |z|^k < 1e-19).  Errors: PS_ENULL, PS_EINVAL (degree, boundary,
+ * negative counts, n < degree + 1), PS_ENONFINITE (data untouched then). */
+int ps_bspline_prefilter(int degree, int boundary, int64_t outer, int64_t n,
+                         int64_t inner, double *data);
+
+/* Doubles of scratch ps_bspline_prefilter_fft needs with this plan. */
+size_t ps_bspline_prefilter_fft_work_size(const ps_fft_plan *plan);
+
+/* The same prefilter for PERIODIC data by the Fourier route of section 3.3:
+ * each line is transformed, divided by Phi_D(p / n) and transformed back.
+ * plan: a PS_FFT_REAL plan of length n.  Errors as ps_bspline_prefilter,
+ * plus PS_ECAPACITY for a short work buffer. */
+int ps_bspline_prefilter_fft(const ps_fft_plan *plan, int degree,
+                             int64_t outer, int64_t inner, double *data,
+                             double *work, size_t work_size);
+
+/* Evaluates the spline of the coefficients (outer, n, inner) along the
+ * middle axis at m parameters u (any real values; knots at 0 .. n-1, the
+ * boundary rule extends the coefficients outside), writing out
+ * (outer, m, inner).  Separable: applying it along each axis in turn
+ * evaluates a tensor-product spline on a grid of parameters (resampling).
+ * Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE (a parameter). */
+int ps_bspline_eval_axis(int degree, int boundary, int64_t outer, int64_t n,
+                         int64_t inner, const double *coeffs, int64_t m,
+                         const double *u, double *out);
+
+/* Evaluates an ndim-variate (1 <= ndim <= 4) tensor-product spline with
+ * coefficients of shape (shape[0], .., shape[ndim-1], nchan) (C order) at
+ * npts scattered points u (npts, ndim), writing out (npts, nchan).
+ * Errors as ps_bspline_eval_axis. */
+int ps_bspline_evaluate(int degree, int boundary, int ndim,
+                        const int64_t *shape, int64_t nchan,
+                        const double *coeffs, int64_t npts, const double *u,
+                        double *out);
+
 /* PS_CDEF_END */
 
 #ifdef __cplusplus

@@ -1,0 +1,649 @@
+/* fft.c -- exact discrete Fourier transforms of any length.
+ *
+ * Lengths whose prime factors are all <= FFT_MAX_DIRECT_PRIME run a
+ * self-sorting (Stockham) mixed-radix Cooley-Tukey transform with radix-4,
+ * 2, 3, 5 butterflies and a generic odd-radix butterfly; all twiddles are
+ * computed once in the plan.  Other lengths use Bluestein's chirp-z
+ * algorithm: the length-n DFT becomes a circular convolution of length
+ * m >= 2n - 1, m 5-smooth, done with an inner mixed-radix plan.  Nothing is
+ * zero-padded in a way that changes the period: the result is the exact
+ * length-n DFT (DESIGN.md section 3).
+ *
+ * Conventions: complex arrays are interleaved (re, im) doubles;
+ * sign = -1 is the forward transform X_k = sum_j x_j exp(-2 pi i jk/n),
+ * sign = +1 the unnormalised backward one.
+ */
+#include "pysmooth.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define FFT_MAX_DIRECT_PRIME 53
+#define FFT_MAX_FACTORS 64
+
+static const double PS_TWO_PI = 6.283185307179586476925286766559;
+
+typedef struct cplan {
+    int64_t n;
+    int nfact;
+    int fact[FFT_MAX_FACTORS];   /* radices in the order they are applied */
+    double *tw[FFT_MAX_FACTORS]; /* per stage: m * (p - 1) twiddles        */
+    double *roots[FFT_MAX_FACTORS]; /* generic radix: p roots of unity     */
+    /* Bluestein */
+    int64_t m;                   /* convolution length (0: direct)         */
+    double *chirp;               /* n complex: exp(-i pi j^2 / n)          */
+    double *bk;                  /* m complex: DFT of the conjugate chirp / m */
+    struct cplan *inner;         /* length-m direct plan                   */
+} cplan;
+
+struct ps_fft_plan {
+    int64_t n;
+    int kind;            /* PS_FFT_COMPLEX or PS_FFT_REAL                   */
+    cplan *c;            /* complex plan: length n, or n/2 for even real     */
+    double *rtw;         /* real, even n: n/2 + 1 twiddles exp(-2 pi i k/n)  */
+    size_t work;         /* doubles of scratch the transforms need           */
+};
+
+/* ------------------------------------------------------------ planning */
+
+static void cplan_free(cplan *p)
+{
+    if (!p)
+        return;
+    for (int s = 0; s < p->nfact; s++) {
+        free(p->tw[s]);
+        free(p->roots[s]);
+    }
+    free(p->chirp);
+    free(p->bk);
+    cplan_free(p->inner);
+    free(p);
+}
+
+static int largest_prime_factor_ok(int64_t n)
+{
+    for (int64_t p = 2; p * p <= n; p++)
+        while (n % p == 0) {
+            if (p > FFT_MAX_DIRECT_PRIME)
+                return 0;
+            n /= p;
+        }
+    return n <= FFT_MAX_DIRECT_PRIME;
+}
+
+/* exp(-2 pi i num / den) with the argument reduced exactly first. */
+static void unit_root(int64_t num, int64_t den, double *re, double *im)
+{
+    num %= den;
+    if (num < 0)
+        num += den;
+    /* use symmetry to keep the angle in [0, pi/4] for accuracy */
+    double a = PS_TWO_PI * (double)num / (double)den;
+    if (8 * num == den) {
+        *re = sqrt(0.5); *im = -sqrt(0.5); return;
+    }
+    if (4 * num == den) { *re = 0.0; *im = -1.0; return; }
+    if (2 * num == den) { *re = -1.0; *im = 0.0; return; }
+    if (4 * num == 3 * den) { *re = 0.0; *im = 1.0; return; }
+    if (num == 0) { *re = 1.0; *im = 0.0; return; }
+    if (2 * num > den) {           /* angle in (pi, 2pi): conjugate */
+        unit_root(den - num, den, re, im);
+        *im = -*im;
+        return;
+    }
+    if (4 * num > den) {           /* (pi/2, pi): reflect */
+        unit_root(den - 2 * num, 2 * den, re, im);
+        *re = -*re;
+        return;
+    }
+    *re = cos(a);
+    *im = -sin(a);
+}
+
+static int cplan_make(int64_t n, cplan **out);
+
+static int cplan_make_direct(cplan *p)
+{
+    int64_t n = p->n, r = n;
+    p->nfact = 0;
+    while (r % 4 == 0) { p->fact[p->nfact++] = 4; r /= 4; }
+    if (r % 2 == 0) { p->fact[p->nfact++] = 2; r /= 2; }
+    for (int64_t q = 3; q * q <= r; q += 2)
+        while (r % q == 0) { p->fact[p->nfact++] = (int)q; r /= q; }
+    if (r > 1)
+        p->fact[p->nfact++] = (int)r;
+    /* stage s: s_prod = product of earlier radices, ncur = n / s_prod,
+     * m = ncur / radix; twiddles w^(j1 k2), w = exp(-2 pi i / ncur) */
+    int64_t sprod = 1;
+    for (int s = 0; s < p->nfact; s++) {
+        int rad = p->fact[s];
+        int64_t ncur = n / sprod, m = ncur / rad;
+        p->tw[s] = malloc(sizeof(double) * 2 * (size_t)(m * (rad - 1) + 1));
+        if (!p->tw[s])
+            return PS_ENOMEM;
+        for (int64_t j = 0; j < m; j++)
+            for (int k = 1; k < rad; k++) {
+                double *w = p->tw[s] + 2 * (j * (rad - 1) + (k - 1));
+                unit_root(j * k, ncur, &w[0], &w[1]);
+            }
+        if (rad != 2 && rad != 3 && rad != 4 && rad != 5) {
+            p->roots[s] = malloc(sizeof(double) * 2 * (size_t)rad);
+            if (!p->roots[s])
+                return PS_ENOMEM;
+            for (int k = 0; k < rad; k++)
+                unit_root(k, rad, &p->roots[s][2 * k], &p->roots[s][2 * k + 1]);
+        }
+        sprod *= rad;
+    }
+    return PS_OK;
+}
+
+static int64_t next_smooth(int64_t n)
+{
+    for (int64_t m = n;; m++) {
+        int64_t r = m;
+        while (r % 2 == 0) r /= 2;
+        while (r % 3 == 0) r /= 3;
+        while (r % 5 == 0) r /= 5;
+        if (r == 1)
+            return m;
+    }
+}
+
+static void cexec(const cplan *p, double *x, double *work, int sign);
+
+static int cplan_make_bluestein(cplan *p)
+{
+    int64_t n = p->n, m = next_smooth(2 * n - 1);
+    p->m = m;
+    int err = cplan_make(m, &p->inner);
+    if (err)
+        return err;
+    p->chirp = malloc(sizeof(double) * 2 * (size_t)n);
+    p->bk = malloc(sizeof(double) * 2 * (size_t)m);
+    double *tmp = malloc(sizeof(double) * 4 * (size_t)m);
+    if (!p->chirp || !p->bk || !tmp) {
+        free(tmp);
+        return PS_ENOMEM;
+    }
+    /* chirp_j = exp(-i pi j^2 / n) = exp(-2 pi i (j^2 mod 2n) / 2n) */
+    for (int64_t j = 0; j < n; j++) {
+        int64_t e = (int64_t)(((uint64_t)j * (uint64_t)j) % (uint64_t)(2 * n));
+        unit_root(e, 2 * n, &p->chirp[2 * j], &p->chirp[2 * j + 1]);
+    }
+    memset(p->bk, 0, sizeof(double) * 2 * (size_t)m);
+    for (int64_t j = 0; j < n; j++) {
+        double re = p->chirp[2 * j], im = -p->chirp[2 * j + 1];
+        p->bk[2 * j] = re;
+        p->bk[2 * j + 1] = im;
+        if (j > 0) {
+            p->bk[2 * (m - j)] = re;
+            p->bk[2 * (m - j) + 1] = im;
+        }
+    }
+    cexec(p->inner, p->bk, tmp, -1);
+    for (int64_t j = 0; j < 2 * m; j++)
+        p->bk[j] /= (double)m;
+    free(tmp);
+    return PS_OK;
+}
+
+static int cplan_make(int64_t n, cplan **out)
+{
+    cplan *p = calloc(1, sizeof *p);
+    if (!p)
+        return PS_ENOMEM;
+    p->n = n;
+    int err = largest_prime_factor_ok(n) ? cplan_make_direct(p)
+                                         : cplan_make_bluestein(p);
+    if (err) {
+        cplan_free(p);
+        return err;
+    }
+    *out = p;
+    return PS_OK;
+}
+
+/* doubles of scratch cexec needs */
+static size_t cwork(const cplan *p)
+{
+    if (p->m == 0)
+        return 2 * (size_t)p->n;
+    return 2 * (size_t)p->m + cwork(p->inner);
+}
+
+/* ----------------------------------------------------------- execution */
+
+/* One Stockham stage of radix rad: x holds sp interleaved sub-problems of
+ * length rad * m (element j of sub-problem q at q + sp * j); writes y. */
+static void pass2(int64_t sp, int64_t m, const double *x, double *y,
+                  const double *tw, double sg)
+{
+    for (int64_t j = 0; j < m; j++) {
+        double wr = tw[2 * j], wi = sg * tw[2 * j + 1];
+        const double *a0 = x + 2 * sp * j, *a1 = x + 2 * sp * (j + m);
+        double *b0 = y + 2 * sp * 2 * j, *b1 = b0 + 2 * sp;
+        for (int64_t q = 0; q < sp; q++) {
+            double r0 = a0[2 * q], i0 = a0[2 * q + 1];
+            double r1 = a1[2 * q], i1 = a1[2 * q + 1];
+            b0[2 * q] = r0 + r1;
+            b0[2 * q + 1] = i0 + i1;
+            double dr = r0 - r1, di = i0 - i1;
+            b1[2 * q] = wr * dr - wi * di;
+            b1[2 * q + 1] = wr * di + wi * dr;
+        }
+    }
+}
+
+static void pass4(int64_t sp, int64_t m, const double *x, double *y,
+                  const double *tw, double sg)
+{
+    for (int64_t j = 0; j < m; j++) {
+        const double *w = tw + 6 * j;
+        double w1r = w[0], w1i = sg * w[1], w2r = w[2], w2i = sg * w[3],
+               w3r = w[4], w3i = sg * w[5];
+        const double *a0 = x + 2 * sp * j, *a1 = x + 2 * sp * (j + m),
+                     *a2 = x + 2 * sp * (j + 2 * m), *a3 = x + 2 * sp * (j + 3 * m);
+        double *b0 = y + 2 * sp * 4 * j, *b1 = b0 + 2 * sp, *b2 = b1 + 2 * sp,
+               *b3 = b2 + 2 * sp;
+        for (int64_t q = 0; q < sp; q++) {
+            double r0 = a0[2 * q], i0 = a0[2 * q + 1];
+            double r1 = a1[2 * q], i1 = a1[2 * q + 1];
+            double r2 = a2[2 * q], i2 = a2[2 * q + 1];
+            double r3 = a3[2 * q], i3 = a3[2 * q + 1];
+            double sr02 = r0 + r2, si02 = i0 + i2, dr02 = r0 - r2, di02 = i0 - i2;
+            double sr13 = r1 + r3, si13 = i1 + i3, dr13 = r1 - r3, di13 = i1 - i3;
+            /* forward: b1 = d02 - i d13, b3 = d02 + i d13 (sg = -1) */
+            double c1r = dr02 + sg * di13, c1i = di02 - sg * dr13;
+            double c3r = dr02 - sg * di13, c3i = di02 + sg * dr13;
+            double c2r = sr02 - sr13, c2i = si02 - si13;
+            b0[2 * q] = sr02 + sr13;
+            b0[2 * q + 1] = si02 + si13;
+            b1[2 * q] = w1r * c1r - w1i * c1i;
+            b1[2 * q + 1] = w1r * c1i + w1i * c1r;
+            b2[2 * q] = w2r * c2r - w2i * c2i;
+            b2[2 * q + 1] = w2r * c2i + w2i * c2r;
+            b3[2 * q] = w3r * c3r - w3i * c3i;
+            b3[2 * q + 1] = w3r * c3i + w3i * c3r;
+        }
+    }
+}
+
+static void pass3(int64_t sp, int64_t m, const double *x, double *y,
+                  const double *tw, double sg)
+{
+    const double s3 = -0.86602540378443864676372317075294 * sg;
+    for (int64_t j = 0; j < m; j++) {
+        const double *w = tw + 4 * j;
+        double w1r = w[0], w1i = sg * w[1], w2r = w[2], w2i = sg * w[3];
+        const double *a0 = x + 2 * sp * j, *a1 = x + 2 * sp * (j + m),
+                     *a2 = x + 2 * sp * (j + 2 * m);
+        double *b0 = y + 2 * sp * 3 * j, *b1 = b0 + 2 * sp, *b2 = b1 + 2 * sp;
+        for (int64_t q = 0; q < sp; q++) {
+            double r0 = a0[2 * q], i0 = a0[2 * q + 1];
+            double r1 = a1[2 * q], i1 = a1[2 * q + 1];
+            double r2 = a2[2 * q], i2 = a2[2 * q + 1];
+            double sr = r1 + r2, si = i1 + i2;
+            double mr = r0 - 0.5 * sr, mi = i0 - 0.5 * si;
+            double dr = s3 * (r1 - r2), di = s3 * (i1 - i2);
+            /* b1 = m + i s3 (a1 - a2), s3 = -sqrt(3)/2 forward */
+            double c1r = mr - di, c1i = mi + dr;
+            double c2r = mr + di, c2i = mi - dr;
+            b0[2 * q] = r0 + sr;
+            b0[2 * q + 1] = i0 + si;
+            b1[2 * q] = w1r * c1r - w1i * c1i;
+            b1[2 * q + 1] = w1r * c1i + w1i * c1r;
+            b2[2 * q] = w2r * c2r - w2i * c2i;
+            b2[2 * q + 1] = w2r * c2i + w2i * c2r;
+        }
+    }
+}
+
+static void pass5(int64_t sp, int64_t m, const double *x, double *y,
+                  const double *tw, double sg)
+{
+    const double c1 = 0.30901699437494742410229341718282,   /* cos 2pi/5 */
+                 c2 = -0.80901699437494742410229341718282,  /* cos 4pi/5 */
+                 s1 = -0.95105651629515357211643933337938 * sg,  /* -sin 2pi/5 */
+                 s2 = -0.58778525229247312916870595463907 * sg;  /* -sin 4pi/5 */
+    for (int64_t j = 0; j < m; j++) {
+        const double *w = tw + 8 * j;
+        const double *a0 = x + 2 * sp * j, *a1 = x + 2 * sp * (j + m),
+                     *a2 = x + 2 * sp * (j + 2 * m), *a3 = x + 2 * sp * (j + 3 * m),
+                     *a4 = x + 2 * sp * (j + 4 * m);
+        double *b0 = y + 2 * sp * 5 * j;
+        for (int64_t q = 0; q < sp; q++) {
+            double r0 = a0[2 * q], i0 = a0[2 * q + 1];
+            double r1 = a1[2 * q], i1 = a1[2 * q + 1];
+            double r2 = a2[2 * q], i2 = a2[2 * q + 1];
+            double r3 = a3[2 * q], i3 = a3[2 * q + 1];
+            double r4 = a4[2 * q], i4 = a4[2 * q + 1];
+            double p1r = r1 + r4, p1i = i1 + i4, m1r = r1 - r4, m1i = i1 - i4;
+            double p2r = r2 + r3, p2i = i2 + i3, m2r = r2 - r3, m2i = i2 - i3;
+            double ar = r0 + c1 * p1r + c2 * p2r, ai = i0 + c1 * p1i + c2 * p2i;
+            double br = r0 + c2 * p1r + c1 * p2r, bi = i0 + c2 * p1i + c1 * p2i;
+            /* sin terms times i: i*(s m) = (-s m_i, s m_r) */
+            double er = -(s1 * m1i + s2 * m2i), ei = s1 * m1r + s2 * m2r;
+            double fr = -(s2 * m1i - s1 * m2i), fi = s2 * m1r - s1 * m2r;
+            double cr[5], ci[5];
+            cr[1] = ar + er; ci[1] = ai + ei;
+            cr[4] = ar - er; ci[4] = ai - ei;
+            cr[2] = br + fr; ci[2] = bi + fi;
+            cr[3] = br - fr; ci[3] = bi - fi;
+            b0[2 * q] = r0 + p1r + p2r;
+            b0[2 * q + 1] = i0 + p1i + p2i;
+            for (int k = 1; k < 5; k++) {
+                double wr = w[2 * (k - 1)], wi = sg * w[2 * (k - 1) + 1];
+                double *b = b0 + 2 * sp * k;
+                b[2 * q] = wr * cr[k] - wi * ci[k];
+                b[2 * q + 1] = wr * ci[k] + wi * cr[k];
+            }
+        }
+    }
+}
+
+static void passg(int rad, int64_t sp, int64_t m, const double *x, double *y,
+                  const double *tw, const double *roots, double sg)
+{
+    for (int64_t j = 0; j < m; j++) {
+        const double *w = tw + 2 * (rad - 1) * j;
+        double *b0 = y + 2 * sp * rad * j;
+        for (int64_t q = 0; q < sp; q++) {
+            for (int k = 0; k < rad; k++) {
+                double sr = 0.0, si = 0.0;
+                int e = 0;
+                for (int t = 0; t < rad; t++) {
+                    const double *a = x + 2 * (sp * (j + t * m) + q);
+                    double rr = roots[2 * e], ri = sg * roots[2 * e + 1];
+                    sr += a[0] * rr - a[1] * ri;
+                    si += a[0] * ri + a[1] * rr;
+                    e += k;
+                    if (e >= rad)
+                        e -= rad;
+                }
+                double *b = b0 + 2 * (sp * k + q);
+                if (k == 0) {
+                    b[0] = sr;
+                    b[1] = si;
+                } else {
+                    double wr = w[2 * (k - 1)], wi = sg * w[2 * (k - 1) + 1];
+                    b[0] = wr * sr - wi * si;
+                    b[1] = wr * si + wi * sr;
+                }
+            }
+        }
+    }
+}
+
+/* In-place transform of the n complex values x; work holds cwork(p). */
+static void cexec(const cplan *p, double *x, double *work, int sign)
+{
+    int64_t n = p->n;
+    double sg = sign < 0 ? 1.0 : -1.0; /* twiddles are stored forward */
+    if (n <= 1)
+        return;
+    if (p->m == 0) {
+        double *src = x, *dst = work;
+        int64_t sp = 1;
+        for (int s = 0; s < p->nfact; s++) {
+            int rad = p->fact[s];
+            int64_t m = n / (sp * rad);
+            switch (rad) {
+            case 2: pass2(sp, m, src, dst, p->tw[s], sg); break;
+            case 3: pass3(sp, m, src, dst, p->tw[s], sg); break;
+            case 4: pass4(sp, m, src, dst, p->tw[s], sg); break;
+            case 5: pass5(sp, m, src, dst, p->tw[s], sg); break;
+            default: passg(rad, sp, m, src, dst, p->tw[s], p->roots[s], sg); break;
+            }
+            double *t = src; src = dst; dst = t;
+            sp *= rad;
+        }
+        if (src != x)
+            memcpy(x, src, sizeof(double) * 2 * (size_t)n);
+        return;
+    }
+    /* Bluestein: X_k = c_k sum_j (x_j c_j) conj(c_{k-j}), c = chirp
+     * (conjugated throughout for the backward direction). */
+    int64_t m = p->m;
+    double *a = work, *iw = work + 2 * m;
+    const double *c = p->chirp;
+    for (int64_t j = 0; j < n; j++) {
+        double cr = c[2 * j], ci = sg * c[2 * j + 1];
+        double xr = x[2 * j], xi = x[2 * j + 1];
+        a[2 * j] = xr * cr - xi * ci;
+        a[2 * j + 1] = xr * ci + xi * cr;
+    }
+    memset(a + 2 * n, 0, sizeof(double) * 2 * (size_t)(m - n));
+    cexec(p->inner, a, iw, -1);
+    for (int64_t j = 0; j < m; j++) {
+        /* backward needs the DFT of conj(b); b is even, so that is conj(bk) */
+        double br = p->bk[2 * j], bi = sg * p->bk[2 * j + 1];
+        double ar = a[2 * j], ai = a[2 * j + 1];
+        a[2 * j] = ar * br - ai * bi;
+        a[2 * j + 1] = ar * bi + ai * br;
+    }
+    cexec(p->inner, a, iw, +1);
+    for (int64_t k = 0; k < n; k++) {
+        double cr = c[2 * k], ci = sg * c[2 * k + 1];
+        double ar = a[2 * k], ai = a[2 * k + 1];
+        x[2 * k] = ar * cr - ai * ci;
+        x[2 * k + 1] = ar * ci + ai * cr;
+    }
+}
+
+/* --------------------------------------------------------- public API */
+
+int ps_fft_plan_create(int64_t n, int kind, ps_fft_plan **plan)
+{
+    if (!plan)
+        return PS_ENULL;
+    *plan = NULL;
+    if (n < 1 || (kind != PS_FFT_COMPLEX && kind != PS_FFT_REAL))
+        return PS_EINVAL;
+    if (n > ((int64_t)1 << 40))
+        return PS_EINVAL;
+    ps_fft_plan *p = calloc(1, sizeof *p);
+    if (!p)
+        return PS_ENOMEM;
+    p->n = n;
+    p->kind = kind;
+    int64_t cn = (kind == PS_FFT_REAL && n % 2 == 0) ? n / 2 : n;
+    int err = cplan_make(cn, &p->c);
+    if (!err && kind == PS_FFT_REAL && n % 2 == 0) {
+        int64_t h = n / 2;
+        p->rtw = malloc(sizeof(double) * 2 * (size_t)(h + 1));
+        if (!p->rtw)
+            err = PS_ENOMEM;
+        else
+            for (int64_t k = 0; k <= h; k++)
+                unit_root(k, n, &p->rtw[2 * k], &p->rtw[2 * k + 1]);
+    }
+    if (err) {
+        ps_fft_plan_destroy(p);
+        return err;
+    }
+    /* line buffer (2 n doubles, or 2 (n/2+1) for even real) + transform */
+    p->work = 2 * (size_t)n + 2 + cwork(p->c);
+    *plan = p;
+    return PS_OK;
+}
+
+void ps_fft_plan_destroy(ps_fft_plan *plan)
+{
+    if (!plan)
+        return;
+    cplan_free(plan->c);
+    free(plan->rtw);
+    free(plan);
+}
+
+int64_t ps_fft_plan_length(const ps_fft_plan *plan)
+{
+    return plan ? plan->n : 0;
+}
+
+size_t ps_fft_work_size(const ps_fft_plan *plan)
+{
+    return plan ? plan->work : 0;
+}
+
+int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+               int64_t s_outer, int64_t s_axis, int64_t s_inner,
+               double *data, int sign, double scale, double *work,
+               size_t work_size)
+{
+    if (!plan || !data || !work)
+        return PS_ENULL;
+    if (plan->kind != PS_FFT_COMPLEX || (sign != -1 && sign != 1) ||
+        outer < 0 || inner < 0)
+        return PS_EINVAL;
+    if (work_size < plan->work)
+        return PS_ECAPACITY;
+    int64_t n = plan->n;
+    double *line = work, *cw = work + 2 * n + 2;
+    int contig = (s_axis == 1);
+    for (int64_t o = 0; o < outer; o++)
+        for (int64_t i = 0; i < inner; i++) {
+            double *base = data + 2 * (o * s_outer + i * s_inner);
+            double *v = contig ? base : line;
+            if (!contig)
+                for (int64_t j = 0; j < n; j++) {
+                    v[2 * j] = base[2 * j * s_axis];
+                    v[2 * j + 1] = base[2 * j * s_axis + 1];
+                }
+            cexec(plan->c, v, cw, sign);
+            if (contig) {
+                if (scale != 1.0)
+                    for (int64_t j = 0; j < 2 * n; j++)
+                        v[j] *= scale;
+            } else {
+                for (int64_t j = 0; j < n; j++) {
+                    base[2 * j * s_axis] = scale * v[2 * j];
+                    base[2 * j * s_axis + 1] = scale * v[2 * j + 1];
+                }
+            }
+        }
+    return PS_OK;
+}
+
+int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+               int64_t is_outer, int64_t is_axis, int64_t is_inner,
+               const double *in, int64_t os_outer, int64_t os_axis,
+               int64_t os_inner, double *out, double scale, double *work,
+               size_t work_size)
+{
+    if (!plan || !in || !out || !work)
+        return PS_ENULL;
+    if (plan->kind != PS_FFT_REAL || outer < 0 || inner < 0)
+        return PS_EINVAL;
+    if (work_size < plan->work)
+        return PS_ECAPACITY;
+    int64_t n = plan->n, nout = n / 2 + 1;
+    double *line = work, *cw = work + 2 * n + 2;
+    for (int64_t o = 0; o < outer; o++)
+        for (int64_t i = 0; i < inner; i++) {
+            const double *src = in + o * is_outer + i * is_inner;
+            double *dst = out + 2 * (o * os_outer + i * os_inner);
+            if (n % 2) {
+                for (int64_t j = 0; j < n; j++) {
+                    line[2 * j] = src[j * is_axis];
+                    line[2 * j + 1] = 0.0;
+                }
+                cexec(plan->c, line, cw, -1);
+                for (int64_t k = 0; k < nout; k++) {
+                    dst[2 * k * os_axis] = scale * line[2 * k];
+                    dst[2 * k * os_axis + 1] = scale * line[2 * k + 1];
+                }
+                continue;
+            }
+            int64_t h = n / 2;
+            for (int64_t j = 0; j < h; j++) {
+                line[2 * j] = src[2 * j * is_axis];
+                line[2 * j + 1] = src[(2 * j + 1) * is_axis];
+            }
+            cexec(plan->c, line, cw, -1);
+            line[2 * h] = line[0];
+            line[2 * h + 1] = line[1];
+            const double *w = plan->rtw;
+            /* E = (Z_k + conj Z_{h-k}) / 2, O = (Z_k - conj Z_{h-k}) / 2i,
+             * X_k = E + w^k O; pairs (k, h-k) are done together so the
+             * line can be overwritten in place. */
+            for (int64_t k = 0; 2 * k <= h; k++) {
+                int64_t l = h - k;
+                double zr = line[2 * k], zi = line[2 * k + 1];
+                double yr = line[2 * l], yi = line[2 * l + 1];
+                double er = 0.5 * (zr + yr), ei = 0.5 * (zi - yi);
+                double or_ = 0.5 * (zi + yi), oi = -0.5 * (zr - yr);
+                double wr = w[2 * k], wi = w[2 * k + 1];
+                double xkr = er + wr * or_ - wi * oi, xki = ei + wr * oi + wi * or_;
+                /* for l: E_l = conj E_k, O_l = conj O_k */
+                double wlr = w[2 * l], wli = w[2 * l + 1];
+                double xlr = er + wlr * or_ + wli * oi;
+                double xli = -ei - wlr * oi + wli * or_;
+                dst[2 * k * os_axis] = scale * xkr;
+                dst[2 * k * os_axis + 1] = scale * xki;
+                dst[2 * l * os_axis] = scale * xlr;
+                dst[2 * l * os_axis + 1] = scale * xli;
+            }
+        }
+    return PS_OK;
+}
+
+int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+               int64_t is_outer, int64_t is_axis, int64_t is_inner,
+               const double *in, int64_t os_outer, int64_t os_axis,
+               int64_t os_inner, double *out, double scale, double *work,
+               size_t work_size)
+{
+    if (!plan || !in || !out || !work)
+        return PS_ENULL;
+    if (plan->kind != PS_FFT_REAL || outer < 0 || inner < 0)
+        return PS_EINVAL;
+    if (work_size < plan->work)
+        return PS_ECAPACITY;
+    int64_t n = plan->n;
+    double *line = work, *cw = work + 2 * n + 2;
+    for (int64_t o = 0; o < outer; o++)
+        for (int64_t i = 0; i < inner; i++) {
+            const double *src = in + 2 * (o * is_outer + i * is_inner);
+            double *dst = out + o * os_outer + i * os_inner;
+            if (n % 2) {
+                int64_t nin = n / 2 + 1;
+                line[0] = src[0];
+                line[1] = 0.0;
+                for (int64_t k = 1; k < nin; k++) {
+                    double re = src[2 * k * is_axis], im = src[2 * k * is_axis + 1];
+                    line[2 * k] = re;
+                    line[2 * k + 1] = im;
+                    line[2 * (n - k)] = re;
+                    line[2 * (n - k) + 1] = -im;
+                }
+                cexec(plan->c, line, cw, +1);
+                for (int64_t j = 0; j < n; j++)
+                    dst[j * os_axis] = scale * line[2 * j];
+                continue;
+            }
+            int64_t h = n / 2;
+            const double *w = plan->rtw;
+            /* Z_k = (X_k + conj X_{h-k}) + i conj(w^k) (X_k - conj X_{h-k});
+             * the imaginary parts of X_0 and X_h are ignored (Hermitian). */
+            for (int64_t k = 0; k < h; k++) {
+                int64_t l = h - k;
+                double xr = src[2 * k * is_axis], xi = k ? src[2 * k * is_axis + 1] : 0.0;
+                double yr = src[2 * l * is_axis], yi = (l == h) ? 0.0 : src[2 * l * is_axis + 1];
+                double ar = xr + yr, ai = xi - yi;
+                double dr = xr - yr, di = xi + yi;
+                double wr = w[2 * k], wi = -w[2 * k + 1];   /* conj */
+                double tr = wr * dr - wi * di, ti = wr * di + wi * dr;
+                line[2 * k] = ar - ti;
+                line[2 * k + 1] = ai + tr;
+            }
+            cexec(plan->c, line, cw, +1);
+            for (int64_t j = 0; j < h; j++) {
+                dst[2 * j * os_axis] = scale * line[2 * j];
+                dst[(2 * j + 1) * os_axis] = scale * line[2 * j + 1];
+            }
+        }
+    return PS_OK;
+}

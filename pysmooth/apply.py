@@ -1,0 +1,109 @@
+"""The apply layer: ``y = f(K) x`` with the C kernels.
+
+A design's stages run one after the other: a :class:`ProductDesign` as
+``prod_j (I - s_j K)`` (Fig. 3), a :class:`ChebyshevDesign` as its Chebyshev
+series with the three-term recurrence (Fig. 9), one fused pass over memory
+per degree, ``power`` times.
+"""
+import warnings
+
+import numpy as np
+
+from . import _validate as check
+from ._lib import ProgressHook, lib, ptr
+from ._lib import check as check_code
+from .design import ChebyshevDesign, Design, ProductDesign, UnstableDesignWarning
+from .laplacian import Laplacian
+
+_KERNELS = {
+    np.dtype(np.float64): (lib.ps_filter_product, lib.ps_filter_chebyshev),
+    np.dtype(np.float32): (lib.ps_filter_product_f32, lib.ps_filter_chebyshev_f32),
+}
+
+
+def _check_interval(L, design):
+    """Warn when the operator's spectrum bound lies beyond a stage's design
+    interval and the polynomial grows there."""
+    for stage in design.stages():
+        if L.kmax > stage.kmax * (1 + 1e-12):
+            k = np.linspace(stage.kmax, L.kmax, 257)
+            peak = float(np.max(np.abs(stage.response(k))))
+            if peak > 1.0 + 1e-9:
+                warnings.warn(
+                    f"the operator's spectrum bound kmax = {L.kmax:.4g} exceeds the design "
+                    f"interval [0, {stage.kmax:g}] of {stage!r}, where |f| reaches {peak:.4g}; "
+                    f"design with kmax=L.kmax", UnstableDesignWarning, stacklevel=3)
+
+
+def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=None):
+    """Apply ``design`` to the per-vertex signal X: ``y = f(K) X``.
+
+    L : :class:`pysmooth.Laplacian`.
+    X : (n,) or (n, d) array -- coordinates, colours, scalars, anything per
+        vertex.  It is never modified.
+    design : a :class:`pysmooth.design.Design` (taubin, window, ...).
+    out : optional C-contiguous array of X's shape and ``dtype`` to write to.
+    progress : optional ``progress(done, total)`` callable, called between
+        chunks of mat-vecs (return False to cancel: raises CancelledError).
+    dtype : float64 (default) or float32 (faster, less exact: an explicit
+        speed option).
+    chunk : mat-vecs between progress calls (default: about 1 % of the work).
+
+    With ``L.boundary == "meshlab"`` lambda-mu factors are rounded to float32
+    first, as pymeshlab does, so the result matches MeshLab's Taubin filter.
+    Returns the filtered signal, shaped like X.
+    """
+    if not isinstance(L, Laplacian):
+        raise TypeError(f"L must be a pysmooth.Laplacian, got {type(L).__name__}")
+    if not isinstance(design, Design):
+        raise TypeError(f"design must be a pysmooth design (taubin, window, ...), got {type(design).__name__}")
+    dtype = np.dtype(dtype)
+    if dtype not in _KERNELS:
+        raise ValueError(f"dtype must be float64 or float32, got {dtype}")
+    x, was_1d = check.signal(X, L.n, dtype=dtype, name="X")
+    n, d = x.shape
+    if out is not None:
+        if not isinstance(out, np.ndarray) or out.dtype != dtype or not out.flags.c_contiguous \
+                or not out.flags.writeable or out.size != x.size:
+            raise ValueError(f"out must be a writeable C-contiguous {dtype} array of shape {np.shape(X)}")
+    _check_interval(L, design)
+    product, chebyshev = _KERNELS[dtype]
+    total = max(design.degree, 1)
+    if chunk is None:
+        chunk = max(1, total // 100)
+    hook = ProgressHook(None)
+    done = [0]
+    if progress is not None:
+        def report(k, _total):
+            return progress(done[0] + k, total)
+        hook = ProgressHook(report)
+
+    work = np.empty(2 * x.size if any(isinstance(s, ChebyshevDesign) for s in design.stages())
+                    else x.size, dtype=dtype)
+    y = x  # every kernel accepts y == x, so the stages run in place on our copy
+    for stage in design.stages():
+        if isinstance(stage, ProductDesign):
+            s = np.ascontiguousarray(stage.factors.astype(L.factor_dtype).astype(np.float64))
+            code = product(L._op, d, s.size, ptr(s), ptr(y), ptr(y), ptr(work),
+                           hook.fn, hook.handle, chunk)
+            _finish(code, hook, "product filter")
+            done[0] += s.size
+        elif isinstance(stage, ChebyshevDesign):
+            c = np.ascontiguousarray(stage.coeffs)
+            for _ in range(stage.power):
+                code = chebyshev(L._op, d, c.size - 1, ptr(c), stage.alpha, ptr(y), ptr(y),
+                                 ptr(work), hook.fn, hook.handle, chunk)
+                _finish(code, hook, "Chebyshev filter")
+                done[0] += c.size - 1
+        else:  # pragma: no cover - every design reduces to the two forms
+            raise TypeError(f"cannot apply design stage {stage!r}")
+    result = y.reshape(n) if was_1d else y
+    if out is not None:
+        out.reshape(result.shape)[...] = result
+        return out
+    return result
+
+
+def _finish(code, hook, what):
+    hook.reraise()
+    check_code(code, what)
