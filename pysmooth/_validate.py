@@ -46,14 +46,13 @@ def _index_array(idx, name, n):
             pass  # whole numbers stored as floats (as some loaders give) are fine
         else:
             raise TypeError(f"{name} must hold integer vertex indices, got dtype {arr.dtype}")
-    arr = arr.astype(np.int64, copy=False)
     if arr.size:
-        lo, hi = int(arr.min()), int(arr.max())
+        lo, hi = arr.min(), arr.max()  # on the caller's dtype: no conversion yet
         if lo < 0:
-            raise ValueError(f"{name} holds a negative vertex index ({lo})")
+            raise ValueError(f"{name} holds a negative vertex index ({int(lo)})")
         if hi >= n:
-            raise ValueError(f"{name} holds vertex index {hi}, but there are only {n} vertices")
-    return arr.astype(np.int32)
+            raise ValueError(f"{name} holds vertex index {int(hi)}, but there are only {n} vertices")
+    return np.ascontiguousarray(arr, dtype=np.int32)  # safe: 0 <= index < n <= INT32_MAX
 
 
 def faces(f, n):

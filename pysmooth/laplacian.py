@@ -221,8 +221,12 @@ class Laplacian:
 
     # ------------------------------------------------------------ queries
     def _gershgorin(self):
-        rows = np.repeat(np.arange(self.n), np.diff(self._rowptr))
-        rowsum = np.bincount(rows, weights=np.abs(self.weight_values()), minlength=self.n)
+        degree = np.diff(self._rowptr)
+        if self._val is None:
+            rowsum = np.abs(self._rowscale) * degree
+        else:
+            rows = np.repeat(np.arange(self.n), degree)
+            rowsum = np.bincount(rows, weights=np.abs(self._val), minlength=self.n)
         bound = float(np.max(np.abs(self._diag) + rowsum)) if self.n else 0.0
         return bound if bound > 0 else 2.0
 

@@ -37,8 +37,32 @@ static inline void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
     }
 }
 
-/* (K x)_i for all d columns into kx[0..d) (d <= PS_BLOCK) or, for wider
- * signals, block by block through the callers below. */
+/* The d == 3 case (coordinates), kept in registers: sum_j w_ij x_j. */
+static inline void FN(gather3)(const ps_operator *K, int64_t i, const REAL *x,
+                               double *s0, double *s1, double *s2)
+{
+    const int64_t k0 = K->rowptr[i], k1 = K->rowptr[i + 1];
+    const int32_t *col = K->col;
+    double a = 0.0, b = 0.0, c = 0.0;
+    if (K->val == NULL) {
+        for (int64_t k = k0; k < k1; k++) {
+            const REAL *xj = x + 3 * (int64_t)col[k];
+            a += xj[0]; b += xj[1]; c += xj[2];
+        }
+        const double w = K->rowscale[i];
+        a *= w; b *= w; c *= w;
+    } else {
+        const double *val = K->val;
+        for (int64_t k = k0; k < k1; k++) {
+            const REAL *xj = x + 3 * (int64_t)col[k];
+            const double wk = val[k];
+            a += wk * xj[0]; b += wk * xj[1]; c += wk * xj[2];
+        }
+    }
+    *s0 = a; *s1 = b; *s2 = c;
+}
+
+/* Blocks of columns for signals of any width. */
 #define PS_BLOCK 8
 
 /* One lambda-mu factor: y = x - s K x. */
@@ -46,6 +70,18 @@ static void FN(product_step)(const ps_operator *K, int64_t d, double s,
                              const REAL *x, REAL *y)
 {
     double sum[PS_BLOCK];
+    if (d == 3) {
+        for (int64_t i = 0; i < K->n; i++) {
+            const double di = K->diag[i];
+            double g[3];
+            FN(gather3)(K, i, x, &g[0], &g[1], &g[2]);
+            const REAL *xi = x + 3 * i;
+            REAL *yi = y + 3 * i;
+            for (int c = 0; c < 3; c++)
+                yi[c] = (REAL)(xi[c] - s * (di * xi[c] - g[c]));
+        }
+        return;
+    }
     for (int64_t i = 0; i < K->n; i++) {
         const double di = K->diag[i];
         for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
@@ -67,6 +103,22 @@ static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
                                double c, const REAL *t1, REAL *t0, REAL *acc)
 {
     double sum[PS_BLOCK];
+    if (d == 3) {
+        for (int64_t i = 0; i < K->n; i++) {
+            const double di = K->diag[i];
+            double g[3];
+            FN(gather3)(K, i, t1, &g[0], &g[1], &g[2]);
+            const REAL *t1i = t1 + 3 * i;
+            REAL *t0i = t0 + 3 * i;
+            REAL *ai = acc + 3 * i;
+            for (int cc = 0; cc < 3; cc++) {
+                const double tn = 2.0 * (t1i[cc] - alpha * (di * t1i[cc] - g[cc])) - t0i[cc];
+                t0i[cc] = (REAL)tn;
+                ai[cc] = (REAL)(ai[cc] + c * tn);
+            }
+        }
+        return;
+    }
     for (int64_t i = 0; i < K->n; i++) {
         const double di = K->diag[i];
         for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {

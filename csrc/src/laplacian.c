@@ -1,9 +1,9 @@
 /*
  * laplacian.c -- builds the sparse operator K = diag(s) - W of a mesh or a
  * graph (paper section 2, eq. 2.2): CSR of the off-diagonal weights plus the
- * diagonal.  Three phases, O(entries) apart from sorting each short row:
+ * diagonal.  Three phases, each O(entries):
  *   1. scatter every directed half-edge (a -> b) into row a (counting sort);
- *   2. sort each row by column and merge repeats, keeping how many faces
+ *   2. merge the repeats within each row, keeping how many faces
  *      contributed to each entry (1 = boundary edge) and summed weights;
  *   3. turn multiplicities / cotangents / lengths into row weights.
  */
@@ -15,6 +15,8 @@
 /* Scratch layout shared by both builders. */
 typedef struct build_work {
     int64_t *cursor;  /* n: next free slot per row during the scatter */
+    int32_t *mark;    /* n: the merge's markers (reuses cursor's space) */
+    int32_t *pos;     /* n: the merge's positions (idem)               */
     int32_t *count;   /* cap: how many faces / edges gave this entry  */
 } build_work;
 
@@ -33,6 +35,8 @@ static int split_work(int64_t n, int64_t cap, void *work, size_t work_size,
     if (work == NULL && ps_laplacian_work_size(n, cap) > 0)
         return PS_ENULL;
     w->cursor = (int64_t *)work;
+    w->mark = (int32_t *)work;
+    w->pos = (int32_t *)work + n;
     w->count = (int32_t *)(void *)((char *)work + (size_t)n * sizeof(int64_t));
     return PS_OK;
 }
@@ -54,78 +58,42 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound)
     return PS_OK;
 }
 
-/* ------------------------------------------------------------ row sorting */
+/* ------------------------------------------------------------ row merging */
 
-static void swap_entry(int32_t *col, double *acc, int32_t *cnt, int64_t a,
-                       int64_t b)
+/*
+ * Phase 2 without sorting: a row's repeated columns are found with a
+ * per-vertex marker (mark[j] == i: column j was already seen in row i, at
+ * relative position pos[j]).  Rows keep the order of first appearance, which
+ * is deterministic (face order).  cnt[k] counts how many times the column
+ * was scattered (faces sharing the edge); acc, when not NULL, is summed.
+ * mark and pos are scratch of n entries each; rows are compacted to the
+ * front and rowptr is rewritten.
+ */
+static void merge_rows(int64_t n, int64_t *rowptr, int32_t *col, double *acc,
+                       int32_t *cnt, int32_t *mark, int32_t *pos)
 {
-    int32_t c = col[a]; col[a] = col[b]; col[b] = c;
-    double v = acc[a]; acc[a] = acc[b]; acc[b] = v;
-    int32_t k = cnt[a]; cnt[a] = cnt[b]; cnt[b] = k;
-}
-
-static void sift_down(int32_t *col, double *acc, int32_t *cnt, int64_t root,
-                      int64_t len)
-{
-    for (;;) {
-        int64_t child = 2 * root + 1;
-        if (child >= len)
-            return;
-        if (child + 1 < len && col[child + 1] > col[child])
-            child++;
-        if (col[root] >= col[child])
-            return;
-        swap_entry(col, acc, cnt, root, child);
-        root = child;
-    }
-}
-
-/* Sorts one row by column: insertion sort for the usual short rows,
- * heapsort (no recursion, no allocation) for vertices of huge degree. */
-static void sort_row(int32_t *col, double *acc, int32_t *cnt, int64_t len)
-{
-    if (len <= 32) {
-        for (int64_t i = 1; i < len; i++) {
-            int32_t c = col[i];
-            double v = acc[i];
-            int32_t k = cnt[i];
-            int64_t j = i;
-            while (j > 0 && col[j - 1] > c) {
-                col[j] = col[j - 1]; acc[j] = acc[j - 1]; cnt[j] = cnt[j - 1];
-                j--;
-            }
-            col[j] = c; acc[j] = v; cnt[j] = k;
-        }
-        return;
-    }
-    for (int64_t i = len / 2 - 1; i >= 0; i--)
-        sift_down(col, acc, cnt, i, len);
-    for (int64_t end = len - 1; end > 0; end--) {
-        swap_entry(col, acc, cnt, 0, end);
-        sift_down(col, acc, cnt, 0, end);
-    }
-}
-
-/* Sorts every row, merges repeated columns (summing acc and cnt) and
- * compacts the rows to the front; rowptr is rewritten. */
-static void sort_merge_rows(int64_t n, int64_t *rowptr, int32_t *col,
-                            double *acc, int32_t *cnt)
-{
+    for (int64_t j = 0; j < n; j++)
+        mark[j] = -1;
     int64_t out = 0;
     int64_t start = rowptr[0];
     for (int64_t i = 0; i < n; i++) {
-        int64_t end = rowptr[i + 1];
-        int64_t len = end - start;
-        sort_row(col + start, acc + start, cnt + start, len);
+        const int64_t end = rowptr[i + 1];
+        const int64_t row0 = out;
         rowptr[i] = out;
         for (int64_t k = start; k < end; k++) {
-            if (out > rowptr[i] && col[out - 1] == col[k]) {
-                acc[out - 1] += acc[k];
-                cnt[out - 1] += cnt[k];
+            const int32_t j = col[k];
+            if (mark[j] == (int32_t)i) {
+                const int64_t at = row0 + pos[j];
+                cnt[at]++;
+                if (acc != NULL)
+                    acc[at] += acc[k];
             } else {
-                col[out] = col[k];
-                acc[out] = acc[k];
-                cnt[out] = cnt[k];
+                mark[j] = (int32_t)i;
+                pos[j] = (int32_t)(out - row0);
+                col[out] = j;
+                cnt[out] = 1;
+                if (acc != NULL)
+                    acc[out] = acc[k];
                 out++;
             }
         }
@@ -374,13 +342,18 @@ int ps_laplacian_from_faces(int64_t n, const ps_faces *faces,
                                    vertices + 3 * (int64_t)c);
             }
             int64_t pa = w.cursor[a]++, pb = w.cursor[b]++;
-            col[pa] = b; val[pa] = cot; w.count[pa] = 1;
-            col[pb] = a; val[pb] = cot; w.count[pb] = 1;
+            col[pa] = b;
+            col[pb] = a;
+            if (weights == PS_WEIGHTS_COTANGENT) {
+                val[pa] = cot;
+                val[pb] = cot;
+            }
         }
     }
 
     /* phases 2 and 3 */
-    sort_merge_rows(n, rowptr, col, val, w.count);
+    merge_rows(n, rowptr, col, weights == PS_WEIGHTS_COTANGENT ? val : NULL,
+               w.count, w.mark, w.pos);
     weight_rule rule = {weights, boundary, 1, vertices, fixed};
     return assign_weights(n, &rule, rowptr, col, val, w.count, rowscale, diag,
                           mass, boundary_flag, uniform);
@@ -432,10 +405,10 @@ int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
         if (a == b)
             continue;
         int64_t pa = w.cursor[a]++, pb = w.cursor[b]++;
-        col[pa] = b; val[pa] = 0.0; w.count[pa] = 1;
-        col[pb] = a; val[pb] = 0.0; w.count[pb] = 1;
+        col[pa] = b;
+        col[pb] = a;
     }
-    sort_merge_rows(n, rowptr, col, val, w.count);
+    merge_rows(n, rowptr, col, NULL, w.count, w.mark, w.pos);
     weight_rule rule = {weights, boundary, 0, vertices, fixed};
     return assign_weights(n, &rule, rowptr, col, val, w.count, rowscale, diag,
                           mass, boundary_flag, uniform);
