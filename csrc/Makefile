@@ -22,7 +22,7 @@ $(BUILD)/test_%: tests/test_%.c tests/check.h $(BUILD)/libpysmooth.a
 	$(CC) $(WARN) $(CFLAGS) -Iinclude $< $(BUILD)/libpysmooth.a -lm -o $@
 
 test: $(TESTS)
-	@set -e; for t in $(TESTS); do echo "== $$t"; $$t; done
+	@fail=0; for t in $(TESTS); do echo "== $$t"; $$t || fail=1; done; exit $$fail
 
 clean:
 	rm -rf $(BUILD)

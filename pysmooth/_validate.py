@@ -102,9 +102,10 @@ def mask(fixed, n, name="fixed"):
     return flags
 
 
-def signal(x, n, dtype=np.float64, name="signal"):
+def signal(x, n, dtype=np.float64, name="signal", rows=None):
     """A per-vertex signal: (n,) or (n, d) -> (C-contiguous (n, d) array of
-    dtype, was_1d).  Always a copy, so the caller's array is never changed."""
+    dtype, was_1d).  Always a copy, so the caller's array is never changed;
+    with ``rows`` (an index array) the copy holds the rows in that order."""
     arr = _as_real_array(x, name)
     if arr.ndim not in (1, 2):
         raise ValueError(f"{name} must have shape (n,) or (n, d), got {arr.shape}")
@@ -112,7 +113,10 @@ def signal(x, n, dtype=np.float64, name="signal"):
         raise ValueError(f"{name} has {arr.shape[0]} rows but the operator has {n} vertices")
     if arr.ndim == 2 and arr.shape[1] == 0:
         raise ValueError(f"{name} has no columns")
-    out = np.array(arr.reshape(n, -1), dtype=dtype, order="C", copy=True)
+    if rows is None:
+        out = np.array(arr.reshape(n, -1), dtype=dtype, order="C", copy=True)
+    else:
+        out = np.ascontiguousarray(arr.reshape(n, -1)[rows], dtype=dtype)
     if not np.all(np.isfinite(out)):
         raise ValueError(f"{name} holds NaN or infinite values")
     return out, arr.ndim == 1

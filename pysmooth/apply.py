@@ -60,7 +60,7 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     dtype = np.dtype(dtype)
     if dtype not in _KERNELS:
         raise ValueError(f"dtype must be float64 or float32, got {dtype}")
-    x, was_1d = check.signal(X, L.n, dtype=dtype, name="X")
+    x, was_1d = check.signal(X, L.n, dtype=dtype, name="X", rows=L._perm)
     n, d = x.shape
     if out is not None:
         if not isinstance(out, np.ndarray) or out.dtype != dtype or not out.flags.c_contiguous \
@@ -97,6 +97,12 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
                 done[0] += c.size - 1
         else:  # pragma: no cover - every design reduces to the two forms
             raise TypeError(f"cannot apply design stage {stage!r}")
+    if not np.isfinite(y).all():
+        raise ValueError(
+            f"the filtered signal overflowed to NaN or infinity: {design!r} amplifies part of "
+            f"the spectrum of this operator (|f(k)| > 1 on [0, kmax = {L.kmax:.4g}]); use a "
+            f"stable design (eq. 4.1) or fewer steps")
+    y = L._external(y)
     result = y.reshape(n) if was_1d else y
     if out is not None:
         out.reshape(result.shape)[...] = result

@@ -58,12 +58,31 @@ class Laplacian:
     def __init__(self, n, rowptr, col, val, rowscale, diag, *, mass=None,
                  boundary_vertices=None, weights="custom", boundary="graph"):
         self.n = int(n)
+        if not 0 <= self.n <= check.INT32_MAX:
+            raise ValueError(f"n must be in 0 .. {check.INT32_MAX}, got {self.n}")
+        col = np.asarray(col)
+        if col.size and (col.min() < 0 or col.max() >= self.n):  # before int32 wraps it
+            raise ValueError(f"col holds a column index outside 0 .. {self.n - 1}")
         self._rowptr = np.ascontiguousarray(rowptr, dtype=np.int64)
         self._col = np.ascontiguousarray(col, dtype=np.int32)
         self._val = None if val is None else np.ascontiguousarray(val, dtype=np.float64)
         self._rowscale = np.ascontiguousarray(rowscale, dtype=np.float64)
         self._diag = np.ascontiguousarray(diag, dtype=np.float64)
         self.mass = None if mass is None else np.ascontiguousarray(mass, dtype=np.float64)
+        # the C check reads these arrays at the sizes n implies: check them first
+        sizes = {"rowptr": (self._rowptr, self.n + 1), "rowscale": (self._rowscale, self.n),
+                 "diag": (self._diag, self.n)}
+        for name, (arr, size) in sizes.items():
+            if arr.shape != (size,):
+                raise ValueError(f"{name} must have shape ({size},), got {arr.shape}")
+        if self._rowptr[0] != 0 or np.any(np.diff(self._rowptr) < 0):
+            raise ValueError("invalid operator: rowptr must start at 0 and be non-decreasing")
+        nnz = int(self._rowptr[-1])
+        for name, arr in (("col", self._col), ("val", self._val)):
+            if arr is not None and arr.shape != (nnz,):
+                raise ValueError(f"{name} must have shape (rowptr[-1],) = ({nnz},), got {arr.shape}")
+        if self.mass is not None and self.mass.shape != (self.n,):
+            raise ValueError(f"mass must have shape ({self.n},), got {self.mass.shape}")
         if boundary_vertices is None:
             boundary_vertices = np.zeros(self.n, dtype=bool)
         self.boundary_vertices = np.asarray(boundary_vertices, dtype=bool)
@@ -72,6 +91,12 @@ class Laplacian:
         self.boundary = boundary
         self.factor_dtype = np.dtype(np.float32 if boundary == "meshlab" else np.float64)
         self.kmax = self._gershgorin()
+        self._perm = None  # internal row r is vertex _perm[r] (None: same numbering)
+        self._inv = None
+        self._make_op()
+        check_code(lib.ps_operator_check(self._op), "invalid operator")
+
+    def _make_op(self):
         self._op = ffi.new("ps_operator *")
         self._op.n = self.n
         self._op.rowptr = ptr(self._rowptr)
@@ -79,11 +104,61 @@ class Laplacian:
         self._op.val = ptr(self._val)
         self._op.rowscale = ptr(self._rowscale)
         self._op.diag = ptr(self._diag)
-        check_code(lib.ps_operator_check(self._op), "invalid operator")
+
+    # ------------------------------------------------------------ numbering
+    def _reorder(self, mode):
+        """Renumber the internal CSR in breadth-first order when that helps
+        locality (mode "auto"), always (True) or never (False).  Results are
+        bitwise the same either way: only the memory layout changes."""
+        if mode not in ("auto", True, False):
+            raise ValueError(f"reorder must be 'auto', True or False; got {mode!r}")
+        if mode is False or self.n < 2 or (mode == "auto" and not self._poor_locality()):
+            return
+        order = np.empty(self.n, dtype=np.int32)
+        inverse = np.empty(self.n, dtype=np.int32)
+        check_code(lib.ps_bfs_order(self.n, ptr(self._rowptr), ptr(self._col) if self._col.size
+                                    else ffi.NULL, ptr(order), ptr(inverse)), "reorder")
+        rowptr = np.empty_like(self._rowptr)
+        col = np.empty_like(self._col)
+        val = None if self._val is None else np.empty_like(self._val)
+        rowscale = np.empty_like(self._rowscale)
+        diag = np.empty_like(self._diag)
+        check_code(lib.ps_operator_permute(self._op, ptr(order), ptr(inverse), ptr(rowptr),
+                                           ptr(col) if col.size else ffi.NULL, ptr(val),
+                                           ptr(rowscale), ptr(diag)), "reorder")
+        self._rowptr, self._col, self._val = rowptr, col, val
+        self._rowscale, self._diag = rowscale, diag
+        self._perm, self._inv = order, inverse
+        self._make_op()
+
+    def _poor_locality(self, samples=4096):
+        """True for large operators whose neighbours are typically far apart
+        in memory: mean |i - j| over sampled rows above 8 sqrt(n) (a well
+        ordered surface mesh has a front of about sqrt(n) vertices)."""
+        if self.n < 20000 or self.nnz == 0:
+            return False
+        rows = np.linspace(0, self.n - 1, samples).astype(np.int64)
+        rows = rows[np.diff(self._rowptr)[rows] > 0]
+        gap = np.abs(self._col[self._rowptr[rows]].astype(np.int64) - rows)
+        return float(gap.mean()) > 8.0 * np.sqrt(self.n)
+
+    @property
+    def reordered(self):
+        """Whether the internal numbering differs from the vertices'."""
+        return self._perm is not None
+
+    def _internal(self, x):
+        """(n, d) rows in vertex order -> internal order (a copy if permuted)."""
+        return x if self._perm is None else x[self._perm]
+
+    def _external(self, y):
+        """(n, d) rows in internal order -> vertex order."""
+        return y if self._inv is None else y[self._inv]
 
     # ------------------------------------------------------------ builders
     @classmethod
-    def from_mesh(cls, vertices, faces, *, weights="uniform", boundary="graph", fixed=None):
+    def from_mesh(cls, vertices, faces, *, weights="uniform", boundary="graph", fixed=None,
+                  reorder="auto"):
         """The Laplacian of a polygon mesh.
 
         vertices : (n, 3) array of coordinates (finite).
@@ -103,6 +178,11 @@ class Laplacian:
             a boundary edge averages itself and its boundary neighbours).
         fixed : boolean mask (n,) or index array of vertices that must not
             move (their neighbourhood is emptied).
+        reorder : "auto" (default), True or False: store the operator in a
+            breadth-first vertex order when the mesh's own order has poor
+            locality (e.g. after subdivision), which makes each mat-vec
+            faster.  Invisible from outside: results are bitwise the same
+            and every array in and out is in the mesh's vertex order.
 
         Repeated vertices in a face (self-edges) are ignored; duplicate
         faces count as separate faces (they make their edges look interior
@@ -126,18 +206,22 @@ class Laplacian:
         bound = ffi.new("int64_t *")
         check_code(lib.ps_faces_entry_bound(cfaces, bound), "faces")
         return cls._build(lib.ps_laplacian_from_faces, n, (cfaces,), int(bound[0]), v,
-                          w, b, flags, weights, boundary)
+                          w, b, flags, weights, boundary, reorder)
 
     @classmethod
-    def from_edges(cls, n, edges, *, weights="uniform", vertices=None, boundary="graph", fixed=None):
+    def from_edges(cls, n, edges, *, weights="uniform", vertices=None, boundary="graph", fixed=None,
+                   reorder="auto"):
         """The Laplacian of a graph or curve with n vertices and (m, 2) edges.
 
         weights : "uniform" or "inverse_length" (needs ``vertices`` (n, 3)).
         boundary : "graph" or "fixed" (vertices of degree one, e.g. the two
             ends of an open polyline, do not move).
-        Duplicate edges and self-edges are ignored.
+        Duplicate edges and self-edges are ignored.  reorder: as in
+        :meth:`from_mesh`.
         """
         n = check.count(n, "n", minimum=1)
+        if n > check.INT32_MAX:
+            raise ValueError(f"n = {n}: at most {check.INT32_MAX} vertices are supported")
         w = WEIGHTS[check.choice(weights, "weights", ("uniform", "inverse_length"))]
         b = BOUNDARIES[check.choice(boundary, "boundary", ("graph", "fixed"))]
         v = None
@@ -151,10 +235,10 @@ class Laplacian:
         flags = check.mask(fixed, n)
         ne = e.size // 2
         return cls._build(lib.ps_laplacian_from_edges, n, (ne, ptr(e) if e.size else ffi.NULL),
-                          2 * ne, v, w, b, flags, weights, boundary)
+                          2 * ne, v, w, b, flags, weights, boundary, reorder)
 
     @classmethod
-    def _build(cls, cfunc, n, topology, cap, v, w, b, flags, weights, boundary):
+    def _build(cls, cfunc, n, topology, cap, v, w, b, flags, weights, boundary, reorder):
         rowptr = np.empty(n + 1, dtype=np.int64)
         col = np.empty(max(cap, 1), dtype=np.int32)
         val = np.empty(max(cap, 1), dtype=np.float64)
@@ -181,9 +265,11 @@ class Laplacian:
             self_adjoint = False
         if self_adjoint:
             mass[empty] = 1.0
-        return cls(n, rowptr, col, val, rowscale, diag,
-                   mass=mass if self_adjoint else None,
-                   boundary_vertices=bverts, weights=weights, boundary=boundary)
+        L = cls(n, rowptr, col, val, rowscale, diag,
+                mass=mass if self_adjoint else None,
+                boundary_vertices=bverts, weights=weights, boundary=boundary)
+        L._reorder(reorder)
+        return L
 
     @classmethod
     def from_matrix(cls, W, *, mass=None):
@@ -236,7 +322,8 @@ class Laplacian:
         return int(self._rowptr[-1])
 
     def weight_values(self):
-        """The off-diagonal weights w_ij, one per CSR entry."""
+        """The off-diagonal weights w_ij, one per entry of the internal CSR
+        (use :meth:`to_scipy` for the matrix in vertex order)."""
         if self._val is not None:
             return self._val
         return np.repeat(self._rowscale, np.diff(self._rowptr))
@@ -246,13 +333,19 @@ class Laplacian:
         import scipy.sparse as sp
 
         W = sp.csr_matrix((self.weight_values(), self._col, self._rowptr), shape=(self.n, self.n))
-        return (sp.diags(self._diag) - W).tocsr()
+        K = (sp.diags(self._diag) - W).tocsr()
+        if self._inv is not None:
+            K = K[self._inv][:, self._inv]
+        K.sort_indices()
+        return K
 
     def matvec(self, X):
         """K X for a signal X of shape (n,) or (n, d); returns the same shape."""
         x, was_1d = check.signal(X, self.n)
+        x = np.ascontiguousarray(self._internal(x))
         y = np.empty_like(x)
         check_code(lib.ps_matvec(self._op, x.shape[1], ptr(x), ptr(y)), "matvec")
+        y = self._external(y)
         return y.ravel() if was_1d else y
 
     def __repr__(self):

@@ -68,3 +68,49 @@ def test_float32_rounding_of_lambda_mu_matters():
     L64 = pysmooth.Laplacian.from_mesh(V, m.face_matrix(), boundary="graph")
     unrounded = pysmooth.filter(L64, V, pysmooth.taubin(lam=lam, mu=mu, steps=steps))
     assert np.abs(unrounded - want).max() / bbox_diagonal(V) > 1e-9
+
+
+def _meshlab_on_arrays(V, F, lam, mu, steps):
+    import pymeshlab
+    ms = pymeshlab.MeshSet()
+    ms.add_mesh(pymeshlab.Mesh(V, F))
+    return meshlab_taubin(ms, lam, mu, steps)
+
+
+def test_non_manifold_and_duplicate_faces_match_pymeshlab():
+    """Edges in three faces count as interior (once per face); a duplicated
+    face makes its edges interior; a fan sharing one vertex (non-manifold
+    vertex) works: all as VCG does."""
+    rng = np.random.default_rng(7)
+    _, V, F = created("create_sphere", subdiv=2)
+    V = V + rng.normal(scale=0.02, size=V.shape)
+    # a fin: three extra vertices each making a triangle on edge F[0][0:2]
+    a, b = F[0][0], F[0][1]
+    extra = V[[a, b]].mean(axis=0) + rng.normal(scale=0.3, size=(3, 3))
+    V2 = np.vstack([V, extra])
+    n = len(V)
+    fins = np.array([[a, b, n], [b, a, n + 1], [a, b, n + 2]])
+    dup = F[5:6]
+    # an open flap hanging off one vertex only (non-manifold vertex)
+    flap = np.array([[F[10][0], n + 1, n + 2]])
+    F2 = np.vstack([F, fins, dup, flap]).astype(np.int32)
+    want = _meshlab_on_arrays(V2, F2, 0.5, -0.53, 7)
+    L = pysmooth.Laplacian.from_mesh(V2, F2, boundary="meshlab")
+    got = pysmooth.filter(L, V2, pysmooth.taubin(lam=0.5, mu=-0.53, steps=7))
+    assert np.abs(got - want).max() / bbox_diagonal(V2) < 1e-9
+    assert L._val is not None  # the fin edge has multiplicity 3 + 2: non-uniform rows
+
+
+def test_polygon_free_open_strip_matches_pymeshlab():
+    """A strip of triangles: every vertex on the boundary, only boundary
+    edges averaged ((P + Pa + Pb) / 3 rule), corners with two neighbours."""
+    xs = np.arange(6, dtype=float)
+    V = np.array([[x, y, 0.1 * np.sin(3 * x + y)] for y in (0.0, 1.0) for x in xs])
+    F = []
+    for i in range(5):
+        F += [[i, i + 1, 6 + i], [i + 1, 7 + i, 6 + i]]
+    F = np.array(F, dtype=np.int32)
+    want = _meshlab_on_arrays(V, F, 0.6, -0.62, 4)
+    got = pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab"), V,
+                          pysmooth.taubin(lam=0.6, mu=-0.62, steps=4))
+    assert np.abs(got - want).max() / bbox_diagonal(V) < 1e-9

@@ -69,7 +69,9 @@ typedef int (*ps_progress_fn)(void *ctx, int64_t done, int64_t total);
  *   (K x)_i = s_i x_i - sum_j w_ij x_j
  * If val is NULL every entry of row i has the weight rowscale[i] (uniform
  * weights); otherwise val[k] is the weight of entry k and rowscale is
- * unused (may be NULL).  col entries of a row are distinct, != the row.
+ * unused (may be NULL).  The col entries of a row are distinct and differ
+ * from the row; they need not be sorted (the builders keep them in the
+ * order the faces first name them).
  */
 typedef struct ps_operator {
     int64_t n;               /* number of rows (vertices)                 */
@@ -164,6 +166,28 @@ int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
 /* Checks an operator: sizes, monotone rowptr, indices in range, finite
  * weights.  Returns PS_OK or the first error found. */
 int ps_operator_check(const ps_operator *K);
+
+/*
+ * A breadth-first (Cuthill-McKee) vertex order of the graph (rowptr, col)
+ * with n vertices, for cache locality: order[new] = old and
+ * inverse[old] = new (both n entries, written).  Components are numbered
+ * one after the other, each from its lowest-numbered vertex.
+ * Errors: PS_EINVAL (n out of range), PS_ENULL, PS_EINDEX.
+ */
+int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
+                 int32_t *order, int32_t *inverse);
+
+/*
+ * Writes K renumbered by order / inverse (as from ps_bfs_order): row r of
+ * the result is row order[r] of K with its columns mapped through inverse,
+ * entries kept in their order, so filters give bitwise equal results in
+ * either numbering.  Outputs: rowptr (n + 1), col and val (K's entry count;
+ * val must be NULL exactly when K->val is), rowscale (n), diag (n).
+ * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX.
+ */
+int ps_operator_permute(const ps_operator *K, const int32_t *order,
+                        const int32_t *inverse, int64_t *rowptr, int32_t *col,
+                        double *val, double *rowscale, double *diag);
 
 /* ----------------------------------------------------------------- apply */
 
@@ -337,9 +361,9 @@ int ps_bspline_eval_axis(int degree, int boundary, int64_t outer, int64_t n,
 
 /* Evaluates an ndim-variate (1 <= ndim <= 4) tensor-product spline with
  * coefficients of shape (shape[0], .., shape[ndim-1], nchan) (C order) at
- * npts scattered points u (npts, ndim), writing out (npts, nchan).
- * Errors as ps_bspline_eval_axis. */
-int ps_bspline_evaluate(int degree, int boundary, int ndim,
+ * npts scattered points u (npts, ndim), writing out (npts, nchan);
+ * boundary[d] is the rule of axis d.  Errors as ps_bspline_eval_axis. */
+int ps_bspline_evaluate(int degree, const int *boundary, int ndim,
                         const int64_t *shape, int64_t nchan,
                         const double *coeffs, int64_t npts, const double *u,
                         double *out);

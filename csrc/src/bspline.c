@@ -165,7 +165,7 @@ static int all_finite(int64_t len, const double *x)
 static void pole_pass(double z, int boundary, int64_t n, int64_t inner, int w,
                       double *x)
 {
-    double acc[CHUNK], last[CHUNK];
+    double acc[CHUNK];
     int64_t horizon = (int64_t)ceil(log(POLE_TOL) / log(fabs(z)));
     int64_t period = boundary == PS_SPLINE_PERIODIC ? n : 2 * n - 2;
     int full = horizon >= period;
@@ -186,8 +186,6 @@ static void pole_pass(double z, int boundary, int64_t n, int64_t inner, int w,
         zj *= z;
     }
     double scale = full ? 1.0 / (1.0 - pow(z, (double)period)) : 1.0;
-    for (int i = 0; i < w; i++)
-        last[i] = x[(n - 1) * inner + i];
     for (int i = 0; i < w; i++)
         x[i] = acc[i] * scale;
     /* causal: y_k = x_k + z y_{k-1} */
@@ -217,7 +215,6 @@ static void pole_pass(double z, int boundary, int64_t n, int64_t inner, int w,
         for (int i = 0; i < w; i++)
             end[i] = (end[i] + z * prev[i]) / (1.0 - z * z);
     }
-    (void)last;
     /* anti-causal: c_k = y_k + z c_{k+1} */
     for (int64_t k = n - 2; k >= 0; k--) {
         double *row = x + k * inner;
@@ -448,19 +445,18 @@ int ps_bspline_eval_axis(int degree, int boundary, int64_t outer, int64_t n,
     return PS_OK;
 }
 
-int ps_bspline_evaluate(int degree, int boundary, int ndim,
+int ps_bspline_evaluate(int degree, const int *boundary, int ndim,
                         const int64_t *shape, int64_t nchan,
                         const double *coeffs, int64_t npts, const double *u,
                         double *out)
 {
-    if (!shape)
+    if (!shape || !boundary)
         return PS_ENULL;
-    if (!degree_ok(degree) ||
-        (boundary != PS_SPLINE_PERIODIC && boundary != PS_SPLINE_MIRROR) ||
-        ndim < 1 || ndim > 4 || nchan < 1 || npts < 0)
+    if (!degree_ok(degree) || ndim < 1 || ndim > 4 || nchan < 1 || npts < 0)
         return PS_EINVAL;
     for (int d = 0; d < ndim; d++)
-        if (shape[d] < degree + 1)
+        if (shape[d] < degree + 1 || (boundary[d] != PS_SPLINE_PERIODIC &&
+                                      boundary[d] != PS_SPLINE_MIRROR))
             return PS_EINVAL;
     if (npts == 0)
         return PS_OK;
@@ -480,7 +476,7 @@ int ps_bspline_evaluate(int degree, int boundary, int ndim,
         for (int d = 0; d < ndim; d++) {
             int64_t i0 = weights(degree, u[p * ndim + d], w[d]);
             for (int j = 0; j < nt; j++)
-                off[d][j] = wrap_index(i0 + j, shape[d], boundary) * stride[d];
+                off[d][j] = wrap_index(i0 + j, shape[d], boundary[d]) * stride[d];
         }
         double *y = out + p * nchan;
         for (int64_t c = 0; c < nchan; c++)

@@ -24,6 +24,11 @@ size_t ps_laplacian_work_size(int64_t n, int64_t cap)
 {
     if (n < 0 || cap < 0)
         return 0;
+    /* saturate rather than wrap: no buffer of SIZE_MAX bytes exists */
+    if ((uint64_t)n > SIZE_MAX / sizeof(int64_t) ||
+        (uint64_t)cap > SIZE_MAX / sizeof(int32_t) ||
+        (size_t)n * sizeof(int64_t) > SIZE_MAX - (size_t)cap * sizeof(int32_t))
+        return SIZE_MAX;
     return (size_t)n * sizeof(int64_t) + (size_t)cap * sizeof(int32_t);
 }
 

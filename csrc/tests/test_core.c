@@ -309,6 +309,45 @@ static void test_progress(check_state *st)
     CHECK(st, seen == 2);
 }
 
+/* BFS renumbering: a permutation, and filters give bitwise equal results */
+static void test_reorder(check_state *st)
+{
+    built b;
+    CHECK(st, build_faces(&b, 4, 2, sq_fs, sq_fv, sq_v, PS_WEIGHTS_INVERSE_LENGTH,
+                          PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    int32_t order[4], inv[4];
+    CHECK(st, ps_bfs_order(4, b.rowptr, b.col, order, inv) == PS_OK);
+    int seen[4] = {0, 0, 0, 0};
+    for (int r = 0; r < 4; r++) {
+        seen[order[r]]++;
+        CHECK(st, inv[order[r]] == r);
+    }
+    CHECK(st, seen[0] == 1 && seen[1] == 1 && seen[2] == 1 && seen[3] == 1);
+    CHECK(st, order[0] == 0);
+    int64_t rp[5];
+    int32_t col[64];
+    double val[64], rs[4], dg[4];
+    CHECK(st, ps_operator_permute(&b.K, order, inv, rp, col, val, rs, dg) == PS_OK);
+    ps_operator P = {4, rp, col, val, rs, dg};
+    CHECK(st, ps_operator_check(&P) == PS_OK);
+    double x[8], xp[8], y[8], yp[8], work[16];
+    double c[4] = {0.4, 0.3, 0.2, 0.1};
+    for (int k = 0; k < 8; k++)
+        x[k] = cos(0.7 * k);
+    for (int r = 0; r < 4; r++)
+        for (int cc = 0; cc < 2; cc++)
+            xp[2 * r + cc] = x[2 * order[r] + cc];
+    CHECK(st, ps_filter_chebyshev(&b.K, 2, 3, c, 1.0, x, y, work, NULL, NULL, 0) == PS_OK);
+    CHECK(st, ps_filter_chebyshev(&P, 2, 3, c, 1.0, xp, yp, work, NULL, NULL, 0) == PS_OK);
+    for (int r = 0; r < 4; r++)
+        for (int cc = 0; cc < 2; cc++)
+            CHECK(st, yp[2 * r + cc] == y[2 * order[r] + cc]);
+    /* val must be given exactly when the operator has one */
+    CHECK(st, ps_operator_permute(&b.K, order, inv, rp, col, NULL, rs, dg) == PS_EINVAL);
+    CHECK(st, ps_bfs_order(4, b.rowptr, b.col, NULL, inv) == PS_ENULL);
+    CHECK(st, ps_bfs_order(-1, b.rowptr, b.col, order, inv) == PS_EINVAL);
+}
+
 int main(void)
 {
     check_state st = {0, 0};
@@ -320,5 +359,6 @@ int main(void)
     test_edges(&st);
     test_kernels(&st);
     test_progress(&st);
+    test_reorder(&st);
     return check_summary(&st, "C core tests");
 }

@@ -1,0 +1,78 @@
+/*
+ * reorder.c -- a locality-improving vertex order for the operator, and the
+ * operator renumbered in that order.  Mat-vecs gather neighbour rows; when
+ * neighbours have nearby numbers those rows share cache lines, which on
+ * meshes whose vertices were appended out of order (subdivision, merging)
+ * makes a pass several times faster.  Breadth-first (Cuthill-McKee) order:
+ * O(n + entries).
+ */
+#include "pysmooth.h"
+
+int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
+                 int32_t *order, int32_t *inverse)
+{
+    if (n < 0 || n > INT32_MAX)
+        return PS_EINVAL;
+    if (n == 0)
+        return PS_OK;
+    if (rowptr == NULL || order == NULL || inverse == NULL)
+        return PS_ENULL;
+    if (rowptr[n] > 0 && col == NULL)
+        return PS_ENULL;
+    for (int64_t i = 0; i < n; i++)
+        inverse[i] = -1;
+    int64_t tail = 0; /* order[0 .. tail) is numbered; it doubles as the queue */
+    for (int64_t seed = 0; seed < n; seed++) {
+        if (inverse[seed] >= 0)
+            continue;
+        int64_t head = tail;
+        inverse[seed] = (int32_t)tail;
+        order[tail++] = (int32_t)seed;
+        while (head < tail) {
+            const int32_t v = order[head++];
+            for (int64_t k = rowptr[v]; k < rowptr[v + 1]; k++) {
+                const int32_t j = col[k];
+                if (j < 0 || (int64_t)j >= n)
+                    return PS_EINDEX;
+                if (inverse[j] < 0) {
+                    inverse[j] = (int32_t)tail;
+                    order[tail++] = j;
+                }
+            }
+        }
+    }
+    return PS_OK;
+}
+
+int ps_operator_permute(const ps_operator *K, const int32_t *order,
+                        const int32_t *inverse, int64_t *rowptr, int32_t *col,
+                        double *val, double *rowscale, double *diag)
+{
+    if (K == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
+        rowscale == NULL || diag == NULL)
+        return PS_ENULL;
+    const int64_t n = K->n;
+    if (n < 0)
+        return PS_EINVAL;
+    if ((K->val != NULL) != (val != NULL))
+        return PS_EINVAL;
+    rowptr[0] = 0;
+    for (int64_t r = 0; r < n; r++) {
+        const int32_t old = order[r];
+        if (old < 0 || (int64_t)old >= n)
+            return PS_EINDEX;
+        const int64_t k0 = K->rowptr[old], k1 = K->rowptr[old + 1];
+        int64_t out = rowptr[r];
+        /* same entries in the same order: sums run in the same order, so a
+         * filter gives bitwise the same result in either numbering */
+        for (int64_t k = k0; k < k1; k++, out++) {
+            col[out] = inverse[K->col[k]];
+            if (val != NULL)
+                val[out] = K->val[k];
+        }
+        rowptr[r + 1] = out;
+        rowscale[r] = K->rowscale != NULL ? K->rowscale[old] : 0.0;
+        diag[r] = K->diag[old];
+    }
+    return PS_OK;
+}

@@ -1,0 +1,630 @@
+/* test_api.c -- every public function of the core (errors, operator, apply)
+ * through every documented error path, plus the contracts a caller relies
+ * on: outputs untouched on argument errors, inputs never written, aliasing
+ * rules, progress and cancellation, the float32 twins. */
+#include "pysmooth.h"
+#include "check.h"
+
+#include <float.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------- fixtures */
+
+/* two triangles sharing edge 1-2 (open boundary) plus an unused vertex 4 */
+static const int64_t sq_fs[] = {0, 3, 6};
+static const int32_t sq_fv[] = {0, 1, 2, 2, 1, 3};
+static const double sq_v[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 7, 7, 7};
+
+typedef struct op {
+    int64_t rowptr[8];
+    int32_t col[32];
+    double val[32], rowscale[8], diag[8], mass[8];
+    unsigned char bflag[8];
+    int uniform;
+    ps_operator K;
+} op;
+
+static unsigned char wbuf[4096];
+
+static int build_sq(op *o, int weights, int boundary, const unsigned char *fixed)
+{
+    ps_faces f = {2, sq_fs, sq_fv};
+    int err = ps_laplacian_from_faces(5, &f, sq_v, weights, boundary, fixed, 32, wbuf,
+                                      sizeof wbuf, o->rowptr, o->col, o->val,
+                                      o->rowscale, o->diag, o->mass, o->bflag,
+                                      &o->uniform);
+    ps_operator K = {5, o->rowptr, o->col, o->val, o->rowscale, o->diag};
+    o->K = K;
+    return err;
+}
+
+/* Calls ps_laplacian_from_faces with the square's outputs; a sentinel in
+ * rowptr[0] shows whether an argument error wrote anything. */
+static int faces_call(int64_t n, const ps_faces *f, const double *v, int weights,
+                      int boundary, int64_t cap, void *work, size_t wsize, op *o)
+{
+    return ps_laplacian_from_faces(n, f, v, weights, boundary, NULL, cap, work, wsize,
+                                   o->rowptr, o->col, o->val, o->rowscale, o->diag,
+                                   NULL, NULL, NULL);
+}
+
+/* ------------------------------------------------------------- errors */
+
+static void test_strerror_version(check_state *st)
+{
+    const int codes[] = {PS_OK, PS_EINVAL, PS_ENULL, PS_EINDEX, PS_ENONFINITE,
+                         PS_ECAPACITY, PS_ENOTTRI, PS_EDEGENERATE, PS_ECANCELLED,
+                         PS_ENOMEM};
+    const int nc = (int)(sizeof codes / sizeof codes[0]);
+    const char *unknown = ps_strerror(-1);
+    CHECK(st, unknown != NULL && strlen(unknown) > 0);
+    CHECK(st, ps_strerror(1000) == unknown || strcmp(ps_strerror(1000), unknown) == 0);
+    CHECK(st, ps_strerror(INT32_MIN) != NULL);
+    for (int a = 0; a < nc; a++) {
+        const char *s = ps_strerror(codes[a]);
+        CHECK(st, s != NULL && strlen(s) > 5);
+        CHECK(st, strcmp(s, unknown) != 0);
+        for (int b = 0; b < a; b++)
+            CHECK(st, strcmp(s, ps_strerror(codes[b])) != 0);
+    }
+    CHECK(st, ps_version() == PS_VERSION_MAJOR * 1000 + PS_VERSION_MINOR);
+    CHECK(st, ps_version() >= 1); /* 0.1 or later */
+}
+
+/* ------------------------------------------------------------- operator */
+
+static void test_entry_bound(check_state *st)
+{
+    int64_t bound = -7;
+    ps_faces f = {2, sq_fs, sq_fv};
+    CHECK(st, ps_faces_entry_bound(&f, &bound) == PS_OK && bound == 12);
+    CHECK(st, ps_faces_entry_bound(NULL, &bound) == PS_ENULL);
+    CHECK(st, ps_faces_entry_bound(&f, NULL) == PS_ENULL);
+    ps_faces neg = {-1, sq_fs, sq_fv};
+    CHECK(st, ps_faces_entry_bound(&neg, &bound) == PS_EINVAL);
+    ps_faces nofs = {2, NULL, sq_fv}, nofv = {2, sq_fs, NULL};
+    CHECK(st, ps_faces_entry_bound(&nofs, &bound) == PS_ENULL);
+    CHECK(st, ps_faces_entry_bound(&nofv, &bound) == PS_ENULL);
+    ps_faces none = {0, NULL, NULL};
+    bound = -7;
+    CHECK(st, ps_faces_entry_bound(&none, &bound) == PS_OK && bound == 0);
+    const int64_t off1[] = {1, 3, 6};
+    ps_faces bad0 = {2, off1, sq_fv};
+    CHECK(st, ps_faces_entry_bound(&bad0, &bound) == PS_EINVAL);
+    const int64_t negtot[] = {0, 3, -3};
+    ps_faces badn = {2, negtot, sq_fv};
+    CHECK(st, ps_faces_entry_bound(&badn, &bound) == PS_EINVAL);
+    const int64_t huge[] = {0, INT64_MAX / 2 + 1};
+    ps_faces badh = {1, huge, sq_fv};
+    bound = -7;
+    CHECK(st, ps_faces_entry_bound(&badh, &bound) == PS_EINVAL && bound == -7);
+}
+
+static void test_work_size(check_state *st)
+{
+    CHECK(st, ps_laplacian_work_size(0, 0) == 0);
+    CHECK(st, ps_laplacian_work_size(5, 12) == 5 * sizeof(int64_t) + 12 * sizeof(int32_t));
+    CHECK(st, ps_laplacian_work_size(-1, 12) == 0);
+    CHECK(st, ps_laplacian_work_size(5, -1) == 0);
+    /* a size that does not fit size_t saturates instead of wrapping */
+    CHECK(st, ps_laplacian_work_size(1, INT64_MAX) == SIZE_MAX);
+    CHECK(st, ps_laplacian_work_size(INT64_MAX, 1) == SIZE_MAX);
+}
+
+static void test_from_faces_ok(check_state *st)
+{
+    op o;
+    CHECK(st, build_sq(&o, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    CHECK(st, ps_operator_check(&o.K) == PS_OK);
+    CHECK(st, o.rowptr[0] == 0 && o.rowptr[5] == 10 && o.uniform == 1);
+    /* vertex 4 is no face's: empty row, zero diagonal, never moves */
+    CHECK(st, o.rowptr[4] == o.rowptr[5] && o.diag[4] == 0.0 && o.mass[4] == 0.0);
+    CHECK(st, o.bflag[0] == 1 && o.bflag[1] == 1 && o.bflag[4] == 0);
+    for (int i = 0; i < 4; i++) {
+        int64_t len = o.rowptr[i + 1] - o.rowptr[i];
+        CHECK(st, o.diag[i] == 1.0 && o.mass[i] == (double)len);
+        CHECK_CLOSE(st, o.rowscale[i], 1.0 / (double)len, 1e-16);
+        for (int64_t k = o.rowptr[i]; k < o.rowptr[i + 1]; k++) {
+            CHECK(st, o.col[k] != i && o.col[k] >= 0 && o.col[k] < 5);
+            for (int64_t l = o.rowptr[i]; l < k; l++)
+                CHECK(st, o.col[l] != o.col[k]); /* distinct */
+        }
+    }
+    /* optional outputs may be NULL; the result is the same */
+    op p;
+    ps_faces f = {2, sq_fs, sq_fv};
+    CHECK(st, ps_laplacian_from_faces(5, &f, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH,
+                                      NULL, 32, wbuf, sizeof wbuf, p.rowptr, p.col, p.val,
+                                      p.rowscale, p.diag, NULL, NULL, NULL) == PS_OK);
+    CHECK(st, memcmp(p.rowptr, o.rowptr, sizeof o.rowptr[0] * 6) == 0);
+    CHECK(st, memcmp(p.col, o.col, sizeof o.col[0] * 10) == 0); /* deterministic order */
+    /* fixed flags and the FIXED rule empty rows */
+    unsigned char fixed[5] = {0, 1, 0, 0, 0};
+    CHECK(st, build_sq(&p, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH, fixed) == PS_OK);
+    CHECK(st, p.rowptr[2] == p.rowptr[1] && p.diag[1] == 0.0);
+    CHECK(st, build_sq(&p, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_FIXED, NULL) == PS_OK);
+    CHECK(st, p.rowptr[5] == 0); /* every vertex of the square is on the boundary */
+    /* every weight rule on the square builds a valid operator with K 1 = 0 */
+    const int rules[][2] = {{PS_WEIGHTS_UNIFORM, PS_BOUNDARY_MESHLAB},
+                            {PS_WEIGHTS_COTANGENT, PS_BOUNDARY_GRAPH},
+                            {PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH}};
+    for (int r = 0; r < 3; r++) {
+        CHECK(st, build_sq(&p, rules[r][0], rules[r][1], NULL) == PS_OK);
+        CHECK(st, ps_operator_check(&p.K) == PS_OK);
+        double ones[5] = {1, 1, 1, 1, 1}, k1[5];
+        CHECK(st, ps_matvec(&p.K, 1, ones, k1) == PS_OK);
+        for (int i = 0; i < 5; i++)
+            CHECK_CLOSE(st, k1[i], 0.0, 1e-15);
+    }
+    /* n = 0, no faces: a valid empty operator */
+    ps_faces none = {0, NULL, NULL};
+    CHECK(st, ps_laplacian_from_faces(0, &none, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH,
+                                      NULL, 0, NULL, 0, p.rowptr, NULL, NULL, p.rowscale,
+                                      p.diag, NULL, NULL, &p.uniform) == PS_OK);
+    CHECK(st, p.rowptr[0] == 0);
+}
+
+static void test_from_faces_errors(check_state *st)
+{
+    op o;
+    ps_faces f = {2, sq_fs, sq_fv};
+    const size_t ws = sizeof wbuf;
+    CHECK(st, faces_call(-1, &f, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINVAL);
+    CHECK(st, faces_call((int64_t)INT32_MAX + 1, &f, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINVAL);
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, -1, wbuf, ws, &o) == PS_EINVAL);
+    CHECK(st, faces_call(5, &f, sq_v, -1, 0, 32, wbuf, ws, &o) == PS_EINVAL);
+    CHECK(st, faces_call(5, &f, sq_v, 3, 0, 32, wbuf, ws, &o) == PS_EINVAL);
+    CHECK(st, faces_call(5, &f, sq_v, 0, -1, 32, wbuf, ws, &o) == PS_EINVAL);
+    CHECK(st, faces_call(5, &f, sq_v, 0, 3, 32, wbuf, ws, &o) == PS_EINVAL);
+    CHECK(st, faces_call(5, &f, sq_v, PS_WEIGHTS_COTANGENT, PS_BOUNDARY_MESHLAB, 32, wbuf, ws,
+                         &o) == PS_EINVAL);
+    CHECK(st, faces_call(5, NULL, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_ENULL);
+    /* required outputs */
+    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, NULL, o.col,
+                                      o.val, o.rowscale, o.diag, NULL, NULL, NULL) == PS_ENULL);
+    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, NULL,
+                                      o.val, o.rowscale, o.diag, NULL, NULL, NULL) == PS_ENULL);
+    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,
+                                      NULL, o.rowscale, o.diag, NULL, NULL, NULL) == PS_ENULL);
+    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,
+                                      o.val, NULL, o.diag, NULL, NULL, NULL) == PS_ENULL);
+    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,
+                                      o.val, o.rowscale, NULL, NULL, NULL, NULL) == PS_ENULL);
+    /* capacity of the entries and of the scratch buffer */
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 11, wbuf, ws, &o) == PS_ECAPACITY);
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, ps_laplacian_work_size(5, 12) - 1, &o)
+                  == PS_ECAPACITY);
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, NULL, ws, &o) == PS_ENULL);
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, ps_laplacian_work_size(5, 12), &o)
+                  == PS_OK);
+    /* geometry: needed by the geometric weights only, and finite */
+    CHECK(st, faces_call(5, &f, NULL, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o) == PS_ENULL);
+    CHECK(st, faces_call(5, &f, NULL, PS_WEIGHTS_INVERSE_LENGTH, 0, 32, wbuf, ws, &o)
+                  == PS_ENULL);
+    double v[15];
+    memcpy(v, sq_v, sizeof v);
+    v[13] = NAN; /* even on the unused vertex */
+    CHECK(st, faces_call(5, &f, v, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o) == PS_ENONFINITE);
+    v[13] = -INFINITY;
+    CHECK(st, faces_call(5, &f, v, PS_WEIGHTS_INVERSE_LENGTH, 0, 32, wbuf, ws, &o)
+                  == PS_ENONFINITE);
+    CHECK(st, faces_call(5, &f, v, PS_WEIGHTS_UNIFORM, 0, 32, wbuf, ws, &o) == PS_OK);
+    /* topology */
+    const int64_t dec[] = {0, 4, 3, 6};
+    const int32_t fv6[] = {0, 1, 2, 3, 1, 2};
+    ps_faces fdec = {3, dec, fv6};
+    CHECK(st, faces_call(5, &fdec, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINVAL);
+    const int64_t quad_fs[] = {0, 4};
+    const int32_t quad_fv[] = {0, 1, 3, 2};
+    ps_faces quad = {1, quad_fs, quad_fv};
+    CHECK(st, faces_call(5, &quad, sq_v, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o)
+                  == PS_ENOTTRI);
+    CHECK(st, faces_call(5, &quad, sq_v, PS_WEIGHTS_UNIFORM, 0, 32, wbuf, ws, &o) == PS_OK);
+    int32_t badv[6];
+    memcpy(badv, sq_fv, sizeof badv);
+    ps_faces fb = {2, sq_fs, badv};
+    badv[4] = -1;
+    CHECK(st, faces_call(5, &fb, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINDEX);
+    badv[4] = 5;
+    CHECK(st, faces_call(5, &fb, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINDEX);
+    badv[4] = INT32_MAX;
+    CHECK(st, faces_call(5, &fb, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINDEX);
+    badv[4] = INT32_MIN;
+    CHECK(st, faces_call(5, &fb, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINDEX);
+    /* degenerate geometry */
+    double same[15] = {0};
+    CHECK(st, faces_call(5, &f, same, PS_WEIGHTS_INVERSE_LENGTH, 0, 32, wbuf, ws, &o)
+                  == PS_EDEGENERATE);
+    CHECK(st, faces_call(5, &f, same, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o)
+                  == PS_EDEGENERATE);
+    /* an argument error writes no output */
+    o.rowptr[0] = -99;
+    CHECK(st, faces_call(5, &fb, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINDEX);
+    CHECK(st, o.rowptr[0] == -99);
+}
+
+static void test_from_edges(check_state *st)
+{
+    /* a path 0-1-2-3 with a duplicate and a self-edge, plus vertex 4 alone */
+    const int32_t e[] = {0, 1, 1, 2, 2, 1, 2, 3, 3, 3};
+    const double v[] = {0, 0, 0, 1, 0, 0, 3, 0, 0, 4, 0, 0, 9, 9, 9};
+    op o;
+    unsigned char bflag[5];
+    CHECK(st, ps_laplacian_from_edges(5, 5, e, v, PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH,
+                                      NULL, 10, wbuf, sizeof wbuf, o.rowptr, o.col, o.val,
+                                      o.rowscale, o.diag, o.mass, bflag, &o.uniform) == PS_OK);
+    CHECK(st, o.rowptr[5] == 6 && o.uniform == 0);
+    CHECK(st, bflag[0] == 1 && bflag[1] == 0 && bflag[3] == 1 && bflag[4] == 0);
+    /* row 1: neighbours 0 (distance 1) and 2 (distance 2): weights 2/3, 1/3 */
+    CHECK_CLOSE(st, o.val[o.rowptr[1]], 2.0 / 3.0, 1e-15);
+    CHECK_CLOSE(st, o.val[o.rowptr[1] + 1], 1.0 / 3.0, 1e-15);
+    CHECK(st, ps_laplacian_from_edges(5, 5, e, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_FIXED,
+                                      NULL, 10, wbuf, sizeof wbuf, o.rowptr, o.col, o.val,
+                                      o.rowscale, o.diag, NULL, NULL, NULL) == PS_OK);
+    CHECK(st, o.rowptr[1] == 0 && o.rowptr[4] - o.rowptr[3] == 0); /* ends fixed */
+    CHECK(st, ps_laplacian_from_edges(0, 0, NULL, NULL, 0, 0, NULL, 0, NULL, 0, o.rowptr,
+                                      NULL, NULL, o.rowscale, o.diag, NULL, NULL, NULL)
+                  == PS_OK);
+
+#define EDGES(n, ne, edges, verts, w, b, cap, work, wsize)                             \
+    ps_laplacian_from_edges(n, ne, edges, verts, w, b, NULL, cap, work, wsize, o.rowptr, \
+                            o.col, o.val, o.rowscale, o.diag, NULL, NULL, NULL)
+    const size_t ws = sizeof wbuf;
+    CHECK(st, EDGES(-1, 5, e, v, 0, 0, 10, wbuf, ws) == PS_EINVAL);
+    CHECK(st, EDGES(5, -1, e, v, 0, 0, 10, wbuf, ws) == PS_EINVAL);
+    CHECK(st, EDGES(5, 5, e, v, PS_WEIGHTS_COTANGENT, 0, 10, wbuf, ws) == PS_EINVAL);
+    CHECK(st, EDGES(5, 5, e, v, 0, PS_BOUNDARY_MESHLAB, 10, wbuf, ws) == PS_EINVAL);
+    CHECK(st, EDGES(5, 5, e, v, 7, 0, 10, wbuf, ws) == PS_EINVAL);
+    CHECK(st, EDGES(5, 5, e, v, 0, 9, 10, wbuf, ws) == PS_EINVAL);
+    CHECK(st, EDGES(5, 5, NULL, v, 0, 0, 10, wbuf, ws) == PS_ENULL);
+    CHECK(st, EDGES(5, 5, e, v, 0, 0, 9, wbuf, ws) == PS_ECAPACITY);
+    CHECK(st, EDGES(5, 5, e, NULL, PS_WEIGHTS_INVERSE_LENGTH, 0, 10, wbuf, ws) == PS_ENULL);
+    CHECK(st, EDGES(5, 5, e, v, 0, 0, 10, wbuf, 8) == PS_ECAPACITY);
+    CHECK(st, EDGES(5, 5, e, v, 0, 0, 10, NULL, ws) == PS_ENULL);
+    double vn[15];
+    memcpy(vn, v, sizeof vn);
+    vn[7] = NAN;
+    CHECK(st, EDGES(5, 5, e, vn, PS_WEIGHTS_INVERSE_LENGTH, 0, 10, wbuf, ws) == PS_ENONFINITE);
+    vn[7] = 0.0;
+    memcpy(vn + 3, vn, 3 * sizeof(double)); /* vertex 1 on vertex 0 */
+    CHECK(st, EDGES(5, 5, e, vn, PS_WEIGHTS_INVERSE_LENGTH, 0, 10, wbuf, ws) == PS_EDEGENERATE);
+    int32_t eb[10];
+    memcpy(eb, e, sizeof eb);
+    eb[3] = 5;
+    CHECK(st, EDGES(5, 5, eb, v, 0, 0, 10, wbuf, ws) == PS_EINDEX);
+    eb[3] = -2;
+    CHECK(st, EDGES(5, 5, eb, v, 0, 0, 10, wbuf, ws) == PS_EINDEX);
+#undef EDGES
+}
+
+static void test_operator_check(check_state *st)
+{
+    op o;
+    CHECK(st, build_sq(&o, PS_WEIGHTS_COTANGENT, PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    CHECK(st, ps_operator_check(NULL) == PS_ENULL);
+    ps_operator K = o.K;
+    CHECK(st, ps_operator_check(&K) == PS_OK);
+    K.n = -1;
+    CHECK(st, ps_operator_check(&K) == PS_EINVAL);
+    K.n = (int64_t)INT32_MAX + 1;
+    CHECK(st, ps_operator_check(&K) == PS_EINVAL);
+    K = o.K; K.rowptr = NULL;
+    CHECK(st, ps_operator_check(&K) == PS_ENULL);
+    K = o.K; K.diag = NULL;
+    CHECK(st, ps_operator_check(&K) == PS_ENULL);
+    K = o.K; K.val = NULL; K.rowscale = NULL;
+    CHECK(st, ps_operator_check(&K) == PS_ENULL);
+    K = o.K; K.col = NULL;
+    CHECK(st, ps_operator_check(&K) == PS_ENULL);
+    int64_t rp[6];
+    memcpy(rp, o.rowptr, sizeof rp);
+    K = o.K; K.rowptr = rp;
+    rp[0] = 1;
+    CHECK(st, ps_operator_check(&K) == PS_EINVAL);
+    rp[0] = 0; rp[2] = rp[1] - 1;
+    CHECK(st, ps_operator_check(&K) == PS_EINVAL);
+    int32_t col[32];
+    double val[32], diag[5], rs[5];
+    memcpy(col, o.col, sizeof col);
+    memcpy(val, o.val, sizeof val);
+    memcpy(diag, o.diag, sizeof diag);
+    memcpy(rs, o.rowscale, sizeof rs);
+    K = o.K; K.col = col;
+    col[3] = 5;
+    CHECK(st, ps_operator_check(&K) == PS_EINDEX);
+    col[3] = -1;
+    CHECK(st, ps_operator_check(&K) == PS_EINDEX);
+    K = o.K; K.val = val;
+    val[2] = NAN;
+    CHECK(st, ps_operator_check(&K) == PS_ENONFINITE);
+    K = o.K; K.diag = diag;
+    diag[4] = INFINITY;
+    CHECK(st, ps_operator_check(&K) == PS_ENONFINITE);
+    K = o.K; K.val = NULL; K.rowscale = rs;
+    CHECK(st, ps_operator_check(&K) == PS_OK);
+    rs[1] = NAN;
+    CHECK(st, ps_operator_check(&K) == PS_ENONFINITE);
+    /* the empty operator */
+    int64_t zero = 0;
+    ps_operator E = {0, &zero, NULL, NULL, diag, diag};
+    CHECK(st, ps_operator_check(&E) == PS_OK);
+}
+
+/* ------------------------------------------------------------- apply */
+
+static void dense_apply(const ps_operator *K, int64_t d, const double *x, double *y)
+{
+    for (int64_t i = 0; i < K->n; i++)
+        for (int64_t c = 0; c < d; c++) {
+            double s = K->diag[i] * x[i * d + c];
+            for (int64_t k = K->rowptr[i]; k < K->rowptr[i + 1]; k++)
+                s -= (K->val ? K->val[k] : K->rowscale[i]) * x[K->col[k] * d + c];
+            y[i * d + c] = s;
+        }
+}
+
+static void fill(double *x, int64_t count, double seed)
+{
+    for (int64_t k = 0; k < count; k++)
+        x[k] = sin(seed + 1.7 * (double)k) * 3.0;
+}
+
+static void test_matvec(check_state *st)
+{
+    op o;
+    CHECK(st, build_sq(&o, PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    enum { D = 11 }; /* wider than the kernels' column block */
+    double x[5 * D], y[5 * D], r[5 * D], x0[5 * D];
+    fill(x, 5 * D, 0.3);
+    memcpy(x0, x, sizeof x);
+    CHECK(st, ps_matvec(&o.K, D, x, y) == PS_OK);
+    dense_apply(&o.K, D, x, r);
+    for (int k = 0; k < 5 * D; k++)
+        CHECK_CLOSE(st, y[k], r[k], 1e-14);
+    CHECK(st, memcmp(x, x0, sizeof x) == 0);
+    CHECK(st, ps_matvec(NULL, D, x, y) == PS_ENULL);
+    CHECK(st, ps_matvec(&o.K, D, NULL, y) == PS_ENULL);
+    CHECK(st, ps_matvec(&o.K, D, x, NULL) == PS_ENULL);
+    CHECK(st, ps_matvec(&o.K, 0, x, y) == PS_EINVAL);
+    CHECK(st, ps_matvec(&o.K, -3, x, y) == PS_EINVAL);
+    CHECK(st, ps_matvec(&o.K, D, x, x) == PS_EINVAL);
+    CHECK(st, ps_matvec(&o.K, INT64_MAX / 2, x, y) == PS_EINVAL); /* n * d overflows */
+    ps_operator K = o.K;
+    K.n = -1;
+    CHECK(st, ps_matvec(&K, D, x, y) == PS_EINVAL);
+    K = o.K; K.rowptr = NULL;
+    CHECK(st, ps_matvec(&K, D, x, y) == PS_ENULL);
+    K = o.K; K.diag = NULL;
+    CHECK(st, ps_matvec(&K, D, x, y) == PS_ENULL);
+    K = o.K; K.col = NULL;
+    CHECK(st, ps_matvec(&K, D, x, y) == PS_ENULL);
+    K = o.K; K.val = NULL; K.rowscale = NULL;
+    CHECK(st, ps_matvec(&K, D, x, y) == PS_ENULL);
+}
+
+typedef struct progress_log {
+    int calls, stop_at;
+    int64_t last_done, total;
+    int monotone;
+} progress_log;
+
+static int log_progress(void *ctx, int64_t done, int64_t total)
+{
+    progress_log *p = ctx;
+    p->calls++;
+    if (done <= p->last_done)
+        p->monotone = 0;
+    p->last_done = done;
+    p->total = total;
+    return p->stop_at > 0 && p->calls >= p->stop_at;
+}
+
+/* The four filter kernels behind one signature, for double signals
+ * (float ones are converted inside). */
+typedef int (*filter_fn)(const ps_operator *, int64_t, int64_t, const double *, double,
+                         const double *, double *, double *, ps_progress_fn, void *,
+                         int64_t);
+
+static int product64(const ps_operator *K, int64_t d, int64_t m, const double *c,
+                     double alpha, const double *x, double *y, double *w,
+                     ps_progress_fn p, void *ctx, int64_t chunk)
+{
+    (void)alpha;
+    return ps_filter_product(K, d, m, c, x, y, w, p, ctx, chunk);
+}
+
+static int cheb64(const ps_operator *K, int64_t d, int64_t m, const double *c,
+                  double alpha, const double *x, double *y, double *w,
+                  ps_progress_fn p, void *ctx, int64_t chunk)
+{
+    return ps_filter_chebyshev(K, d, m, c, alpha, x, y, w, p, ctx, chunk);
+}
+
+/* float twins: x, y, work reinterpreted as float buffers (they are large
+ * enough); the test compares them to the double results separately. */
+static int product32(const ps_operator *K, int64_t d, int64_t m, const double *c,
+                     double alpha, const double *x, double *y, double *w,
+                     ps_progress_fn p, void *ctx, int64_t chunk)
+{
+    (void)alpha;
+    return ps_filter_product_f32(K, d, m, c, (const float *)(const void *)x,
+                                 (float *)(void *)y, (float *)(void *)w, p, ctx, chunk);
+}
+
+static int cheb32(const ps_operator *K, int64_t d, int64_t m, const double *c,
+                  double alpha, const double *x, double *y, double *w,
+                  ps_progress_fn p, void *ctx, int64_t chunk)
+{
+    return ps_filter_chebyshev_f32(K, d, m, c, alpha, (const float *)(const void *)x,
+                                   (float *)(void *)y, (float *)(void *)w, p, ctx, chunk);
+}
+
+/* Error paths shared by the four kernels; `is_cheb` kernels read m + 1
+ * coefficients and alpha. */
+static void filter_errors(check_state *st, filter_fn f, int is_cheb)
+{
+    op o;
+    CHECK(st, build_sq(&o, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    double x[15], y[15], w[30], c[4] = {0.5, 0.3, 0.2, 0.1};
+    fill(x, 15, 1.0);
+    const double a = 1.0;
+    CHECK(st, f(NULL, 3, 3, c, a, x, y, w, NULL, NULL, 0) == PS_ENULL);
+    CHECK(st, f(&o.K, 3, 3, c, a, NULL, y, w, NULL, NULL, 0) == PS_ENULL);
+    CHECK(st, f(&o.K, 3, 3, c, a, x, NULL, w, NULL, NULL, 0) == PS_ENULL);
+    CHECK(st, f(&o.K, 3, 3, NULL, a, x, y, w, NULL, NULL, 0) == PS_ENULL);
+    CHECK(st, f(&o.K, 3, 3, c, a, x, y, NULL, NULL, NULL, 0) == PS_ENULL);
+    CHECK(st, f(&o.K, 0, 3, c, a, x, y, w, NULL, NULL, 0) == PS_EINVAL);
+    CHECK(st, f(&o.K, -1, 3, c, a, x, y, w, NULL, NULL, 0) == PS_EINVAL);
+    CHECK(st, f(&o.K, 3, -1, c, a, x, y, w, NULL, NULL, 0) == PS_EINVAL);
+    CHECK(st, f(&o.K, INT64_MAX / 4, 3, c, a, x, y, w, NULL, NULL, 0) == PS_EINVAL);
+    ps_operator K = o.K;
+    K.n = -2;
+    CHECK(st, f(&K, 3, 3, c, a, x, y, w, NULL, NULL, 0) == PS_EINVAL);
+    K = o.K; K.rowptr = NULL;
+    CHECK(st, f(&K, 3, 3, c, a, x, y, w, NULL, NULL, 0) == PS_ENULL);
+    K = o.K; K.diag = NULL;
+    CHECK(st, f(&K, 3, 3, c, a, x, y, w, NULL, NULL, 0) == PS_ENULL);
+    K = o.K; K.col = NULL;
+    CHECK(st, f(&K, 3, 3, c, a, x, y, w, NULL, NULL, 0) == PS_ENULL);
+    K = o.K; K.val = NULL; K.rowscale = NULL;
+    CHECK(st, f(&K, 3, 3, c, a, x, y, w, NULL, NULL, 0) == PS_ENULL);
+    /* a non-finite coefficient anywhere, including the last one read */
+    double cn[4];
+    for (int j = 0; j < (is_cheb ? 4 : 3); j++) {
+        memcpy(cn, c, sizeof cn);
+        cn[j] = j % 2 ? INFINITY : NAN;
+        CHECK(st, f(&o.K, 3, 3, cn, a, x, y, w, NULL, NULL, 0) == PS_ENONFINITE);
+    }
+    if (is_cheb) {
+        CHECK(st, f(&o.K, 3, 3, c, NAN, x, y, w, NULL, NULL, 0) == PS_ENONFINITE);
+        CHECK(st, f(&o.K, 3, 3, c, INFINITY, x, y, w, NULL, NULL, 0) == PS_ENONFINITE);
+    }
+    /* an argument error leaves y as it was */
+    for (int k = 0; k < 15; k++)
+        y[k] = -5.0;
+    CHECK(st, f(&o.K, 3, 3, NULL, a, x, y, w, NULL, NULL, 0) == PS_ENULL);
+    int untouched = 1;
+    for (int k = 0; k < 15; k++)
+        untouched &= y[k] == -5.0;
+    CHECK(st, untouched);
+    /* zero work needs no scratch: product with no factor copies x,
+     * Chebyshev of degree 0 scales by c0 */
+    CHECK(st, f(&o.K, 3, 0, c, a, x, y, NULL, NULL, NULL, 0) == PS_OK);
+    /* progress: monotone, ends at total, and cancels */
+    progress_log p = {0, 0, 0, 0, 1};
+    CHECK(st, f(&o.K, 3, 3, c, a, x, y, w, log_progress, &p, 1) == PS_OK);
+    CHECK(st, p.calls >= 1 && p.monotone && p.last_done == 3 && p.total == 3);
+    progress_log q = {0, 1, 0, 0, 1};
+    CHECK(st, f(&o.K, 3, 3, c, a, x, y, w, log_progress, &q, 1) == PS_ECANCELLED);
+    CHECK(st, q.calls == 1);
+    progress_log r = {0, 0, 0, 0, 1};
+    CHECK(st, f(&o.K, 3, 3, c, a, x, y, w, log_progress, &r, 0) == PS_OK && r.calls == 0);
+    CHECK(st, f(&o.K, 3, 3, c, a, x, y, w, NULL, &r, 1) == PS_OK);
+}
+
+static void test_filters(check_state *st)
+{
+    filter_errors(st, product64, 0);
+    filter_errors(st, cheb64, 1);
+    filter_errors(st, product32, 0);
+    filter_errors(st, cheb32, 1);
+
+    op o;
+    CHECK(st, build_sq(&o, PS_WEIGHTS_COTANGENT, PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    enum { D = 10, N = 5 * D };
+    double x[N], x0[N], y[N], y2[N], ref[N], t[N], w[2 * N];
+    fill(x, N, 2.0);
+    memcpy(x0, x, sizeof x);
+    /* product: reference by repeated dense mat-vecs */
+    const double s[5] = {0.6, -0.64, 0.6, -0.64, 0.3};
+    for (int m = 0; m <= 5; m++) {
+        memcpy(ref, x, sizeof x);
+        for (int j = 0; j < m; j++) {
+            dense_apply(&o.K, D, ref, t);
+            for (int k = 0; k < N; k++)
+                ref[k] -= s[j] * t[k];
+        }
+        CHECK(st, ps_filter_product(&o.K, D, m, s, x, y, w, NULL, NULL, 0) == PS_OK);
+        CHECK(st, memcmp(x, x0, sizeof x) == 0); /* x is read only */
+        double err = 0;
+        for (int k = 0; k < N; k++)
+            err = fmax(err, fabs(y[k] - ref[k]));
+        CHECK(st, err < 1e-13);
+        memcpy(y2, x, sizeof x); /* in place: the same bits */
+        CHECK(st, ps_filter_product(&o.K, D, m, s, y2, y2, w, NULL, NULL, 0) == PS_OK);
+        CHECK(st, memcmp(y, y2, sizeof y) == 0);
+    }
+    /* Chebyshev: reference by the explicit recurrence on dense products */
+    const double c[5] = {0.4, 0.3, 0.2, 0.07, 0.03};
+    const double alpha = 0.8;
+    for (int m = 0; m <= 4; m++) {
+        double t0[N], t1[N], t2[N];
+        memcpy(t0, x, sizeof x);
+        for (int k = 0; k < N; k++)
+            ref[k] = c[0] * t0[k];
+        if (m >= 1) {
+            dense_apply(&o.K, D, t0, t);
+            for (int k = 0; k < N; k++) {
+                t1[k] = t0[k] - alpha * t[k];
+                ref[k] += c[1] * t1[k];
+            }
+        }
+        for (int j = 2; j <= m; j++) {
+            dense_apply(&o.K, D, t1, t);
+            for (int k = 0; k < N; k++) {
+                t2[k] = 2.0 * (t1[k] - alpha * t[k]) - t0[k];
+                ref[k] += c[j] * t2[k];
+            }
+            memcpy(t0, t1, sizeof t0);
+            memcpy(t1, t2, sizeof t1);
+        }
+        CHECK(st, ps_filter_chebyshev(&o.K, D, m, c, alpha, x, y, w, NULL, NULL, 0) == PS_OK);
+        CHECK(st, memcmp(x, x0, sizeof x) == 0);
+        double err = 0;
+        for (int k = 0; k < N; k++)
+            err = fmax(err, fabs(y[k] - ref[k]));
+        CHECK(st, err < 1e-13);
+        memcpy(y2, x, sizeof x);
+        CHECK(st, ps_filter_chebyshev(&o.K, D, m, c, alpha, y2, y2, w, NULL, NULL, 0) == PS_OK);
+        CHECK(st, memcmp(y, y2, sizeof y) == 0);
+        /* float32 twin: same result to single precision, input untouched */
+        float xf[N], xf0[N], yf[N], wf[2 * N];
+        for (int k = 0; k < N; k++)
+            xf[k] = (float)x[k];
+        memcpy(xf0, xf, sizeof xf);
+        CHECK(st, ps_filter_chebyshev_f32(&o.K, D, m, c, alpha, xf, yf, wf, NULL, NULL, 0)
+                      == PS_OK);
+        CHECK(st, memcmp(xf, xf0, sizeof xf) == 0);
+        err = 0;
+        for (int k = 0; k < N; k++)
+            err = fmax(err, fabs((double)yf[k] - ref[k]));
+        CHECK(st, err < 1e-5);
+        CHECK(st, ps_filter_product_f32(&o.K, D, 3, s, xf, yf, wf, NULL, NULL, 0) == PS_OK);
+        CHECK(st, ps_filter_product_f32(&o.K, D, 3, s, xf, xf, wf, NULL, NULL, 0) == PS_OK);
+        CHECK(st, memcmp(xf, yf, sizeof xf) == 0);
+    }
+    /* empty operator: nothing to do, success */
+    int64_t zero = 0;
+    double dz = 0;
+    ps_operator E = {0, &zero, NULL, NULL, &dz, &dz};
+    CHECK(st, ps_filter_chebyshev(&E, 3, 4, c, 1.0, x, y, w, NULL, NULL, 0) == PS_OK);
+    CHECK(st, ps_filter_product(&E, 3, 4, s, x, y, w, NULL, NULL, 0) == PS_OK);
+    CHECK(st, ps_matvec(&E, 3, x, y) == PS_OK);
+}
+
+int main(void)
+{
+    check_state st = {0, 0};
+    test_strerror_version(&st);
+    test_entry_bound(&st);
+    test_work_size(&st);
+    test_from_faces_ok(&st);
+    test_from_faces_errors(&st);
+    test_from_edges(&st);
+    test_operator_check(&st);
+    test_matvec(&st);
+    test_filters(&st);
+    return check_summary(&st, "C API tests");
+}

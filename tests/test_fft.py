@@ -1,0 +1,86 @@
+"""pysmooth.fft against numpy.fft (the oracle) for awkward lengths and axes."""
+import numpy as np
+import pytest
+
+from pysmooth import fft as pf
+
+LENGTHS = [1, 2, 3, 1000, 1024, 4099, 2 ** 16]
+
+
+def relerr(a, b):
+    den = np.linalg.norm(b)
+    return np.linalg.norm(a - b) / (den if den > 0 else 1.0)
+
+
+@pytest.mark.parametrize("n", LENGTHS)
+def test_complex_forward_inverse(n):
+    rng = np.random.default_rng(n)
+    x = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+    assert relerr(pf.fft(x), np.fft.fft(x)) < 1e-12
+    assert relerr(pf.ifft(x), np.fft.ifft(x)) < 1e-12
+    assert relerr(pf.ifft(pf.fft(x)), x) < 1e-12
+
+
+@pytest.mark.parametrize("n", LENGTHS)
+def test_real_forward_inverse(n):
+    rng = np.random.default_rng(n + 1)
+    x = rng.standard_normal(n)
+    X = pf.rfft(x)
+    assert X.shape == (n // 2 + 1,)
+    assert relerr(X, np.fft.rfft(x)) < 1e-12
+    assert relerr(pf.irfft(X, n), np.fft.irfft(np.fft.rfft(x), n)) < 1e-12
+    assert relerr(pf.irfft(X, n), x) < 1e-12
+
+
+@pytest.mark.parametrize("shape,axis", [((6, 1000), 0), ((6, 1000), 1),
+                                        ((5, 257, 3), 1), ((5, 257, 3), 0),
+                                        ((4, 3, 4099), -1), ((12, 7, 9), 2)])
+def test_axes(shape, axis):
+    rng = np.random.default_rng(7)
+    x = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)
+    assert relerr(pf.fft(x, axis=axis), np.fft.fft(x, axis=axis)) < 1e-12
+    assert relerr(pf.ifft(x, axis=axis), np.fft.ifft(x, axis=axis)) < 1e-12
+    r = x.real
+    assert relerr(pf.rfft(r, axis=axis), np.fft.rfft(r, axis=axis)) < 1e-12
+    X = np.fft.rfft(r, axis=axis)
+    n = shape[axis]
+    assert relerr(pf.irfft(X, n, axis=axis), np.fft.irfft(X, n, axis=axis)) < 1e-12
+
+
+def test_nd_and_norms():
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal((17, 19, 23))
+    assert relerr(pf.fftn(x), np.fft.fftn(x)) < 1e-12
+    assert relerr(pf.rfftn(x), np.fft.rfftn(x)) < 1e-12
+    assert relerr(pf.irfftn(pf.rfftn(x), s=x.shape), x) < 1e-12
+    assert relerr(pf.ifftn(pf.fftn(x, axes=(0, 2)), axes=(0, 2)), x) < 1e-12
+    for norm in ("ortho", "forward"):
+        assert relerr(pf.fft(x, axis=1, norm=norm), np.fft.fft(x, axis=1, norm=norm)) < 1e-12
+        assert relerr(pf.irfft(pf.rfft(x, norm=norm), 23, norm=norm), x) < 1e-12
+
+
+def test_strided_and_float32_input():
+    rng = np.random.default_rng(5)
+    x = rng.standard_normal((40, 30))[::2, ::3]  # non-contiguous view
+    assert relerr(pf.fft(x, axis=0), np.fft.fft(x, axis=0)) < 1e-12
+    y = x.astype(np.float32)
+    assert relerr(pf.rfft(y), np.fft.rfft(y.astype(np.float64))) < 1e-12
+
+
+def test_hermitian_parts_ignored_like_numpy():
+    X = np.array([1 + 5j, 2 - 1j, 3 + 2j, 4 + 7j])  # Im X_0, Im X_3 ignored
+    assert relerr(pf.irfft(X), np.fft.irfft(X)) < 1e-12
+    assert relerr(pf.irfft(X[:3], 5), np.fft.irfft(X[:3], 5)) < 1e-12
+
+
+def test_errors():
+    with pytest.raises(ValueError, match="empty"):
+        pf.fft(np.zeros(0))
+    with pytest.raises(ValueError, match="axis"):
+        pf.fft(np.zeros(4), axis=3)
+    with pytest.raises(ValueError, match="norm"):
+        pf.fft(np.zeros(4), norm="bogus")
+    with pytest.raises(TypeError):
+        pf.rfft(np.zeros(4, complex))
+    with pytest.raises(ValueError, match="coefficients"):
+        pf.irfft(np.zeros(3, complex), n=10)

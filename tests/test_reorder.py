@@ -1,0 +1,54 @@
+"""The internal breadth-first renumbering is invisible: bitwise equal
+results, every array in vertex order."""
+import numpy as np
+import pymeshlab
+import pytest
+
+import pysmooth
+from conftest import load_sample
+
+
+@pytest.fixture(scope="module")
+def shuffled_bunny():
+    """The bunny with its vertices in random order: poor locality."""
+    _, V, F = load_sample("bunny.obj")
+    p = np.random.default_rng(0).permutation(len(V))
+    inv = np.empty_like(p)
+    inv[p] = np.arange(len(p))
+    return V[p], inv[F].astype(np.int32)
+
+
+@pytest.mark.parametrize("boundary", ["graph", "meshlab"])
+def test_reordering_is_bitwise_invisible(shuffled_bunny, boundary):
+    V, F = shuffled_bunny
+    a = pysmooth.Laplacian.from_mesh(V, F, boundary=boundary, reorder=False)
+    b = pysmooth.Laplacian.from_mesh(V, F, boundary=boundary)  # auto
+    assert b.reordered and not a.reordered
+    for d in (pysmooth.taubin(lam=0.5, mu=-0.53, steps=4),
+              pysmooth.window(k_pb=0.1, degree=12, sigma="auto")):
+        assert np.array_equal(pysmooth.filter(a, V, d), pysmooth.filter(b, V, d))
+        assert np.array_equal(pysmooth.filter(a, V[:, 1], d), pysmooth.filter(b, V[:, 1], d))
+    assert np.array_equal(a.matvec(V), b.matvec(V))
+    assert (a.to_scipy() != b.to_scipy()).nnz == 0
+    assert np.array_equal(a.boundary_vertices, b.boundary_vertices)
+    assert np.array_equal(a.fixed_vertices, b.fixed_vertices)
+    if a.mass is not None:
+        assert np.array_equal(a.mass, b.mass)
+
+
+def test_auto_keeps_a_well_ordered_mesh(shuffled_bunny):
+    _, V, F = load_sample("bunny.obj")
+    assert not pysmooth.Laplacian.from_mesh(V, F).reordered
+    assert pysmooth.Laplacian.from_mesh(V, F, reorder=True).reordered
+    with pytest.raises(ValueError, match="reorder"):
+        pysmooth.Laplacian.from_mesh(V, F, reorder="yes")
+
+
+def test_fixed_vertices_follow_the_vertices(shuffled_bunny):
+    V, F = shuffled_bunny
+    fixed = np.zeros(len(V), dtype=bool)
+    fixed[::7] = True
+    L = pysmooth.Laplacian.from_mesh(V, F, fixed=fixed, reorder=True)
+    y = pysmooth.filter(L, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=3))
+    assert np.array_equal(y[fixed], V[fixed])
+    assert not np.array_equal(y[~fixed], V[~fixed])
