@@ -1,18 +1,24 @@
 """pysmooth: signal processing on meshes, graphs and grids.
 
-Layers (DESIGN.md section 2): :class:`Laplacian` (the operator), the
-:mod:`pysmooth.design` module (transfer functions), :func:`filter` (apply,
-in C), then analysis.
+Meshes and graphs (Taubin, Zhang, Golub): :class:`Laplacian` (the operator),
+the :mod:`pysmooth.design` module (transfer functions), :func:`filter`
+(apply, in C).  Grids (Gross, Kleiner, *Wiener Splines*): :mod:`pysmooth.spline`
+(cardinal B-spline interpolation), :mod:`pysmooth.wiener` (Wiener fitting),
+:mod:`pysmooth.fft` (exact FFT of any length), :mod:`pysmooth.metrics`.
 """
-from . import design
+from . import design, fft, gridmesh, metrics, spline, wiener
 from ._lib import CancelledError, PysmoothError
 from .apply import filter
 from .design import UnstableDesignWarning, bandpass, highpass, taubin, taubin_schedule, window
 from .laplacian import Laplacian
+from .metrics import l2_error, linf_error, snr_db
+from .spline import condition_number, evaluate, interpolate, resample
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Laplacian", "filter", "design", "taubin", "taubin_schedule", "window",
     "bandpass", "highpass", "UnstableDesignWarning", "CancelledError", "PysmoothError",
+    "fft", "spline", "wiener", "metrics", "gridmesh",
+    "interpolate", "evaluate", "resample", "condition_number", "snr_db", "l2_error", "linf_error",
 ]
