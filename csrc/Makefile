@@ -1,8 +1,10 @@
 # Builds the C library and its unit tests.  `make test` runs them.
-# Variables: CC, CFLAGS (e.g. CFLAGS="-O1 -g -fsanitize=address,undefined").
+# Variables: CC, CFLAGS (e.g. CFLAGS="-O1 -g -fsanitize=address,undefined"),
+# OPENMP (-fopenmp by default; OPENMP= builds the serial library).
 CC ?= cc
 CFLAGS ?= -O2 -g
-WARN = -std=c99 -Wall -Wextra -pedantic -Werror
+OPENMP ?= -fopenmp
+WARN = -std=c99 -Wall -Wextra -pedantic -Werror $(OPENMP)
 BUILD ?= build
 
 SRC := $(wildcard src/*.c)
@@ -19,7 +21,7 @@ $(BUILD)/libpysmooth.a: $(OBJ)
 	ar rcs $@ $^
 
 $(BUILD)/test_%: tests/test_%.c tests/check.h $(BUILD)/libpysmooth.a
-	$(CC) $(WARN) $(CFLAGS) -Iinclude $< $(BUILD)/libpysmooth.a -lm -o $@
+	$(CC) $(WARN) $(CFLAGS) -Iinclude $< $(BUILD)/libpysmooth.a -lm $(OPENMP) -o $@
 
 test: $(TESTS)
 	@fail=0; for t in $(TESTS); do echo "== $$t"; $$t || fail=1; done; exit $$fail

@@ -13,6 +13,7 @@ from .design import UnstableDesignWarning, bandpass, highpass, taubin, taubin_sc
 from .laplacian import Laplacian
 from .metrics import l2_error, linf_error, snr_db
 from .spline import condition_number, evaluate, interpolate, resample
+from .threads import get_num_threads, num_threads, set_num_threads
 
 __version__ = "0.1.0"
 
@@ -21,4 +22,5 @@ __all__ = [
     "bandpass", "highpass", "UnstableDesignWarning", "CancelledError", "PysmoothError",
     "fft", "spline", "wiener", "metrics", "gridmesh",
     "interpolate", "evaluate", "resample", "condition_number", "snr_db", "l2_error", "linf_error",
+    "get_num_threads", "set_num_threads", "num_threads",
 ]

@@ -5,8 +5,12 @@ The declarations come from the block between ``PS_CDEF_BEGIN`` and
 ``csrc/src/*.c`` file, so the C library, its tests and this extension always
 compile the same code from one header.
 """
+import os
 import pathlib
 import re
+import shutil
+import subprocess
+import tempfile
 
 from cffi import FFI
 
@@ -28,6 +32,27 @@ def sources():
     return sorted(str(p.relative_to(ROOT)) for p in (ROOT / "csrc" / "src").glob("*.c"))
 
 
+def openmp_flags():
+    """["-fopenmp"] when the C compiler accepts it, else [] (serial build).
+    PYSMOOTH_OPENMP=0 turns OpenMP off."""
+    if os.environ.get("PYSMOOTH_OPENMP", "1") == "0":
+        return []
+    cc = (os.environ.get("CC") or "cc").split()
+    if shutil.which(cc[0]) is None:
+        return []
+    with tempfile.TemporaryDirectory() as tmp:
+        src = pathlib.Path(tmp) / "omp.c"
+        src.write_text("#include <omp.h>\nint main(void) { return omp_get_max_threads() > 0 ? 0 : 1; }\n")
+        try:
+            done = subprocess.run(cc + ["-fopenmp", str(src), "-o", str(pathlib.Path(tmp) / "omp")],
+                                  capture_output=True, timeout=60)
+        except (OSError, subprocess.SubprocessError):
+            return []
+        return ["-fopenmp"] if done.returncode == 0 else []
+
+
+OPENMP = openmp_flags()
+
 ffibuilder = FFI()
 ffibuilder.cdef(
     cdef_text()
@@ -38,7 +63,8 @@ ffibuilder.set_source(
     '#include "pysmooth.h"\n',
     sources=sources(),
     include_dirs=["csrc/include"],
-    extra_compile_args=["-O3", "-std=c99"],
+    extra_compile_args=["-O3", "-std=c99"] + OPENMP,
+    extra_link_args=OPENMP,
     libraries=["m"],
 )
 

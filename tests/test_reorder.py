@@ -52,3 +52,21 @@ def test_fixed_vertices_follow_the_vertices(shuffled_bunny):
     y = pysmooth.filter(L, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=3))
     assert np.array_equal(y[fixed], V[fixed])
     assert not np.array_equal(y[~fixed], V[~fixed])
+
+
+def test_thread_count_does_not_change_results(shuffled_bunny):
+    """Row-parallel kernels: bitwise equal for one and two threads (the bunny
+    is above the 16384-row threshold where the loops go parallel)."""
+    V, F = shuffled_bunny
+    L = pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab")
+    d = pysmooth.window(k_pb=0.1, degree=10) * pysmooth.taubin(lam=0.5, mu=-0.53, steps=3)
+    colours = np.random.default_rng(1).random((len(V), 5))
+    with pysmooth.num_threads(1):
+        assert pysmooth.get_num_threads() == 1
+        one = [pysmooth.filter(L, V, d), pysmooth.filter(L, colours, d), L.matvec(V)]
+    with pysmooth.num_threads(2):
+        two = [pysmooth.filter(L, V, d), pysmooth.filter(L, colours, d), L.matvec(V)]
+    for a, b in zip(one, two):
+        assert np.array_equal(a, b)
+    with pytest.raises(ValueError):
+        pysmooth.set_num_threads(0)

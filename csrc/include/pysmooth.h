@@ -219,6 +219,21 @@ int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
                         double *y, double *work, ps_progress_fn progress,
                         void *ctx, int64_t chunk);
 
+/*
+ * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
+ * Python build when the compiler supports it), the row loops of the filter
+ * kernels and ps_matvec run on several threads for operators of more than
+ * 16384 rows.  Results are bitwise identical for every thread count: each
+ * row is computed by one thread in the serial order.
+ * ps_set_num_threads sets the number of threads for later calls made from
+ * the calling thread only (OpenMP's per-thread setting; the default comes
+ * from OMP_NUM_THREADS, else the number of cores); it returns PS_EINVAL for
+ * nthreads < 1 and is a no-op without OpenMP.  ps_get_num_threads returns
+ * the number the calling thread would use (1 without OpenMP).
+ */
+int ps_set_num_threads(int nthreads);
+int ps_get_num_threads(void);
+
 /* float32 signals, same contracts (operator weights stay double, sums are
  * accumulated in float). */
 int ps_filter_product_f32(const ps_operator *K, int64_t d, int64_t nsteps,

@@ -7,6 +7,20 @@
 
 #include <math.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* Row loops run in parallel when the library is built with OpenMP (and the
+ * operator is large enough to pay for it).  Each row is computed by one
+ * thread in the same order as serially, so results are bitwise identical for
+ * every thread count. */
+#ifdef _OPENMP
+#define PS_PRAGMA(x) _Pragma(#x)
+#define PS_PARALLEL_FOR(rows) PS_PRAGMA(omp parallel for schedule(static) if ((rows) > 16384))
+#else
+#define PS_PARALLEL_FOR(rows)
+#endif
 
 #define REAL double
 #define SUFFIX _f64
@@ -57,8 +71,9 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
         return err;
     if (x == y)
         return PS_EINVAL;
-    double sum[8];
+    PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
+        double sum[8];
         for (int64_t c0 = 0; c0 < d; c0 += 8) {
             const int64_t nc = d - c0 < 8 ? d - c0 : 8;
             gather_f64(K, i, d, c0, nc, x, sum);
@@ -133,4 +148,23 @@ int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
         return err;
     return filter_chebyshev_f32(K, d, degree, c, alpha, x, y, work, progress,
                                 ctx, chunk);
+}
+
+int ps_set_num_threads(int nthreads)
+{
+    if (nthreads < 1)
+        return PS_EINVAL;
+#ifdef _OPENMP
+    omp_set_num_threads(nthreads);
+#endif
+    return PS_OK;
+}
+
+int ps_get_num_threads(void)
+{
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
 }

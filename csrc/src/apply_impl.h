@@ -69,8 +69,8 @@ static inline void FN(gather3)(const ps_operator *K, int64_t i, const REAL *x,
 static void FN(product_step)(const ps_operator *K, int64_t d, double s,
                              const REAL *x, REAL *y)
 {
-    double sum[PS_BLOCK];
     if (d == 3) {
+        PS_PARALLEL_FOR(K->n)
         for (int64_t i = 0; i < K->n; i++) {
             const double di = K->diag[i];
             double g[3];
@@ -82,8 +82,10 @@ static void FN(product_step)(const ps_operator *K, int64_t d, double s,
         }
         return;
     }
+    PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
         const double di = K->diag[i];
+        double sum[PS_BLOCK];
         for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
             const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
             FN(gather)(K, i, d, c0, nc, x, sum);
@@ -102,8 +104,8 @@ static void FN(product_step)(const ps_operator *K, int64_t d, double s,
 static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
                                double c, const REAL *t1, REAL *t0, REAL *acc)
 {
-    double sum[PS_BLOCK];
     if (d == 3) {
+        PS_PARALLEL_FOR(K->n)
         for (int64_t i = 0; i < K->n; i++) {
             const double di = K->diag[i];
             double g[3];
@@ -119,8 +121,10 @@ static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
         }
         return;
     }
+    PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
         const double di = K->diag[i];
+        double sum[PS_BLOCK];
         for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
             const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
             FN(gather)(K, i, d, c0, nc, t1, sum);
@@ -142,9 +146,10 @@ static void FN(chebyshev_first)(const ps_operator *K, int64_t d, double alpha,
                                 double cz, double c1, const REAL *t0,
                                 REAL *t1, REAL *acc)
 {
-    double sum[PS_BLOCK];
+    PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
         const double di = K->diag[i];
+        double sum[PS_BLOCK];
         for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
             const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
             FN(gather)(K, i, d, c0, nc, t0, sum);
@@ -202,6 +207,7 @@ static int FN(filter_chebyshev)(const ps_operator *K, int64_t d,
     const int64_t nd = K->n * d;
     REAL *t0 = work, *t1 = work + nd;
     if (degree == 0) {
+        PS_PARALLEL_FOR(nd / 4)
         for (int64_t k = 0; k < nd; k++)
             y[k] = (REAL)(c[0] * x[k]);
         return PS_OK;
