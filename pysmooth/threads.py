@@ -1,12 +1,17 @@
 """How many threads the C kernels use.
 
 With OpenMP (built in when the compiler supports it) the row loops of the
-filter kernels run in parallel on operators of more than 16384 vertices.
+filter kernels run in parallel on operators of more than 131072 vertices.
 Each row is computed by one thread in the serial order, so results are
 bitwise identical for every thread count.  The default is OMP_NUM_THREADS,
 else the number of cores.  The setting is per calling thread (OpenMP's
 rule): each Python thread that calls :func:`set_num_threads` changes only
 its own later calls.
+
+Unless OMP_WAIT_POLICY is set, pysmooth sets it to PASSIVE before the
+kernels load: idle OpenMP threads then sleep instead of spinning, which
+costs microseconds per pass on an idle machine but avoids stalls of many
+milliseconds when the cores are shared with other work.
 """
 import contextlib
 

@@ -5,7 +5,7 @@ import pymeshlab
 import pytest
 
 import pysmooth
-from conftest import load_sample
+from conftest import created, load_sample
 
 
 @pytest.fixture(scope="module")
@@ -54,10 +54,11 @@ def test_fixed_vertices_follow_the_vertices(shuffled_bunny):
     assert not np.array_equal(y[~fixed], V[~fixed])
 
 
-def test_thread_count_does_not_change_results(shuffled_bunny):
-    """Row-parallel kernels: bitwise equal for one and two threads (the bunny
-    is above the 16384-row threshold where the loops go parallel)."""
-    V, F = shuffled_bunny
+def test_thread_count_does_not_change_results():
+    """Row-parallel kernels: bitwise equal for one and two threads (163842
+    vertices: above the 131072-row threshold where the loops go parallel)."""
+    _, V, F = created("create_sphere", subdiv=7)
+    V = V + np.random.default_rng(2).normal(scale=1e-3, size=V.shape)
     L = pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab")
     d = pysmooth.window(k_pb=0.1, degree=10) * pysmooth.taubin(lam=0.5, mu=-0.53, steps=3)
     colours = np.random.default_rng(1).random((len(V), 5))
