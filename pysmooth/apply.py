@@ -80,6 +80,12 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
 
     work = np.empty(2 * x.size if any(isinstance(s, ChebyshevDesign) for s in design.stages())
                     else x.size, dtype=dtype)
+    # Vertices with empty rows (fixed, unreferenced) get f(0) x.  The
+    # Chebyshev recurrence forms that as a running sum of c_j x, which can
+    # miss x by an ulp even when f(0) = 1; such rows are written back exactly.
+    empty = L._empty_rows
+    f0 = float(design.response(0.0))
+    exact_rows = x[empty].copy() if empty.size and abs(f0 - 1.0) < 1e-12 else None
     y = x  # every kernel accepts y == x, so the stages run in place on our copy
     for stage in design.stages():
         if isinstance(stage, ProductDesign):
@@ -102,6 +108,8 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
             f"the filtered signal overflowed to NaN or infinity: {design!r} amplifies part of "
             f"the spectrum of this operator (|f(k)| > 1 on [0, kmax = {L.kmax:.4g}]); use a "
             f"stable design (eq. 4.1) or fewer steps")
+    if exact_rows is not None:
+        y[empty] = exact_rows
     y = L._external(y)
     result = y.reshape(n) if was_1d else y
     if out is not None:

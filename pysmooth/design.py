@@ -186,7 +186,9 @@ def taubin_limit_lambda(k_pb, kmax=2.0):
     return 2.0 / (k_pb + np.sqrt(k_pb * k_pb + 2.0 * kmax * (kmax - k_pb)))
 
 
-def _lam_mu(lam, mu, k_pb):
+def lam_mu(*, lam=None, mu=None, k_pb=None):
+    """(lam, mu, k_pb) from any two of them (``k_pb = 1/lam + 1/mu``),
+    validated: lam > 0, mu < 0, 0 < lam < -mu."""
     given = sum(v is not None for v in (lam, mu, k_pb))
     if given != 2:
         raise ValueError("give exactly two of lam, mu and k_pb (k_pb = 1/lam + 1/mu)")
@@ -235,7 +237,7 @@ def taubin(*, lam=None, mu=None, k_pb=None, steps=10, kmax=2.0):
     :class:`UnstableDesignWarning`; k_pb outside ``(0, kmax]`` is a
     ValueError.
     """
-    lam, mu, k_pb = _lam_mu(lam, mu, k_pb)
+    lam, mu, k_pb = lam_mu(lam=lam, mu=mu, k_pb=k_pb)
     steps = check.count(steps, "steps", minimum=0)
     kmax = check.positive_number(kmax, "kmax")
     if k_pb > kmax:
@@ -265,7 +267,7 @@ def taubin_schedule(*, k_pb, lams, steps, kmax=2.0):
         raise ValueError("steps must be one number or one per stage")
     factors = []
     for lam, st in zip(lams, steps):
-        lam, mu, _ = _lam_mu(lam, None, k_pb)
+        lam, mu, _ = lam_mu(lam=lam, k_pb=k_pb)
         factors += [lam, mu] * check.count(int(st), "steps[i]")
     design = ProductDesign(factors, kmax=kmax, k_pb=k_pb,
                            name=f"taubin_schedule(k_pb={k_pb:g}, lams={lams}, steps={list(map(int, steps))})")

@@ -97,6 +97,7 @@ class Laplacian:
         check_code(lib.ps_operator_check(self._op), "invalid operator")
 
     def _make_op(self):
+        self._empty_rows = np.flatnonzero(np.diff(self._rowptr) == 0)  # internal order
         self._op = ffi.new("ps_operator *")
         self._op.n = self.n
         self._op.rowptr = ptr(self._rowptr)

@@ -140,3 +140,16 @@ def test_cotangent_negative_weights_documented_behaviour():
     assert np.allclose(M @ K, (M @ K).T)
     assert L.kmax > 2
     assert np.linalg.eigvals(K).real.max() <= L.kmax + 1e-12
+
+
+def test_fixed_vertices_keep_their_values_bit_for_bit():
+    """A normalised design has f(0) = 1, so fixed and unreferenced vertices
+    keep x exactly, for the Chebyshev form as for the product form."""
+    V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.3], [0.5, 0.5, 1], [9, 9, 9.0]])
+    F = np.array([[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]])
+    L = pysmooth.Laplacian.from_mesh(V, F, fixed=[0, 2])
+    for d in (D.window(k_pb=0.1, degree=17, window="blackman", sigma="auto"),
+              D.window(k_pb=0.3, degree=9, power=3), D.taubin(lam=0.5, mu=-0.53, steps=4)):
+        y = pysmooth.filter(L, V * np.pi, d)
+        assert np.array_equal(y[[0, 2, 5]], (V * np.pi)[[0, 2, 5]])
+        assert not np.array_equal(y[4], (V * np.pi)[4])
