@@ -17,30 +17,34 @@ from pysmooth import fft as pf, spline
 
 
 def best(f, repeat):
+    """Median over 7 batches of the mean time of one call (a batch runs
+    ``repeat`` calls, so calls of a few microseconds are timed together)."""
     f()
-    t = np.inf
-    for _ in range(repeat):
+    ts = []
+    for _ in range(7):
         s = time.perf_counter()
-        f()
-        t = min(t, time.perf_counter() - s)
-    return t
+        for _ in range(repeat):
+            f()
+        ts.append((time.perf_counter() - s) / repeat)
+    return float(np.median(ts))
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--fft-only", action="store_true", help="skip the prefilter tables")
     args = ap.parse_args()
     rng = np.random.default_rng(0)
     sizes = [2 ** 10, 2 ** 14, 2 ** 17, 2 ** 20, 1000, 3 * 2 ** 16, 10 ** 6, 4099]
     if args.quick:
         sizes = [2 ** 10, 2 ** 16, 1000, 4099]
-    print("FFT: best-of-N seconds; ratio = pysmooth / numpy.fft (target < 2)")
+    print("FFT: median seconds per call; ratio = pysmooth / numpy.fft (target < 2)")
     print(f"{'kind':5s} {'n':>9s} {'pysmooth':>10s} {'numpy':>10s} {'scipy':>10s} "
           f"{'/numpy':>7s} {'/scipy':>7s}")
     worst = 0.0
     for kind in ("c2c", "r2c"):
         for n in sizes:
-            rep = max(3, min(200, int(2e6 / n)))
+            rep = max(3, min(400, int(4e6 / n)))
             if kind == "c2c":
                 x = rng.standard_normal(n) + 1j * rng.standard_normal(n)
                 fs = (pf.fft, np.fft.fft, scipy.fft.fft)
@@ -52,10 +56,17 @@ def main():
             print(f"{kind:5s} {n:9d} {t[0]:10.2e} {t[1]:10.2e} {t[2]:10.2e} "
                   f"{t[0] / t[1]:7.2f} {t[0] / t[2]:7.2f}")
     x2 = rng.standard_normal((1024, 1024))
-    t = [best(lambda f=f: f(x2, axis=ax), 5) for ax in (0, 1)
-         for f in (pf.rfft, np.fft.rfft)]
-    print(f"r2c 1024x1024 axis 0: {t[0] / t[1]:.2f}, axis 1: {t[2] / t[3]:.2f} (ratio to numpy)")
+    c2 = x2 + 1j * rng.standard_normal((1024, 1024))
+    for kind, arr, fs in (("r2c", x2, (pf.rfft, np.fft.rfft)), ("c2c", c2, (pf.fft, np.fft.fft))):
+        r = []
+        for ax in (0, 1):
+            t = [best(lambda f=f: f(arr, axis=ax), 2) for f in fs]
+            r.append(t[0] / t[1])
+            worst = max(worst, r[-1])
+        print(f"{kind} 1024x1024 axis 0: {r[0]:.2f}, axis 1: {r[1]:.2f} (ratio to numpy)")
     print(f"worst FFT ratio to numpy.fft: {worst:.2f}")
+    if args.fft_only:
+        return
 
     print("\nB-spline prefilter (cubic unless noted): seconds and ratios to scipy.ndimage")
     print(f"{'case':34s} {'pysmooth':>10s} {'ndimage':>10s} {'ratio':>7s}")

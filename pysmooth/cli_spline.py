@@ -8,19 +8,29 @@ import sys
 
 import numpy as np
 
-from . import spline, wiener as _wiener
+from . import gridmesh, spline, wiener as _wiener
 
 __all__ = ["register", "warp_image", "preset_grid"]
 
 
+MESH_SUFFIXES = (".ply", ".obj", ".off", ".stl")
+
+
+def _is_mesh(path):
+    return pathlib.Path(path).suffix.lower() in MESH_SUFFIXES
+
+
 def _load(path):
     path = pathlib.Path(path)
+    if _is_mesh(path):
+        raise ValueError(f"{path}: internal error, meshes are read by _load_rangemap")
     if path.suffix.lower() == ".npy":
         return np.load(path), False
     if path.suffix.lower() == ".png":
         import matplotlib.image as mpimg
         return np.asarray(mpimg.imread(path), dtype=np.float64), True
-    raise ValueError(f"{path}: unsupported input type (accepted: .npy grids, .png images)")
+    raise ValueError(f"{path}: unsupported input type (accepted: .npy grids, .png images, "
+                     f"range-map meshes {', '.join(MESH_SUFFIXES)})")
 
 
 def _save(path, arr):
@@ -33,12 +43,24 @@ def _save(path, arr):
         mpimg.imsave(path, a if a.ndim == 3 else a, cmap=None if a.ndim == 3 else "gray",
                      vmin=0.0, vmax=1.0)
     else:
-        raise ValueError(f"{path}: unsupported output type (accepted: .npy, .png)")
+        raise ValueError(f"{path}: unsupported output type (accepted: .npy, .png, and "
+                         f"{', '.join(MESH_SUFFIXES)} for range-map input)")
 
 
 def _spline_fit(args):
-    data, is_image = _load(args.input)
-    axes = (0, 1) if is_image or data.ndim == 3 and args.channels_last else None
+    grid = None
+    if _is_mesh(args.input):
+        # a range map: its grid of (rows, cols, 3) positions, holes filled
+        grid = gridmesh.load_rangemap(args.input)
+        data, is_image = grid.xyz, False
+    else:
+        data, is_image = _load(args.input)
+    if _is_mesh(args.output) and grid is None:
+        raise ValueError(f"{args.output}: a mesh output needs a range-map mesh input")
+    if grid is not None:
+        axes = (0, 1)
+    else:
+        axes = (0, 1) if is_image or data.ndim == 3 and args.channels_last else None
     if axes is None and args.axes:
         axes = tuple(int(a) for a in args.axes.split(","))
     if args.mode == "interpolate":
@@ -62,6 +84,17 @@ def _spline_fit(args):
                              axes=axes, knot_spacing=args.knot_spacing)
         out, values = fit.coeffs, fit.fitted
         print(f"estimated noise level: {np.round(fit.noise, 6)}")
+    if grid is not None:
+        print(f"range map: {grid.shape[0]} x {grid.shape[1]} grid, {int(grid.mask.sum())} "
+              f"samples, {int((~grid.mask).sum())} filled")
+        if _is_mesh(args.output):
+            import pymeshlab
+            if values is None:   # interpolation: the spline passes through the data
+                values = data
+            ms = pymeshlab.MeshSet()
+            ms.add_mesh(grid.to_mesh(values))
+            ms.save_current_mesh(str(args.output))
+            return 0
     if pathlib.Path(args.output).suffix.lower() == ".png":
         _save(args.output, values if values is not None else data)
     else:
@@ -153,8 +186,14 @@ def _run(func):
 def register(subparsers):
     """Adds the ``spline-fit`` and ``warp`` sub-commands."""
     p = subparsers.add_parser(
-        "spline-fit", help="interpolate or Wiener-fit a B-spline to a grid (.npy) or image (.png)",
-        description="Writes the control points (.npy) or the fitted values (.png).")
+        "spline-fit", help="interpolate or Wiener-fit a B-spline to a grid (.npy), image (.png) "
+                           "or range-map mesh (.ply, ...)",
+        description="Writes the control points (.npy) or the fitted values (.png, or a mesh "
+                    "file for a range-map input: the fitted surface at the scan's samples, "
+                    "with the scan's triangles).  A mesh input must be a range map (vertices "
+                    "on a scanner grid, e.g. pymeshlab's rangemaps/face000.ply); its grid is "
+                    "recovered by pysmooth.gridmesh.load_rangemap and missing samples are "
+                    "filled harmonically before the fit.")
     p.add_argument("input")
     p.add_argument("output")
     p.add_argument("--mode", choices=["interpolate", "wiener", "lowpass"], default="wiener")

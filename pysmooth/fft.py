@@ -51,7 +51,10 @@ def plan(n, real=False):
 
 
 def _dptr(a):
-    return ffi.cast("double *", a.ctypes.data)
+    # ffi.from_buffer is ~10x cheaper than ffi.cast(..., a.ctypes.data), which
+    # cost about 3 us per array: most of the time of a 1000-point transform.
+    # a must be C-contiguous (complex arrays are viewed as interleaved doubles).
+    return ffi.from_buffer("double[]", a)
 
 
 def _axis(a, axis):

@@ -46,7 +46,7 @@ _CODE = {"periodic": lib.PS_SPLINE_PERIODIC, "mirror": lib.PS_SPLINE_MIRROR}
 
 
 def _dptr(a):
-    return ffi.cast("double *", a.ctypes.data)
+    return ffi.from_buffer("double[]", a)   # a C-contiguous float64 array
 
 
 def _degree(degree):
