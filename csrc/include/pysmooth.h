@@ -109,7 +109,11 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound);
 
 /*
  * Size in bytes of the scratch buffer ps_laplacian_from_faces and
- * ps_laplacian_from_edges need for n vertices and capacity cap entries.
+ * ps_laplacian_from_edges need for n vertices and capacity cap entries:
+ * n * 8 + cap * 4.  0 for negative arguments; SIZE_MAX when the size does
+ * not fit in size_t (no buffer is that large, so the builders then fail
+ * with PS_ECAPACITY).  The scratch needs no initialisation and no
+ * particular alignment beyond that of int64_t.
  */
 size_t ps_laplacian_work_size(int64_t n, int64_t cap);
 
@@ -190,6 +194,17 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
                         double *val, double *rowscale, double *diag);
 
 /* ----------------------------------------------------------------- apply */
+
+/*
+ * Common contract of the kernels below: K must be a valid operator (built
+ * by the functions above or accepted once by ps_operator_check; only its
+ * pointers and sizes are checked again).  K and the coefficients are only
+ * read, so one operator may serve any number of threads at once; each call
+ * needs its own y and work.  work must not overlap x or y.  x is never
+ * written unless it is also y.  On an argument error (PS_ENULL, PS_EINVAL,
+ * PS_ENONFINITE for a coefficient or alpha) nothing is written; the signal
+ * values themselves are not checked (NaN in, NaN out).
+ */
 
 /* y = K x for (n, d) signals.  x and y must not overlap. */
 int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y);

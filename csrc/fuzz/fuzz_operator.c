@@ -1,0 +1,161 @@
+/* fuzz_operator.c -- libFuzzer target: ps_laplacian_from_faces and
+ * ps_laplacian_from_edges on arbitrary face / edge arrays (indices out of
+ * range, negative, repeated; empty, huge and degenerate faces; NaN / inf /
+ * coincident vertices; fixed flags; every weight and boundary rule), with
+ * arbitrary capacities.  On success the operator must satisfy the documented
+ * invariants; on failure the code must be one of the documented ones. */
+#include "pysmooth.h"
+#include "fuzz_input.h"
+
+#define MAXN 48
+#define MAXVERT 512
+
+static void check_operator(int64_t n, const int64_t *rowptr, const int32_t *col,
+                           const double *val, const double *rowscale, const double *diag,
+                           const double *mass, const unsigned char *bflag, int uniform,
+                           int64_t cap, int weights, int boundary)
+{
+    FUZZ_ASSERT(rowptr[0] == 0 && rowptr[n] <= cap);
+    ps_operator K = {n, rowptr, col, uniform ? NULL : val, rowscale, diag};
+    FUZZ_ASSERT(ps_operator_check(&K) == PS_OK);
+    ps_operator Kv = {n, rowptr, col, val, rowscale, diag};
+    FUZZ_ASSERT(ps_operator_check(&Kv) == PS_OK);
+    for (int64_t i = 0; i < n; i++) {
+        FUZZ_ASSERT(rowptr[i + 1] >= rowptr[i]);
+        FUZZ_ASSERT(bflag[i] <= 1);
+        FUZZ_ASSERT(isfinite(diag[i]) && isfinite(rowscale[i]) && isfinite(mass[i]));
+        double sum = 0.0;
+        for (int64_t k = rowptr[i]; k < rowptr[i + 1]; k++) {
+            FUZZ_ASSERT(col[k] != i);
+            for (int64_t l = rowptr[i]; l < k; l++)
+                FUZZ_ASSERT(col[l] != col[k]); /* distinct */
+            FUZZ_ASSERT(isfinite(val[k]));
+            if (uniform)
+                FUZZ_ASSERT(val[k] == rowscale[i]);
+            sum += val[k];
+        }
+        if (rowptr[i + 1] == rowptr[i]) {
+            FUZZ_ASSERT(diag[i] == 0.0);
+        } else {
+            /* K 1 = 0: the diagonal is the sum of the row's weights */
+            FUZZ_ASSERT(fabs(diag[i] - sum) <= 1e-9 * (1.0 + fabs(diag[i])));
+            if (boundary != PS_BOUNDARY_MESHLAB || !bflag[i])
+                FUZZ_ASSERT(diag[i] == 1.0);
+            if (weights != PS_WEIGHTS_COTANGENT)
+                for (int64_t k = rowptr[i]; k < rowptr[i + 1]; k++)
+                    FUZZ_ASSERT(val[k] >= 0.0);
+        }
+    }
+}
+
+static int documented(int err)
+{
+    return err == PS_OK || err == PS_EINVAL || err == PS_ENULL || err == PS_EINDEX ||
+           err == PS_ENONFINITE || err == PS_ECAPACITY || err == PS_ENOTTRI ||
+           err == PS_EDEGENERATE;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fuzz_input in = {data, size, 0};
+    const uint8_t mode = take_u8(&in);
+    const int use_edges = mode & 1;
+    /* out-of-range rule codes now and then */
+    int weights = (mode >> 1) % 4 == 3 ? (int)(int8_t)take_u8(&in) : (mode >> 1) % 4;
+    int boundary = (mode >> 3) % 4 == 3 ? (int)(int8_t)take_u8(&in) : (mode >> 3) % 4;
+    const int with_fixed = (mode >> 5) & 1, with_outputs = !((mode >> 6) & 1);
+    const int64_t n = take_below(&in, MAXN + 1);
+
+    static double v[3 * MAXN];
+    for (int64_t k = 0; k < 3 * n; k++)
+        v[k] = take_double(&in);
+    /* coincident vertices are common in real data */
+    if (n >= 2 && (take_u8(&in) & 3) == 0)
+        memcpy(v + 3, v, 3 * sizeof(double));
+    unsigned char fixed[MAXN];
+    for (int64_t i = 0; i < n; i++)
+        fixed[i] = (unsigned char)(with_fixed && (take_u8(&in) & 7) == 0);
+
+    /* indices: mostly valid, sometimes -1, n or an extreme value */
+    static int32_t idx[MAXVERT];
+    static int64_t fstart[MAXVERT + 1];
+    int64_t nidx = 0, nfaces = 0;
+    const int64_t want = take_below(&in, MAXVERT);
+    fstart[0] = 0;
+    while (nidx < want && nfaces < MAXVERT) {
+        int64_t m = use_edges ? 2 : take_below(&in, 7); /* faces of 0..6 vertices */
+        if (nidx + m > MAXVERT)
+            break;
+        for (int64_t k = 0; k < m; k++) {
+            uint8_t t = take_u8(&in);
+            int32_t x;
+            if (t < 240 || n == 0)
+                x = n > 0 ? (int32_t)(t % n) : (int32_t)t - 120;
+            else if (t < 246)
+                x = (int32_t)n;
+            else if (t < 252)
+                x = -1;
+            else
+                x = t % 2 ? INT32_MAX : INT32_MIN;
+            idx[nidx++] = x;
+        }
+        fstart[++nfaces] = nidx;
+    }
+
+    int64_t cap;
+    ps_faces faces = {nfaces, fstart, idx};
+    if (use_edges) {
+        cap = 2 * (nidx / 2);
+    } else {
+        int err = ps_faces_entry_bound(&faces, &cap);
+        FUZZ_ASSERT(err == PS_OK && cap == 2 * nidx);
+    }
+    /* sometimes a capacity or scratch buffer that is too small */
+    const uint8_t squeeze = take_u8(&in);
+    if ((squeeze & 15) == 0 && cap > 0)
+        cap -= 1 + (int64_t)(squeeze >> 4) % cap;
+    static int64_t rowptr[MAXN + 1];
+    static int32_t col[2 * MAXVERT + 1];
+    static double val[2 * MAXVERT + 1], rowscale[MAXN], diag[MAXN], mass[MAXN];
+    static unsigned char bflag[MAXN];
+    static unsigned char work[MAXN * 8 + (2 * MAXVERT + 1) * 4];
+    size_t wsize = ps_laplacian_work_size(n, cap);
+    FUZZ_ASSERT(wsize <= sizeof work);
+    if ((squeeze & 15) == 1 && wsize > 0)
+        wsize--;
+    int uniform = -1;
+    int err;
+    if (use_edges)
+        err = ps_laplacian_from_edges(n, nidx / 2, nidx ? idx : NULL, v, weights, boundary,
+                                      with_fixed ? fixed : NULL, cap, work, wsize, rowptr,
+                                      col, val, rowscale, diag, with_outputs ? mass : NULL,
+                                      with_outputs ? bflag : NULL, &uniform);
+    else
+        err = ps_laplacian_from_faces(n, &faces, v, weights, boundary,
+                                      with_fixed ? fixed : NULL, cap, work, wsize, rowptr,
+                                      col, val, rowscale, diag, with_outputs ? mass : NULL,
+                                      with_outputs ? bflag : NULL, &uniform);
+    FUZZ_ASSERT(documented(err));
+    if (err == PS_OK && with_outputs) {
+        FUZZ_ASSERT(uniform == 0 || uniform == 1);
+        check_operator(n, rowptr, col, val, rowscale, diag, mass, bflag, uniform, cap,
+                       weights, boundary);
+        /* deterministic: a second build gives the same bits */
+        static int64_t rowptr2[MAXN + 1];
+        static int32_t col2[2 * MAXVERT + 1];
+        static double val2[2 * MAXVERT + 1], rs2[MAXN], diag2[MAXN];
+        int err2 = use_edges
+            ? ps_laplacian_from_edges(n, nidx / 2, nidx ? idx : NULL, v, weights, boundary,
+                                      with_fixed ? fixed : NULL, cap, work, wsize, rowptr2,
+                                      col2, val2, rs2, diag2, NULL, NULL, NULL)
+            : ps_laplacian_from_faces(n, &faces, v, weights, boundary,
+                                      with_fixed ? fixed : NULL, cap, work, wsize, rowptr2,
+                                      col2, val2, rs2, diag2, NULL, NULL, NULL);
+        FUZZ_ASSERT(err2 == PS_OK);
+        FUZZ_ASSERT(memcmp(rowptr, rowptr2, (size_t)(n + 1) * sizeof(int64_t)) == 0);
+        FUZZ_ASSERT(memcmp(col, col2, (size_t)rowptr[n] * sizeof(int32_t)) == 0);
+        FUZZ_ASSERT(memcmp(val, val2, (size_t)rowptr[n] * sizeof(double)) == 0);
+        FUZZ_ASSERT(memcmp(diag, diag2, (size_t)n * sizeof(double)) == 0);
+    }
+    return 0;
+}

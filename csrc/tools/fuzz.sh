@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets of csrc/fuzz/ with clang (ASan + UBSan) and
+# runs each for FUZZ_TIME seconds (default 60).  A crash, a sanitizer report
+# or a failed invariant stops the target and fails the run; the input is
+# kept in $OUT/artifacts/ (replay: $OUT/<target> <file>).
+#
+#   csrc/tools/fuzz.sh                      # every target, 60 s each
+#   FUZZ_TIME=10 csrc/tools/fuzz.sh fuzz_fft
+#
+# Environment: CLANG (default clang), OUT (default csrc/build/fuzz, which is
+# git-ignored; the corpus there grows from run to run), FUZZ_TIME, FUZZ_ARGS.
+# Needs Debian's clang (its compiler-rt ships libFuzzer): apt-get install clang
+set -euo pipefail
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+CSRC="$ROOT/csrc"
+CLANG=${CLANG:-clang}
+OUT=${OUT:-$CSRC/build/fuzz}
+FUZZ_TIME=${FUZZ_TIME:-60}
+command -v "$CLANG" >/dev/null || { echo "fuzz.sh: $CLANG not found (apt-get install clang)"; exit 2; }
+mkdir -p "$OUT/artifacts"
+FLAGS="-std=c99 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Wall -Wextra -pedantic -Werror"
+if [ $# -gt 0 ]; then
+    TARGETS=("$@")
+else
+    TARGETS=()
+    for f in "$CSRC"/fuzz/fuzz_*.c; do TARGETS+=("$(basename "$f" .c)"); done
+fi
+# the library once, with the same instrumentation minus the fuzzer main
+LIBFLAGS="${FLAGS/fuzzer,/fuzzer-no-link,}"
+mkdir -p "$OUT/obj"
+OBJS=()
+for src in "$CSRC"/src/*.c; do
+    obj="$OUT/obj/$(basename "$src" .c).o"
+    "$CLANG" $LIBFLAGS -I"$CSRC/include" -c "$src" -o "$obj"
+    OBJS+=("$obj")
+done
+status=0
+for t in "${TARGETS[@]}"; do
+    "$CLANG" $FLAGS -I"$CSRC/include" "$CSRC/fuzz/$t.c" "${OBJS[@]}" -lm -o "$OUT/$t"
+    mkdir -p "$OUT/corpus/$t"
+    echo "== $t: ${FUZZ_TIME}s"
+    start=$(date +%s)
+    if ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=0:detect_leaks=1} \
+       UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
+       "$OUT/$t" -max_total_time="$FUZZ_TIME" -max_len=4096 -timeout=10 -rss_limit_mb=1024 \
+           -print_final_stats=1 -artifact_prefix="$OUT/artifacts/$t-" ${FUZZ_ARGS:-} \
+           "$OUT/corpus/$t" > "$OUT/$t.log" 2>&1; then
+        echo "   ok after $(( $(date +%s) - start ))s: $(grep -E '^stat::number_of_executed_units' "$OUT/$t.log" | awk '{print $2}') runs, corpus $(ls "$OUT/corpus/$t" | wc -l)"
+    else
+        echo "   FAILED after $(( $(date +%s) - start ))s; log: $OUT/$t.log"
+        grep -E "ERROR|invariant failed|runtime error|Test unit written" "$OUT/$t.log" | head -5 | sed 's/^/   /'
+        status=1
+    fi
+done
+exit $status
