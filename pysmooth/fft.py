@@ -87,17 +87,25 @@ def _finite(a, what):
 
 
 def _c2c(x, axis, sign, norm):
-    a = np.array(x, dtype=np.complex128, order="C", copy=True)
+    a = np.ascontiguousarray(x, dtype=np.complex128)
     axis = _axis(a, axis)
     n = a.shape[axis]
     if n < 1:
         raise ValueError(f"cannot transform an empty axis (length 0, shape {a.shape})")
     if a.size == 0:
-        return a
+        return a.copy()
     p = plan(n)
     outer, inner = _split(a.shape, axis)
     w = p.work()
     scale = _scale(norm, n, sign > 0)
+    if a is x or not a.flags.writeable or (isinstance(x, np.ndarray)
+                                             and np.may_share_memory(a, x)):
+        # out of place: the input is the caller's array (or a view of it)
+        out = np.empty_like(a)
+        _check(lib.ps_fft_c2c_out(p.ptr, outer, inner, n * inner, inner, 1, _dptr(a),
+                                  _dptr(out), sign, scale, _dptr(w), w.size), "fft")
+        return out
+    # a is a fresh conversion of x: transform it in place
     _check(lib.ps_fft_c2c(p.ptr, outer, inner, n * inner, inner, 1, _dptr(a), sign,
                           scale, _dptr(w), w.size), "fft")
     return a

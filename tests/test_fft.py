@@ -84,3 +84,20 @@ def test_errors():
         pf.rfft(np.zeros(4, complex))
     with pytest.raises(ValueError, match="coefficients"):
         pf.irfft(np.zeros(3, complex), n=10)
+
+
+def test_fft_leaves_input_untouched_and_matches_numpy_on_strided_axes():
+    # contiguous complex input takes the out-of-place C path; columns take
+    # the blocked strided path (with a partial last block)
+    rng = np.random.default_rng(7)
+    x = rng.standard_normal((6, 37, 48)) + 1j * rng.standard_normal((6, 37, 48))
+    x0 = x.copy()
+    for axis in (0, 1, 2):
+        for f, g in ((pf.fft, np.fft.fft), (pf.ifft, np.fft.ifft)):
+            np.testing.assert_allclose(f(x, axis=axis), g(x, axis=axis), rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(x, x0)
+    r = rng.standard_normal((5, 48, 19))
+    for axis in (0, 1, 2):
+        np.testing.assert_allclose(pf.rfft(r, axis=axis), np.fft.rfft(r, axis=axis), rtol=0, atol=1e-12)
+        c = np.fft.rfft(r, axis=axis)
+        np.testing.assert_allclose(pf.irfft(c, n=r.shape[axis], axis=axis), r, rtol=0, atol=1e-12)

@@ -305,6 +305,14 @@ int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                double *data, int sign, double scale, double *work,
                size_t work_size);
 
+/* Out-of-place ps_fft_c2c: transforms the lines of in into out, both laid
+ * out with the same strides; in is not modified and must not overlap out.
+ * Errors as ps_fft_c2c. */
+int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+                   int64_t s_outer, int64_t s_axis, int64_t s_inner,
+                   const double *in, double *out, int sign, double scale,
+                   double *work, size_t work_size);
+
 /* Forward transform of real lines of length n (REAL plan) into their first
  * n/2 + 1 complex coefficients (as numpy.fft.rfft).  in and out must not
  * overlap.  Errors as ps_fft_c2c. */

@@ -1,8 +1,8 @@
 /* fft.c -- exact discrete Fourier transforms of any length.
  *
  * Lengths whose prime factors are all <= FFT_MAX_DIRECT_PRIME run a
- * self-sorting (Stockham) mixed-radix Cooley-Tukey transform with radix-4,
- * 2, 3, 5 butterflies and a generic odd-radix butterfly; all twiddles are
+ * self-sorting (Stockham) mixed-radix Cooley-Tukey transform with radix-8
+ * (long transforms), 4, 2, 3, 5 butterflies and a generic odd-radix butterfly; all twiddles are
  * computed once in the plan.  Other lengths use Bluestein's chirp-z
  * algorithm: the length-n DFT becomes a circular convolution of length
  * m >= 2n - 1, m 5-smooth, done with an inner mixed-radix plan.  Nothing is
@@ -21,6 +21,7 @@
 
 #define FFT_MAX_DIRECT_PRIME 53
 #define FFT_MAX_FACTORS 64
+#define FFT_RADIX8_MIN 8192
 
 static const double PS_TWO_PI = 6.283185307179586476925286766559;
 
@@ -43,6 +44,7 @@ struct ps_fft_plan {
     cplan *c;            /* complex plan: length n, or n/2 for even real     */
     double *rtw;         /* real, even n: n/2 + 1 twiddles exp(-2 pi i k/n)  */
     size_t work;         /* doubles of scratch the transforms need           */
+    int64_t block;       /* lines per block in the strided (blocked) paths   */
 };
 
 /* ------------------------------------------------------------ planning */
@@ -107,6 +109,10 @@ static int cplan_make_direct(cplan *p)
 {
     int64_t n = p->n, r = n;
     p->nfact = 0;
+    /* radix 8 saves passes over memory on long transforms; on short ones
+     * (in cache) radix 4 needs fewer instructions */
+    if (n >= FFT_RADIX8_MIN)
+        while (r % 8 == 0) { p->fact[p->nfact++] = 8; r /= 8; }
     while (r % 4 == 0) { p->fact[p->nfact++] = 4; r /= 4; }
     if (r % 2 == 0) { p->fact[p->nfact++] = 2; r /= 2; }
     for (int64_t q = 3; q * q <= r; q += 2)
@@ -127,7 +133,7 @@ static int cplan_make_direct(cplan *p)
                 double *w = p->tw[s] + 2 * (j * (rad - 1) + (k - 1));
                 unit_root(j * k, ncur, &w[0], &w[1]);
             }
-        if (rad != 2 && rad != 3 && rad != 4 && rad != 5) {
+        if (rad != 2 && rad != 3 && rad != 4 && rad != 5 && rad != 8) {
             p->roots[s] = malloc(sizeof(double) * 2 * (size_t)rad);
             if (!p->roots[s])
                 return PS_ENOMEM;
@@ -217,7 +223,7 @@ static size_t cwork(const cplan *p)
 
 /* One Stockham stage of radix rad: x holds sp interleaved sub-problems of
  * length rad * m (element j of sub-problem q at q + sp * j); writes y. */
-static void pass2(int64_t sp, int64_t m, const double *x, double *y,
+static inline void pass2(int64_t sp, int64_t m, const double *x, double *y,
                   const double *tw, double sg)
 {
     for (int64_t j = 0; j < m; j++) {
@@ -236,7 +242,7 @@ static void pass2(int64_t sp, int64_t m, const double *x, double *y,
     }
 }
 
-static void pass4(int64_t sp, int64_t m, const double *x, double *y,
+static inline void pass4(int64_t sp, int64_t m, const double *x, double *y,
                   const double *tw, double sg)
 {
     for (int64_t j = 0; j < m; j++) {
@@ -270,7 +276,82 @@ static void pass4(int64_t sp, int64_t m, const double *x, double *y,
     }
 }
 
-static void pass3(int64_t sp, int64_t m, const double *x, double *y,
+/* Radix-8 butterfly on inputs a0..a7 (complex stride 2 sp * m apart, at
+ * offset 2 q), outputs b0..b7 (2 sp apart); TW = 0 skips the twiddles (all
+ * one for j = 0).  All inputs are read before any output is written. */
+static inline void bfly8(const double *a, int64_t as, double *b, int64_t bs,
+                         const double *w, double sg, int TW)
+{
+    const double h = 0.70710678118654752440084436210485;
+    double ar[8], ai[8];
+    for (int t = 0; t < 8; t++) {
+        ar[t] = a[t * as];
+        ai[t] = a[t * as + 1];
+    }
+    /* 4-point DFTs of the even (0 2 4 6) and odd (1 3 5 7) inputs;
+     * mi(z) = -i sg z = (sg zi, -sg zr) */
+    double s04r = ar[0] + ar[4], s04i = ai[0] + ai[4];
+    double d04r = ar[0] - ar[4], d04i = ai[0] - ai[4];
+    double s26r = ar[2] + ar[6], s26i = ai[2] + ai[6];
+    double d26r = ar[2] - ar[6], d26i = ai[2] - ai[6];
+    double e0r = s04r + s26r, e0i = s04i + s26i;
+    double e2r = s04r - s26r, e2i = s04i - s26i;
+    double e1r = d04r + sg * d26i, e1i = d04i - sg * d26r;
+    double e3r = d04r - sg * d26i, e3i = d04i + sg * d26r;
+    double s15r = ar[1] + ar[5], s15i = ai[1] + ai[5];
+    double d15r = ar[1] - ar[5], d15i = ai[1] - ai[5];
+    double s37r = ar[3] + ar[7], s37i = ai[3] + ai[7];
+    double d37r = ar[3] - ar[7], d37i = ai[3] - ai[7];
+    double o0r = s15r + s37r, o0i = s15i + s37i;
+    double o2r = s15r - s37r, o2i = s15i - s37i;
+    double o1r = d15r + sg * d37i, o1i = d15i - sg * d37r;
+    double o3r = d15r - sg * d37i, o3i = d15i + sg * d37r;
+    /* W8 o1 = h (o1 + mi(o1)), W8^2 o2 = mi(o2), W8^3 o3 = h (mi(o3) - o3) */
+    double t1r = h * (o1r + sg * o1i), t1i = h * (o1i - sg * o1r);
+    double t2r = sg * o2i, t2i = -sg * o2r;
+    double t3r = h * (sg * o3i - o3r), t3i = h * (-sg * o3r - o3i);
+    double cr[8], ci[8];
+    cr[0] = e0r + o0r; ci[0] = e0i + o0i;
+    cr[4] = e0r - o0r; ci[4] = e0i - o0i;
+    cr[1] = e1r + t1r; ci[1] = e1i + t1i;
+    cr[5] = e1r - t1r; ci[5] = e1i - t1i;
+    cr[2] = e2r + t2r; ci[2] = e2i + t2i;
+    cr[6] = e2r - t2r; ci[6] = e2i - t2i;
+    cr[3] = e3r + t3r; ci[3] = e3i + t3i;
+    cr[7] = e3r - t3r; ci[7] = e3i - t3i;
+    b[0] = cr[0];
+    b[1] = ci[0];
+    for (int k = 1; k < 8; k++) {
+        if (TW) {
+            double wr = w[2 * (k - 1)], wi = sg * w[2 * (k - 1) + 1];
+            b[k * bs] = wr * cr[k] - wi * ci[k];
+            b[k * bs + 1] = wr * ci[k] + wi * cr[k];
+        } else {
+            b[k * bs] = cr[k];
+            b[k * bs + 1] = ci[k];
+        }
+    }
+}
+
+static inline void pass8(int64_t sp, int64_t m, const double *x, double *y,
+                  const double *tw, double sg)
+{
+    int64_t as = 2 * sp * m, bs = 2 * sp;
+    for (int64_t q = 0; q < sp; q++)      /* j = 0: twiddles are one */
+        bfly8(x + 2 * q, as, y + 2 * q, bs, tw, sg, 0);
+    for (int64_t j = 1; j < m; j++) {
+        const double *w = tw + 14 * j;
+        const double *a = x + 2 * sp * j;
+        double *b = y + 2 * sp * 8 * j;
+        if (sp == 1)
+            bfly8(a, as, b, bs, w, sg, 1);
+        else
+            for (int64_t q = 0; q < sp; q++)
+                bfly8(a + 2 * q, as, b + 2 * q, bs, w, sg, 1);
+    }
+}
+
+static inline void pass3(int64_t sp, int64_t m, const double *x, double *y,
                   const double *tw, double sg)
 {
     const double s3 = -0.86602540378443864676372317075294 * sg;
@@ -300,7 +381,7 @@ static void pass3(int64_t sp, int64_t m, const double *x, double *y,
     }
 }
 
-static void pass5(int64_t sp, int64_t m, const double *x, double *y,
+static inline void pass5(int64_t sp, int64_t m, const double *x, double *y,
                   const double *tw, double sg)
 {
     const double c1 = 0.30901699437494742410229341718282,   /* cos 2pi/5 */
@@ -376,6 +457,91 @@ static void passg(int rad, int64_t sp, int64_t m, const double *x, double *y,
     }
 }
 
+/* The passes with the direction as a constant (forward f: sg = 1,
+ * backward b: sg = -1), so the compiler specialises their arithmetic. */
+#define FFT_DIRECTIONS(pass)                                                 \
+    static void pass##_f(int64_t sp, int64_t m, const double *x, double *y, \
+                         const double *tw)                                  \
+    {                                                                       \
+        pass(sp, m, x, y, tw, 1.0);                                         \
+    }                                                                       \
+    static void pass##_b(int64_t sp, int64_t m, const double *x, double *y, \
+                         const double *tw)                                  \
+    {                                                                       \
+        pass(sp, m, x, y, tw, -1.0);                                        \
+    }
+FFT_DIRECTIONS(pass2)
+FFT_DIRECTIONS(pass3)
+FFT_DIRECTIONS(pass4)
+FFT_DIRECTIONS(pass5)
+FFT_DIRECTIONS(pass8)
+
+/* One Stockham stage s of the direct plan p over B interleaved lines:
+ * spl = product of the earlier radices, so sp = spl * B sub-problems.
+ * The last stage (m == 1) may run in place for the radices 2..5 and 8. */
+static void stage(const cplan *p, int s, int64_t spl, int64_t B,
+                  const double *src, double *dst, double sg)
+{
+    int rad = p->fact[s];
+    int64_t m = p->n / (spl * rad), sp = spl * B;
+    if (sg > 0) {
+        switch (rad) {
+        case 2: pass2_f(sp, m, src, dst, p->tw[s]); break;
+        case 3: pass3_f(sp, m, src, dst, p->tw[s]); break;
+        case 4: pass4_f(sp, m, src, dst, p->tw[s]); break;
+        case 5: pass5_f(sp, m, src, dst, p->tw[s]); break;
+        case 8: pass8_f(sp, m, src, dst, p->tw[s]); break;
+        default: passg(rad, sp, m, src, dst, p->tw[s], p->roots[s], 1.0); break;
+        }
+    } else {
+        switch (rad) {
+        case 2: pass2_b(sp, m, src, dst, p->tw[s]); break;
+        case 3: pass3_b(sp, m, src, dst, p->tw[s]); break;
+        case 4: pass4_b(sp, m, src, dst, p->tw[s]); break;
+        case 5: pass5_b(sp, m, src, dst, p->tw[s]); break;
+        case 8: pass8_b(sp, m, src, dst, p->tw[s]); break;
+        default: passg(rad, sp, m, src, dst, p->tw[s], p->roots[s], -1.0); break;
+        }
+    }
+}
+
+/* Transforms B interleaved lines of the direct plan p (element j of line b
+ * at complex index b + B j) from in to out; tmp is scratch of 2 B n
+ * doubles.  in may equal out; neither may overlap tmp.  sg = -sign. */
+static void cdirect(const cplan *p, int64_t B, const double *in, double *out,
+                    double *tmp, double sg)
+{
+    int nf = p->nfact, npp = nf, last_inplace = 0;
+    size_t len = sizeof(double) * 2 * (size_t)(B * p->n);
+    const double *src = in;
+    if (nf == 0) {
+        if (in != out)
+            memcpy(out, in, len);
+        return;
+    }
+    if (in == out && nf % 2) {
+        int r = p->fact[nf - 1];
+        if (r <= 5 || r == 8) {         /* last stage (m == 1) in place */
+            last_inplace = 1;
+            npp = nf - 1;
+        } else {
+            memcpy(tmp, in, len);
+            src = tmp;
+        }
+    }
+    /* ping-pong between out and tmp so that stage npp - 1 writes out */
+    double *dst = (npp % 2) ? out : tmp;
+    int64_t spl = 1;
+    for (int s = 0; s < npp; s++) {
+        stage(p, s, spl, B, src, dst, sg);
+        spl *= p->fact[s];
+        src = dst;
+        dst = (dst == out) ? tmp : out;
+    }
+    if (last_inplace)
+        stage(p, nf - 1, spl, B, out, out, sg);
+}
+
 /* In-place transform of the n complex values x; work holds cwork(p). */
 static void cexec(const cplan *p, double *x, double *work, int sign)
 {
@@ -384,23 +550,7 @@ static void cexec(const cplan *p, double *x, double *work, int sign)
     if (n <= 1)
         return;
     if (p->m == 0) {
-        double *src = x, *dst = work;
-        int64_t sp = 1;
-        for (int s = 0; s < p->nfact; s++) {
-            int rad = p->fact[s];
-            int64_t m = n / (sp * rad);
-            switch (rad) {
-            case 2: pass2(sp, m, src, dst, p->tw[s], sg); break;
-            case 3: pass3(sp, m, src, dst, p->tw[s], sg); break;
-            case 4: pass4(sp, m, src, dst, p->tw[s], sg); break;
-            case 5: pass5(sp, m, src, dst, p->tw[s], sg); break;
-            default: passg(rad, sp, m, src, dst, p->tw[s], p->roots[s], sg); break;
-            }
-            double *t = src; src = dst; dst = t;
-            sp *= rad;
-        }
-        if (src != x)
-            memcpy(x, src, sizeof(double) * 2 * (size_t)n);
+        cdirect(p, 1, x, x, work, sg);
         return;
     }
     /* Bluestein: X_k = c_k sum_j (x_j c_j) conj(c_{k-j}), c = chirp
@@ -434,6 +584,18 @@ static void cexec(const cplan *p, double *x, double *work, int sign)
 
 /* --------------------------------------------------------- public API */
 
+/* Lines transformed together by the blocked (strided-axis) paths: as many
+ * as keep the two block buffers within FFT_BLOCK_ELEMS complex values
+ * each (L2-sized), at most FFT_MAX_BLOCK. */
+#define FFT_BLOCK_ELEMS 16384
+#define FFT_MAX_BLOCK 16
+
+static int64_t block_lines(int64_t len)
+{
+    int64_t b = FFT_BLOCK_ELEMS / (len > 0 ? len : 1);
+    return b < 1 ? 1 : (b > FFT_MAX_BLOCK ? FFT_MAX_BLOCK : b);
+}
+
 int ps_fft_plan_create(int64_t n, int kind, ps_fft_plan **plan)
 {
     if (!plan)
@@ -465,6 +627,14 @@ int ps_fft_plan_create(int64_t n, int kind, ps_fft_plan **plan)
     }
     /* line buffer (2 n doubles, or 2 (n/2+1) for even real) + transform */
     p->work = 2 * (size_t)n + 2 + cwork(p->c);
+    p->block = 1;
+    if (p->c->m == 0) {
+        /* blocked paths: two buffers of block * cn complex values */
+        p->block = block_lines(cn);
+        size_t bw = 4 * (size_t)(p->block * cn);
+        if (bw > p->work)
+            p->work = bw;
+    }
     *plan = p;
     return PS_OK;
 }
@@ -488,6 +658,67 @@ size_t ps_fft_work_size(const ps_fft_plan *plan)
     return plan ? plan->work : 0;
 }
 
+/* Offsets (in elements) of lines l0 .. l0 + nb - 1 of an (outer, ., inner)
+ * batch; returns 1 when they are evenly spaced by s_inner (same o). */
+static int line_offsets(int64_t l0, int64_t nb, int64_t inner, int64_t s_outer,
+                        int64_t s_inner, int64_t *off)
+{
+    int64_t o = l0 / inner, i = l0 % inner;
+    int same = 1;
+    for (int64_t b = 0; b < nb; b++) {
+        off[b] = o * s_outer + i * s_inner;
+        if (b > 0 && off[b] != off[0] + b * s_inner)
+            same = 0;
+        if (++i == inner) {
+            i = 0;
+            o++;
+        }
+    }
+    return same;
+}
+
+static void c2c_blocked(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+                        int64_t s_outer, int64_t s_axis, int64_t s_inner,
+                        double *data, double sg, double scale, double *work)
+{
+    int64_t n = plan->n, B = plan->block, nl = outer * inner;
+    double *A = work, *T = work + 2 * B * n;
+    int64_t off[FFT_MAX_BLOCK];
+    for (int64_t l0 = 0; l0 < nl; l0 += B) {
+        int64_t nb = nl - l0 < B ? nl - l0 : B;
+        int even = line_offsets(l0, nb, inner, s_outer, s_inner, off);
+        double *base = data + 2 * off[0];
+        if (even && s_inner == 1) {
+            for (int64_t j = 0; j < n; j++)
+                memcpy(A + 2 * nb * j, base + 2 * j * s_axis,
+                       sizeof(double) * 2 * (size_t)nb);
+        } else {
+            for (int64_t j = 0; j < n; j++)
+                for (int64_t b = 0; b < nb; b++) {
+                    const double *s = data + 2 * (off[b] + j * s_axis);
+                    A[2 * (b + nb * j)] = s[0];
+                    A[2 * (b + nb * j) + 1] = s[1];
+                }
+        }
+        cdirect(plan->c, nb, A, A, T, sg);
+        if (even && s_inner == 1) {
+            for (int64_t j = 0; j < n; j++) {
+                double *d = base + 2 * j * s_axis;
+                const double *s = A + 2 * nb * j;
+                for (int64_t t = 0; t < 2 * nb; t++)
+                    d[t] = scale * s[t];
+            }
+        } else {
+            for (int64_t j = 0; j < n; j++)
+                for (int64_t b = 0; b < nb; b++) {
+                    double *d = data + 2 * (off[b] + j * s_axis);
+                    d[0] = scale * A[2 * (b + nb * j)];
+                    d[1] = scale * A[2 * (b + nb * j) + 1];
+                }
+        }
+    }
+}
+
 int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t s_outer, int64_t s_axis, int64_t s_inner,
                double *data, int sign, double scale, double *work,
@@ -501,6 +732,12 @@ int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
     if (work_size < plan->work)
         return PS_ECAPACITY;
     int64_t n = plan->n;
+    double sg = sign < 0 ? 1.0 : -1.0;
+    if (s_axis != 1 && plan->block > 1 && n > 1) {
+        c2c_blocked(plan, outer, inner, s_outer, s_axis, s_inner, data, sg,
+                    scale, work);
+        return PS_OK;
+    }
     double *line = work, *cw = work + 2 * n + 2;
     int contig = (s_axis == 1);
     for (int64_t o = 0; o < outer; o++)
@@ -512,7 +749,10 @@ int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                     v[2 * j] = base[2 * j * s_axis];
                     v[2 * j + 1] = base[2 * j * s_axis + 1];
                 }
-            cexec(plan->c, v, cw, sign);
+            if (plan->c->m == 0 && n > 1)
+                cdirect(plan->c, 1, v, v, work, sg);  /* work: 2n doubles */
+            else
+                cexec(plan->c, v, cw, sign);
             if (contig) {
                 if (scale != 1.0)
                     for (int64_t j = 0; j < 2 * n; j++)
@@ -525,6 +765,92 @@ int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
             }
         }
     return PS_OK;
+}
+
+int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
+                   int64_t s_outer, int64_t s_axis, int64_t s_inner,
+                   const double *in, double *out, int sign, double scale,
+                   double *work, size_t work_size)
+{
+    if (!plan || !in || !out || !work)
+        return PS_ENULL;
+    if (plan->kind != PS_FFT_COMPLEX || (sign != -1 && sign != 1) ||
+        outer < 0 || inner < 0)
+        return PS_EINVAL;
+    if (work_size < plan->work)
+        return PS_ECAPACITY;
+    int64_t n = plan->n;
+    if (s_axis == 1 && plan->c->m == 0 && n > 1) {
+        /* contiguous lines: the first stage reads in, the last writes out */
+        double sg = sign < 0 ? 1.0 : -1.0;
+        for (int64_t o = 0; o < outer; o++)
+            for (int64_t i = 0; i < inner; i++) {
+                int64_t at = 2 * (o * s_outer + i * s_inner);
+                double *v = out + at;
+                cdirect(plan->c, 1, in + at, v, work, sg);
+                if (scale != 1.0)
+                    for (int64_t j = 0; j < 2 * n; j++)
+                        v[j] *= scale;
+            }
+        return PS_OK;
+    }
+    for (int64_t o = 0; o < outer; o++)
+        for (int64_t i = 0; i < inner; i++)
+            for (int64_t j = 0; j < n; j++) {
+                int64_t at = 2 * (o * s_outer + i * s_inner + j * s_axis);
+                out[at] = in[at];
+                out[at + 1] = in[at + 1];
+            }
+    return ps_fft_c2c(plan, outer, inner, s_outer, s_axis, s_inner, out, sign,
+                      scale, work, work_size);
+}
+
+/* Real even-length post-pass: z holds the h-point DFT Z of the packed line
+ * (complex stride zs); writes X_0 .. X_h times scale to dst (stride ds).
+ * E = (Z_k + conj Z_{h-k}) / 2, O = (Z_k - conj Z_{h-k}) / 2i,
+ * X_k = E + w^k O, with Z_h = Z_0; pairs (k, h-k) are done together, so z
+ * may equal dst (with zs == ds) if it has room for X_h. */
+static void r2c_post(int64_t h, const double *z, int64_t zs, double *dst,
+                     int64_t ds, const double *w, double scale)
+{
+    double z0r = z[0], z0i = z[1];
+    for (int64_t k = 0; 2 * k <= h; k++) {
+        int64_t l = h - k;
+        double zr = z[2 * k * zs], zi = z[2 * k * zs + 1];
+        double yr = k ? z[2 * l * zs] : z0r, yi = k ? z[2 * l * zs + 1] : z0i;
+        double er = 0.5 * (zr + yr), ei = 0.5 * (zi - yi);
+        double or_ = 0.5 * (zi + yi), oi = -0.5 * (zr - yr);
+        double wr = w[2 * k], wi = w[2 * k + 1];
+        double xkr = er + wr * or_ - wi * oi, xki = ei + wr * oi + wi * or_;
+        /* for l: E_l = conj E_k, O_l = conj O_k */
+        double wlr = w[2 * l], wli = w[2 * l + 1];
+        double xlr = er + wlr * or_ + wli * oi;
+        double xli = -ei - wlr * oi + wli * or_;
+        dst[2 * k * ds] = scale * xkr;
+        dst[2 * k * ds + 1] = scale * xki;
+        dst[2 * l * ds] = scale * xlr;
+        dst[2 * l * ds + 1] = scale * xli;
+    }
+}
+
+/* Real even-length pre-pass of the backward transform: from X_0 .. X_h
+ * (stride xs) to the h values Z_k (stride zs) whose h-point backward DFT is
+ * the packed line:  Z_k = (X_k + conj X_{h-k}) + i conj(w^k) (X_k - conj
+ * X_{h-k}); the imaginary parts of X_0 and X_h are ignored. */
+static void c2r_pre(int64_t h, const double *x, int64_t xs, double *z,
+                    int64_t zs, const double *w)
+{
+    for (int64_t k = 0; k < h; k++) {
+        int64_t l = h - k;
+        double xr = x[2 * k * xs], xi = k ? x[2 * k * xs + 1] : 0.0;
+        double yr = x[2 * l * xs], yi = (l == h) ? 0.0 : x[2 * l * xs + 1];
+        double ar = xr + yr, ai = xi - yi;
+        double dr = xr - yr, di = xi + yi;
+        double wr = w[2 * k], wi = -w[2 * k + 1];   /* conj */
+        double tr = wr * dr - wi * di, ti = wr * di + wi * dr;
+        z[2 * k * zs] = ar - ti;
+        z[2 * k * zs + 1] = ai + tr;
+    }
 }
 
 int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
@@ -541,6 +867,40 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
         return PS_ECAPACITY;
     int64_t n = plan->n, nout = n / 2 + 1;
     double *line = work, *cw = work + 2 * n + 2;
+    if (n % 2 == 0 && plan->c->m == 0 && is_axis != 1 && plan->block > 1) {
+        /* blocked: gather nb packed lines interleaved, transform, post-pass */
+        int64_t h = n / 2, B = plan->block, nl = outer * inner;
+        double *A = work, *T = work + 2 * B * h;
+        int64_t off[FFT_MAX_BLOCK];
+        for (int64_t l0 = 0; l0 < nl; l0 += B) {
+            int64_t nb = nl - l0 < B ? nl - l0 : B;
+            int even = line_offsets(l0, nb, inner, is_outer, is_inner, off);
+            if (even && is_inner == 1) {
+                const double *s = in + off[0];
+                for (int64_t j = 0; j < h; j++) {
+                    const double *s0 = s + 2 * j * is_axis, *s1 = s0 + is_axis;
+                    double *a = A + 2 * nb * j;
+                    for (int64_t b = 0; b < nb; b++) {
+                        a[2 * b] = s0[b];
+                        a[2 * b + 1] = s1[b];
+                    }
+                }
+            } else {
+                for (int64_t j = 0; j < h; j++)
+                    for (int64_t b = 0; b < nb; b++) {
+                        const double *s = in + off[b] + 2 * j * is_axis;
+                        A[2 * (b + nb * j)] = s[0];
+                        A[2 * (b + nb * j) + 1] = s[is_axis];
+                    }
+            }
+            cdirect(plan->c, nb, A, A, T, 1.0);
+            line_offsets(l0, nb, inner, os_outer, os_inner, off);
+            for (int64_t b = 0; b < nb; b++)
+                r2c_post(h, A + 2 * b, nb, out + 2 * off[b], os_axis, plan->rtw,
+                         scale);
+        }
+        return PS_OK;
+    }
     for (int64_t o = 0; o < outer; o++)
         for (int64_t i = 0; i < inner; i++) {
             const double *src = in + o * is_outer + i * is_inner;
@@ -558,34 +918,19 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                 continue;
             }
             int64_t h = n / 2;
+            if (plan->c->m == 0 && is_axis == 1) {
+                /* the packed line is the input itself: no gather */
+                double *z = (os_axis == 1) ? dst : line;
+                cdirect(plan->c, 1, src, z, cw, 1.0);
+                r2c_post(h, z, 1, dst, os_axis, plan->rtw, scale);
+                continue;
+            }
             for (int64_t j = 0; j < h; j++) {
                 line[2 * j] = src[2 * j * is_axis];
                 line[2 * j + 1] = src[(2 * j + 1) * is_axis];
             }
             cexec(plan->c, line, cw, -1);
-            line[2 * h] = line[0];
-            line[2 * h + 1] = line[1];
-            const double *w = plan->rtw;
-            /* E = (Z_k + conj Z_{h-k}) / 2, O = (Z_k - conj Z_{h-k}) / 2i,
-             * X_k = E + w^k O; pairs (k, h-k) are done together so the
-             * line can be overwritten in place. */
-            for (int64_t k = 0; 2 * k <= h; k++) {
-                int64_t l = h - k;
-                double zr = line[2 * k], zi = line[2 * k + 1];
-                double yr = line[2 * l], yi = line[2 * l + 1];
-                double er = 0.5 * (zr + yr), ei = 0.5 * (zi - yi);
-                double or_ = 0.5 * (zi + yi), oi = -0.5 * (zr - yr);
-                double wr = w[2 * k], wi = w[2 * k + 1];
-                double xkr = er + wr * or_ - wi * oi, xki = ei + wr * oi + wi * or_;
-                /* for l: E_l = conj E_k, O_l = conj O_k */
-                double wlr = w[2 * l], wli = w[2 * l + 1];
-                double xlr = er + wlr * or_ + wli * oi;
-                double xli = -ei - wlr * oi + wli * or_;
-                dst[2 * k * os_axis] = scale * xkr;
-                dst[2 * k * os_axis + 1] = scale * xki;
-                dst[2 * l * os_axis] = scale * xlr;
-                dst[2 * l * os_axis + 1] = scale * xli;
-            }
+            r2c_post(h, line, 1, dst, os_axis, plan->rtw, scale);
         }
     return PS_OK;
 }
@@ -604,6 +949,38 @@ int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
         return PS_ECAPACITY;
     int64_t n = plan->n;
     double *line = work, *cw = work + 2 * n + 2;
+    if (n % 2 == 0 && plan->c->m == 0 && os_axis != 1 && plan->block > 1) {
+        int64_t h = n / 2, B = plan->block, nl = outer * inner;
+        double *A = work, *T = work + 2 * B * h;
+        int64_t off[FFT_MAX_BLOCK];
+        for (int64_t l0 = 0; l0 < nl; l0 += B) {
+            int64_t nb = nl - l0 < B ? nl - l0 : B;
+            line_offsets(l0, nb, inner, is_outer, is_inner, off);
+            for (int64_t b = 0; b < nb; b++)
+                c2r_pre(h, in + 2 * off[b], is_axis, A + 2 * b, nb, plan->rtw);
+            cdirect(plan->c, nb, A, A, T, -1.0);
+            int even = line_offsets(l0, nb, inner, os_outer, os_inner, off);
+            if (even && os_inner == 1) {
+                double *d = out + off[0];
+                for (int64_t j = 0; j < h; j++) {
+                    double *d0 = d + 2 * j * os_axis, *d1 = d0 + os_axis;
+                    const double *a = A + 2 * nb * j;
+                    for (int64_t b = 0; b < nb; b++) {
+                        d0[b] = scale * a[2 * b];
+                        d1[b] = scale * a[2 * b + 1];
+                    }
+                }
+            } else {
+                for (int64_t j = 0; j < h; j++)
+                    for (int64_t b = 0; b < nb; b++) {
+                        double *d = out + off[b] + 2 * j * os_axis;
+                        d[0] = scale * A[2 * (b + nb * j)];
+                        d[os_axis] = scale * A[2 * (b + nb * j) + 1];
+                    }
+            }
+        }
+        return PS_OK;
+    }
     for (int64_t o = 0; o < outer; o++)
         for (int64_t i = 0; i < inner; i++) {
             const double *src = in + 2 * (o * is_outer + i * is_inner);
@@ -625,19 +1002,14 @@ int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                 continue;
             }
             int64_t h = n / 2;
-            const double *w = plan->rtw;
-            /* Z_k = (X_k + conj X_{h-k}) + i conj(w^k) (X_k - conj X_{h-k});
-             * the imaginary parts of X_0 and X_h are ignored (Hermitian). */
-            for (int64_t k = 0; k < h; k++) {
-                int64_t l = h - k;
-                double xr = src[2 * k * is_axis], xi = k ? src[2 * k * is_axis + 1] : 0.0;
-                double yr = src[2 * l * is_axis], yi = (l == h) ? 0.0 : src[2 * l * is_axis + 1];
-                double ar = xr + yr, ai = xi - yi;
-                double dr = xr - yr, di = xi + yi;
-                double wr = w[2 * k], wi = -w[2 * k + 1];   /* conj */
-                double tr = wr * dr - wi * di, ti = wr * di + wi * dr;
-                line[2 * k] = ar - ti;
-                line[2 * k + 1] = ai + tr;
+            c2r_pre(h, src, is_axis, line, 1, plan->rtw);
+            if (plan->c->m == 0 && os_axis == 1) {
+                /* the packed output line is dst itself */
+                cdirect(plan->c, 1, line, dst, cw, -1.0);
+                if (scale != 1.0)
+                    for (int64_t j = 0; j < n; j++)
+                        dst[j] *= scale;
+                continue;
             }
             cexec(plan->c, line, cw, +1);
             for (int64_t j = 0; j < h; j++) {
