@@ -1,0 +1,736 @@
+"""pysmooth against its peers, in one run (issue 7's "one benchmark command").
+
+    python benchmarks/run.py                 # full run (~1M and ~4M vertices)
+    python benchmarks/run.py --quick         # bunny only, tiny FFTs: a CI smoke test
+    python benchmarks/run.py --only taubin,vtk --repeats 3 --json out.json
+
+Prints tables (medians of several repeats, after a warm-up call) and writes
+every number to a JSON file (default benchmarks/results.json).  Progress
+goes to stderr.  A peer that is not installed is reported, never raised.
+Nothing is asserted: CI checks that this runs, never its timings.
+See benchmarks/README.md for the columns and the bytes-moved bound.
+"""
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import traceback
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+sys.path.insert(0, os.path.dirname(HERE))  # run from a checkout without installing
+
+import pysmooth  # noqa: E402
+from pysmooth.meshes import bbox_diagonal, sample_mesh_path  # noqa: E402
+
+import _peers  # noqa: E402
+from _peers import NOT_INSTALLED, optional, version  # noqa: E402
+
+SECTIONS = ("taubin", "vtk", "analysis", "fft", "bound", "scaling")
+LAM, MU, STEPS = 0.5, -0.53, 10
+VTK_DEGREE, VTK_PASS_BAND = 20, 0.1
+
+
+# ---------------------------------------------------------------- helpers
+def log(msg):
+    print(f"[{time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
+
+
+def timed(fn, repeats, setup=None, warmup=1):
+    """Median wall time of fn (fn(setup()) when setup is given), after
+    `warmup` untimed calls.  Returns (median seconds, last result)."""
+    out = None
+    for _ in range(warmup):
+        out = fn(setup()) if setup else fn()
+    times = []
+    for _ in range(max(1, repeats)):
+        arg = setup() if setup else None
+        t0 = time.perf_counter()
+        out = fn(arg) if setup else fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def distance(A, B, diag):
+    """(max, RMS) vertex distance as fractions of the bbox diagonal."""
+    d = np.linalg.norm(np.asarray(A, float) - np.asarray(B, float), axis=1)
+    return float(d.max() / diag), float(np.sqrt(np.mean(d * d)) / diag)
+
+
+def fmt_t(t):
+    if t is None:
+        return "-"
+    if t >= 1:
+        return f"{t:.3f} s"
+    if t >= 1e-3:
+        return f"{t * 1e3:.2f} ms"
+    return f"{t * 1e6:.1f} us"
+
+
+def fmt_x(r):
+    return "-" if r is None or not np.isfinite(r) else f"{r:.2f}x"
+
+
+def fmt_d(dm):
+    return "-" if dm is None else f"{dm[0]:.1e} / {dm[1]:.1e}"
+
+
+class Table:
+    """A terminal table; rows are printed when the table is shown."""
+
+    def __init__(self, title, columns, widths):
+        self.title, self.columns, self.widths = title, columns, widths
+        self.rows = []
+
+    def add(self, *cells):
+        self.rows.append([str(c) for c in cells])
+
+    def show(self):
+        print()
+        print(self.title)
+        line = "  " + " ".join(f"{c:<{w}s}" if i == 0 else f"{c:>{w}s}"
+                               for i, (c, w) in enumerate(zip(self.columns, self.widths)))
+        print(line)
+        print("  " + "-" * (len(line) - 2))
+        for r in self.rows:
+            print("  " + " ".join(f"{c:<{w}s}" if i == 0 else f"{c:>{w}s}"
+                                  for i, (c, w) in enumerate(zip(r, self.widths))))
+        sys.stdout.flush()
+
+
+def copy_bandwidth(nbytes, repeats):
+    """Bytes per second of a numpy copy of nbytes, read + write counted."""
+    src = np.ones(nbytes // 8)
+    dst = np.empty_like(src)
+    t, _ = timed(lambda: np.copyto(dst, src), repeats)
+    return 2 * src.nbytes / t
+
+
+def pass_bound_bytes(n, nnz, d=3, itemsize=8):
+    """The minimal traffic of one mat-vec pass over a uniform-weight CSR:
+    row pointers (int64), column indices (int32), the (n, d) signal read
+    once and written once."""
+    return 8 * (n + 1) + 4 * nnz + 2 * d * itemsize * n
+
+
+# ---------------------------------------------------------------- inputs
+class Meshes:
+    """The benchmark meshes, built with pymeshlab on first use."""
+
+    SPECS = {
+        "bunny": ("the bunny (pymeshlab sample)", None),
+        "sphere655k": ("create_sphere(subdiv=8)", None),
+        "bunny1M": ("bunny, midpoint subdivision x3 (threshold 0.0016)", (3, 0.0016)),
+        "bunny4M": ("bunny, midpoint subdivision x4 (threshold 0.0008)", (4, 0.0008)),
+    }
+
+    def __init__(self):
+        self.cache = {}
+
+    def get(self, name):
+        if name not in self.cache:
+            import pymeshlab
+
+            log(f"building mesh {name} ...")
+            t0 = time.perf_counter()
+            ms = pymeshlab.MeshSet()
+            if name == "sphere655k":
+                ms.create_sphere(subdiv=8)
+            else:
+                ms.load_new_mesh(sample_mesh_path("bunny.obj"))
+                sub = self.SPECS[name][1]
+                if sub:
+                    ms.meshing_surface_subdivision_midpoint(
+                        iterations=sub[0], threshold=pymeshlab.PureValue(sub[1]))
+            m = ms.current_mesh()
+            V = np.ascontiguousarray(m.vertex_matrix(), dtype=np.float64)
+            F = np.ascontiguousarray(m.face_matrix(), dtype=np.int32)
+            del ms
+            log(f"  {name}: {len(V)} vertices, {len(F)} faces ({time.perf_counter() - t0:.1f} s)")
+            self.cache[name] = (V, F)
+        return self.cache[name]
+
+    def drop(self, name):
+        self.cache.pop(name, None)
+
+
+# ---------------------------------------------------------------- sections
+def section_taubin(ctx):
+    """lambda|mu, 10 steps: pysmooth against pymeshlab, trimesh, Open3D, scipy."""
+    V, F = ctx.meshes.get(ctx.main_mesh)
+    n, diag, R = len(V), bbox_diagonal(V), ctx.repeats
+    res = {"mesh": ctx.main_mesh, "n": n, "steps": STEPS, "lam": LAM, "mu": MU, "peers": {}}
+    design = pysmooth.taubin(lam=LAM, mu=MU, steps=STEPS)
+    passes = design.degree
+
+    log("taubin: pysmooth")
+    rows = {}
+    for rule in ("meshlab", "graph", "inverse_length"):
+        kw = dict(weights="inverse_length") if rule == "inverse_length" else dict(boundary=rule)
+        t_build, L = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, **kw), R)
+        t_filt, Y = timed(lambda: pysmooth.filter(L, V, design), R)
+        rows[rule] = dict(build=t_build, filter=t_filt, total=t_build + t_filt,
+                          per_pass=t_filt / passes, result=Y)
+    with pysmooth.num_threads(1):  # robust to a loaded machine; pymeshlab is single-threaded
+        t_build, L = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab"), R)
+        t_filt, Y = timed(lambda: pysmooth.filter(L, V, design), R)
+    rows["meshlab_1thread"] = dict(build=t_build, filter=t_filt, total=t_build + t_filt,
+                                   per_pass=t_filt / passes, result=Y)
+    ours = rows
+
+    peers = {}
+    # pymeshlab, on a MeshSet already holding the mesh (MeshLab boundary rule)
+    pymeshlab = optional("pymeshlab")
+    if pymeshlab is None:
+        peers["pymeshlab"] = NOT_INSTALLED
+    else:
+        log("taubin: pymeshlab")
+
+        def fresh():
+            ms = pymeshlab.MeshSet()
+            ms.add_mesh(pymeshlab.Mesh(V, F))
+            return ms
+
+        def run(ms):
+            ms.apply_coord_taubin_smoothing(lambda_=LAM, mu=MU, stepsmoothnum=STEPS)
+            return ms.current_mesh().vertex_matrix()
+
+        t, Y = timed(run, R, setup=fresh)
+        peers["pymeshlab"] = dict(total=t, build=None, per_pass=t / passes, vs="meshlab",
+                                  diff=distance(Y, ours["meshlab"]["result"], diag),
+                                  call="apply_coord_taubin_smoothing(lambda_=0.5, mu=-0.53, stepsmoothnum=10)")
+    # trimesh: one iteration is one pass, nu = -mu
+    trimesh = optional("trimesh")
+    if trimesh is None:
+        peers["trimesh"] = NOT_INSTALLED
+    else:
+        log("taubin: trimesh")
+        import trimesh.smoothing as tsm
+
+        t_build, Lt = timed(lambda: tsm.laplacian_calculation(_peers.trimesh_mesh(trimesh, V, F)),
+                            max(1, R // 2))
+
+        def run_tm(_):
+            m = _peers.trimesh_mesh(trimesh, V, F)
+            tsm.filter_taubin(m, lamb=LAM, nu=-MU, iterations=passes)
+            return np.asarray(m.vertices)
+
+        def run_tm_op(m):
+            tsm.filter_taubin(m, lamb=LAM, nu=-MU, iterations=passes, laplacian_operator=Lt)
+            return np.asarray(m.vertices)
+
+        t_total, Y = timed(run_tm, max(1, R // 2), setup=lambda: None)
+        t_filt, _ = timed(run_tm_op, R, setup=lambda: _peers.trimesh_mesh(trimesh, V, F))
+        peers["trimesh"] = dict(total=t_total, build=t_build, per_pass=t_filt / passes, vs="graph",
+                                diff=distance(Y, ours["graph"]["result"], diag),
+                                call=f"filter_taubin(lamb=0.5, nu=0.53, iterations={passes})")
+    # Open3D: inverse-distance weights, recomputed from the current positions
+    o3d = optional("open3d")
+    if o3d is None:
+        peers["open3d"] = NOT_INSTALLED
+    else:
+        log("taubin: open3d")
+
+        def run_o3d(_):
+            m = _peers.open3d_mesh(o3d, V, F)
+            return np.asarray(m.filter_smooth_taubin(number_of_iterations=STEPS,
+                                                     lambda_filter=LAM, mu=MU).vertices)
+
+        def pre_o3d():
+            m = _peers.open3d_mesh(o3d, V, F)
+            m.compute_adjacency_list()
+            return m
+
+        t_total, Y = timed(run_o3d, R, setup=lambda: None)
+        t_filt, _ = timed(lambda m: m.filter_smooth_taubin(number_of_iterations=STEPS,
+                                                           lambda_filter=LAM, mu=MU), R, setup=pre_o3d)
+        peers["open3d"] = dict(total=t_total, build=t_total - t_filt, per_pass=t_filt / passes,
+                               vs="inverse_length", diff=distance(Y, ours["inverse_length"]["result"], diag),
+                               call="filter_smooth_taubin(number_of_iterations=10, lambda_filter=0.5, mu=-0.53)")
+    # plain scipy.sparse
+    if optional("scipy.sparse") is None:
+        peers["scipy.sparse"] = NOT_INSTALLED
+    else:
+        log("taubin: scipy.sparse")
+        t_build, W = timed(lambda: _peers.scipy_operator(n, F), R)
+        t_filt, Y = timed(lambda: _peers.scipy_taubin(W, V, design.factors), R)
+        peers["scipy.sparse"] = dict(total=t_build + t_filt, build=t_build, per_pass=t_filt / passes,
+                                     vs="graph", diff=distance(Y, ours["graph"]["result"], diag),
+                                     call="W = D^-1 A (csr); Y += s (W @ Y - Y) per pass")
+
+    tab = Table(f"lambda|mu, {STEPS} steps (lam {LAM}, mu {MU}) on {ctx.main_mesh}, {n} vertices, "
+                f"{pysmooth.get_num_threads()} threads; ratio = peer / pysmooth (>1: pysmooth faster)",
+                ["implementation", "end to end", "build", "per pass", "e2e ratio", "pass ratio",
+                 "max / RMS diff (bbox)"], [38, 11, 10, 10, 9, 10, 22])
+    labels = {"meshlab": 'pysmooth boundary="meshlab"', "graph": 'pysmooth boundary="graph"',
+              "meshlab_1thread": 'pysmooth boundary="meshlab" 1 thread',
+              "inverse_length": 'pysmooth weights="inverse_length"'}
+    for rule, r in ours.items():
+        tab.add(labels[rule], fmt_t(r["total"]), fmt_t(r["build"]), fmt_t(r["per_pass"]), "", "", "")
+    for name, p in peers.items():
+        if not isinstance(p, dict):
+            tab.add(name, p, "", "", "", "", "")
+            continue
+        ref = ours[p["vs"]]
+        p["ratio_total"] = p["total"] / ref["total"]
+        p["ratio_pass"] = p["per_pass"] / ref["per_pass"]
+        tab.add(f"{name} (vs {p['vs']})", fmt_t(p["total"]), fmt_t(p["build"]), fmt_t(p["per_pass"]),
+                fmt_x(p["ratio_total"]), fmt_x(p["ratio_pass"]), fmt_d(p["diff"]))
+        if name == "pymeshlab":
+            one = ours["meshlab_1thread"]
+            p["ratio_total_1thread"] = p["total"] / one["total"]
+            p["ratio_pass_1thread"] = p["per_pass"] / one["per_pass"]
+            tab.add("pymeshlab (vs meshlab 1 thread)", "", "", "", fmt_x(p["ratio_total_1thread"]),
+                    fmt_x(p["ratio_pass_1thread"]), "")
+    tab.show()
+    print("  end to end: pysmooth = operator build + filter from numpy arrays; pymeshlab = the filter "
+          "call on a MeshSet already holding the mesh.\n  Open3D's weights are inverse edge lengths "
+          "recomputed from the moving vertices (nonlinear); its diff is against pysmooth's fixed "
+          "inverse-length operator.")
+    for r in ours.values():
+        r.pop("result")
+    res["pysmooth"] = ours
+    res["peers"] = peers
+    return res
+
+
+def _vtk_threads(vtk, n):
+    vtk.vtkSMPTools.SetBackend("STDThread")
+    vtk.vtkSMPTools.Initialize(n)
+    return int(vtk.vtkSMPTools.GetEstimatedNumberOfThreads())
+
+
+def section_vtk(ctx):
+    """Windowed Chebyshev smoothing against VTK's windowed sinc, and PyGSP."""
+    vtk = optional("vtk")
+    res = {}
+    V, F = ctx.meshes.get(ctx.main_mesh)
+    n, diag, R = len(V), bbox_diagonal(V), ctx.repeats
+    res.update(mesh=ctx.main_mesh, n=n, degree=VTK_DEGREE, pass_band=VTK_PASS_BAND)
+    if vtk is None:
+        print("\nVTK windowed sinc: not installed")
+        res["vtk"] = NOT_INSTALLED
+        return res
+    log("vtk: measuring VTK's response on a 642-vertex sphere")
+    k, fv = _peers.vtk_measured_response(vtk, pysmooth, degree=VTK_DEGREE, pass_band=VTK_PASS_BAND)
+    theta_c, fit_err = _peers.fit_nuttall_cutoff(k, fv, VTK_DEGREE)
+    c = _peers.nuttall_sinc_coefficients(VTK_DEGREE, theta_c)
+    mirror = pysmooth.design.chebyshev(c, kmax=4.0)
+    kk = np.linspace(0.0, 2.0, 4001)
+    fm = mirror.response(kk)
+    ripple = float(max(1e-3, np.abs(fm[kk <= VTK_PASS_BAND] - 1).max()))
+    attenuation = 0.01
+    above = np.nonzero(np.abs(fm) > attenuation)[0]
+    k_stop = float(kk[min(above[-1] + 1, kk.size - 1)])
+    info = dict(measured_dc_gain=float(fv[0]), theta_c=theta_c, fit_max_error=fit_err,
+                response_at={f"{x:g}": float(mirror.response(x)) for x in (0.1, 0.25, 0.5, 1.0, 1.5)},
+                spec=dict(k_pb=VTK_PASS_BAND, ripple=ripple, k_stop=k_stop, attenuation=attenuation))
+    res["vtk_response"] = info
+    print(f"\nVTK vtkWindowedSincPolyDataFilter (NumberOfIterations {VTK_DEGREE}, PassBand {VTK_PASS_BAND}, "
+          f"window {vtk.vtkWindowedSincPolyDataFilter().GetWindowFunction()} = Nuttall):")
+    print(f"  measured on a sphere's eigenvectors: f(0) = {fv[0]:.7f} (not 1); matches a Nuttall-windowed "
+          f"sinc in t = 1 - k/2 cut at theta = {theta_c:.5f} rad\n  (max error {fit_err:.1e}); "
+          "f(k) at k = 0.1, 0.25, 0.5, 1, 1.5: "
+          + ", ".join(f"{v:.4f}" for v in info["response_at"].values()))
+    print(f"  its spec: |f - 1| <= {ripple:.2e} on [0, {VTK_PASS_BAND}], |f| <= {attenuation} on "
+          f"[{k_stop:.3f}, 2]")
+
+    designs = {"mirror (same polynomial, N=20)": mirror}
+    lowpass = optional("pysmooth.lowpass")
+    if lowpass is not None and hasattr(lowpass, "lowpass"):
+        try:
+            d = lowpass.lowpass(k_pb=VTK_PASS_BAND, k_stop=k_stop, ripple=ripple,
+                                attenuation=attenuation, method="minimax")
+            designs[f"same spec, minimax N={d.degree}"] = d
+        except Exception as exc:
+            res["spec_design"] = f"failed: {exc}"
+    else:
+        res["spec_design"] = "pysmooth.lowpass not available"
+
+    # VTK with boundary smoothing off fixes boundary vertices: pysmooth boundary="fixed"
+    L = pysmooth.Laplacian.from_mesh(V, F, boundary="fixed")
+    log("vtk: building polydata")
+    t_pd, pd = timed(lambda: _peers.vtk_polydata(vtk, V, F), 1, warmup=0)
+    res["vtk_polydata_from_numpy"] = t_pd
+    tab = Table(f"windowed sinc, degree {VTK_DEGREE}, on {ctx.main_mesh} ({n} vertices; boundary vertices "
+                f"fixed); ratio = VTK / pysmooth", ["implementation", "threads", "time", "ratio",
+                                                     "max / RMS diff to VTK (bbox)"], [50, 7, 10, 8, 28])
+    runs = {}
+    for nt in (1, 2):
+        log(f"vtk: {nt} thread(s)")
+        got = _vtk_threads(vtk, nt)
+
+        def run_vtk():
+            f = _peers.vtk_windowed_sinc(vtk, pd, degree=VTK_DEGREE, pass_band=VTK_PASS_BAND)
+            f.Update()
+            return f
+
+        t_v, f = timed(run_vtk, R)
+        Yv = _peers.vtk_points(f)
+        del f
+        runs[f"vtk_{nt}"] = dict(time=t_v, threads_reported=got)
+        tab.add("VTK vtkWindowedSincPolyDataFilter", str(nt), fmt_t(t_v), "", "")
+        for name, d in designs.items():
+            with pysmooth.num_threads(nt):
+                t_p, Yp = timed(lambda: pysmooth.filter(L, V, d), R)
+            dm = distance(Yp, Yv, diag)
+            runs[f"pysmooth {name} {nt}"] = dict(time=t_p, ratio=t_v / t_p, diff=dm, degree=d.degree)
+            tab.add(f"pysmooth {name}", str(nt), fmt_t(t_p), fmt_x(t_v / t_p), fmt_d(dm))
+    _vtk_threads(vtk, 2)
+
+    pygsp = optional("pygsp")
+    if pygsp is None:
+        runs["pygsp"] = NOT_INSTALLED
+        tab.add("PyGSP", "", NOT_INSTALLED, "", "")
+    else:
+        log("vtk: PyGSP (Graph build, then Chebyshev filtering)")
+        # same filter on the same graph: uniform K = D^-1/2 Lsym D^1/2, so
+        # f(K) x = D^-1/2 f(Lsym) D^1/2 x with PyGSP's normalized Laplacian
+        Lg = pysmooth.Laplacian.from_mesh(V, F)
+        A = _peers.adjacency(n, F)
+        sq = np.sqrt(np.asarray(A.sum(axis=1)).ravel())
+        t_g, G = timed(lambda: pygsp.graphs.Graph(A, lap_type="normalized"), 1, warmup=0)
+        G._lmax = 2.0  # the exact bound of a normalized Laplacian; no estimate needed
+        filt = pygsp.filters.Filter(G, lambda x: mirror.response(x))
+        t_f, Yg = timed(lambda: filt.filter(V * sq[:, None], method="chebyshev", order=VTK_DEGREE),
+                        max(1, R // 2))
+        Yg = np.asarray(Yg).reshape(n, 3) / sq[:, None]
+        t_p, Yp = timed(lambda: pysmooth.filter(Lg, V, mirror), R)
+        dm = distance(Yg, Yp, diag)
+        runs["pygsp"] = dict(graph_build=t_g, time=t_f, pysmooth=t_p, ratio=t_f / t_p, diff=dm)
+        tab.add(f"PyGSP chebyshev order {VTK_DEGREE} (graph build {fmt_t(t_g)})", "default", fmt_t(t_f),
+                "", "")
+        tab.add("pysmooth mirror, boundary=graph", str(pysmooth.get_num_threads()), fmt_t(t_p),
+                fmt_x(t_f / t_p), fmt_d(dm) + " (to PyGSP)")
+    tab.show()
+    print("  mirror: pysmooth.design.chebyshev(Nuttall-windowed sinc coefficients, kmax=4), the polynomial "
+          "VTK applies; same spec: pysmooth.lowpass with VTK's measured pass-band ripple and stop band.")
+    res["runs"] = runs
+    return res
+
+
+def section_analysis(ctx):
+    """Operator build, spectrum estimate and denoise on ~1M vertices."""
+    V, F = ctx.meshes.get(ctx.main_mesh)
+    n, R = len(V), max(1, ctx.repeats // 2)
+    res = {"mesh": ctx.main_mesh, "n": n}
+    tab = Table(f"analysis on {ctx.main_mesh} ({n} vertices, {pysmooth.get_num_threads()} threads)",
+                ["step", "time", "per vertex"], [52, 10, 12])
+    for label, kw in (("Laplacian.from_mesh (uniform, graph)", {}),
+                      ('Laplacian.from_mesh (boundary="meshlab")', dict(boundary="meshlab")),
+                      ("Laplacian.from_mesh (cotangent)", dict(weights="cotangent")),
+                      ("Laplacian.from_mesh (uniform, reorder=False)", dict(reorder=False))):
+        log(f"analysis: {label}")
+        t, _ = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, **kw), ctx.repeats)
+        res[label] = t
+        tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
+    L = pysmooth.Laplacian.from_mesh(V, F)
+    spectrum = optional("pysmooth.spectrum")
+    for label, call in (("spectrum.spectrum(L, V) (defaults)", lambda: spectrum.spectrum(L, V)),
+                        ("spectrum.estimate_kmax(L)", lambda: spectrum.estimate_kmax(L))):
+        if spectrum is None or not hasattr(spectrum, label.split("(")[0].split(".")[1]):
+            res[label] = "not available"
+            tab.add(label, "not available", "")
+            continue
+        log(f"analysis: {label}")
+        try:
+            t, _ = timed(call, R, warmup=0 if n > 100_000 else 1)
+            res[label] = t
+            tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
+        except Exception as exc:
+            res[label] = f"failed: {exc}"
+            tab.add(label, "failed", "")
+            log(f"  failed: {exc!r}")
+    denoise = optional("pysmooth.denoise")
+    label = "denoise.denoise(L, V + noise)"
+    if denoise is None or not hasattr(denoise, "denoise"):
+        res[label] = "not available"
+        tab.add(label, "not available", "")
+    else:
+        log(f"analysis: {label}")
+        rng = np.random.default_rng(0)
+        X = V + rng.normal(scale=1e-3 * bbox_diagonal(V), size=V.shape)
+        try:
+            t, _ = timed(lambda: denoise.denoise(L, X), R, warmup=0 if n > 100_000 else 1)
+            res[label] = t
+            tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
+        except Exception as exc:
+            res[label] = f"failed: {exc}"
+            tab.add(label, "failed", "")
+            log(f"  failed: {exc!r}")
+    tab.show()
+    return res
+
+
+def section_fft(ctx):
+    """FFT against numpy.fft, scipy.fft, pyfftw; B-spline prefilter against ndimage."""
+    from pysmooth import fft as pf, spline
+
+    rng = np.random.default_rng(0)
+    if ctx.quick:
+        sizes = [2 ** 10, 2 ** 12, 4099]
+    else:
+        sizes = [2 ** e for e in range(10, 21, 2)] + [2 ** 20, 1000003]
+        sizes = sorted(set(sizes))
+    scipy_fft = optional("scipy.fft")
+    pyfftw = optional("pyfftw")
+    if pyfftw is not None:
+        try:
+            import pyfftw.builders  # noqa: F401
+        except Exception:
+            pyfftw = None
+    res = {"fft": [], "spline": []}
+    tab = Table("FFT (complex, float64): median time; ratio = pysmooth / peer (<1: pysmooth faster); "
+                "pyfftw 1 thread, FFTW_MEASURE (powers of 2) / FFTW_ESTIMATE (others), planning apart",
+                ["n", "pysmooth", "numpy.fft", "scipy.fft", "pyfftw", "plan", "/numpy", "/scipy", "/pyfftw"],
+                [9, 10, 10, 10, 10, 10, 7, 7, 8])
+    for n in sizes:
+        log(f"fft: n = {n}")
+        x = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+        reps = max(ctx.repeats, min(50, int(4e6 / n)))
+        row = {"n": n}
+        row["pysmooth"], _ = timed(lambda: pf.fft(x), reps)
+        row["numpy"], _ = timed(lambda: np.fft.fft(x), reps)
+        row["scipy"] = timed(lambda: scipy_fft.fft(x), reps)[0] if scipy_fft else NOT_INSTALLED
+        if pyfftw is None:
+            row["pyfftw"], row["pyfftw_plan"] = NOT_INSTALLED, None
+        else:
+            t0 = time.perf_counter()
+            effort = "FFTW_MEASURE" if n & (n - 1) == 0 else "FFTW_ESTIMATE"
+            plan = pyfftw.builders.fft(x.copy(), planner_effort=effort, threads=1)
+            row["pyfftw_plan"] = time.perf_counter() - t0
+            row["pyfftw"], _ = timed(lambda: plan(x), reps)
+        res["fft"].append(row)
+
+        def ratio(key):
+            v = row[key]
+            return fmt_x(row["pysmooth"] / v) if isinstance(v, float) else "-"
+
+        tab.add(str(n), fmt_t(row["pysmooth"]), fmt_t(row["numpy"]),
+                fmt_t(row["scipy"]) if isinstance(row["scipy"], float) else row["scipy"],
+                fmt_t(row["pyfftw"]) if isinstance(row["pyfftw"], float) else row["pyfftw"],
+                fmt_t(row["pyfftw_plan"]), ratio("numpy"), ratio("scipy"), ratio("pyfftw"))
+    tab.show()
+
+    ndimage = optional("scipy.ndimage")
+    tab = Table("periodic cubic B-spline prefilter: ratio = scipy.ndimage / pysmooth (>1: pysmooth faster)",
+                ["case", "pysmooth", "ndimage", "ratio", "max diff"], [44, 10, 10, 8, 9])
+    n1 = 2 ** 16 if ctx.quick else 2 ** 20
+    side = 256 if ctx.quick else 1024
+    cases = [(f"1-D {n1}", rng.standard_normal(n1)), (f"2-D {side}x{side}", rng.standard_normal((side, side)))]
+    for label, x in cases:
+        log(f"spline: {label}")
+        for method in ("recursive", "fft"):
+            t_p, yp = timed(lambda: spline.interpolate(x, degree=3, boundary="periodic", method=method),
+                            ctx.repeats)
+            if ndimage is None:
+                tab.add(f"{label} {method}", fmt_t(t_p), NOT_INSTALLED, "", "")
+                res["spline"].append(dict(case=label, method=method, pysmooth=t_p, ndimage=NOT_INSTALLED))
+                continue
+            t_s, ys = timed(lambda: ndimage.spline_filter(x, order=3, mode="grid-wrap"), ctx.repeats)
+            err = float(np.abs(yp - ys).max())
+            res["spline"].append(dict(case=label, method=method, pysmooth=t_p, ndimage=t_s,
+                                      ratio=t_s / t_p, max_diff=err))
+            tab.add(f"{label} {method}", fmt_t(t_p), fmt_t(t_s), fmt_x(t_s / t_p), f"{err:.0e}")
+    tab.show()
+    return res
+
+
+def section_bound(ctx):
+    """Each kernel's time per pass against its bytes-moved bound."""
+    V0, F0 = ctx.meshes.get(ctx.main_mesh)
+    n, R = len(V0), ctx.repeats
+    bw = ctx.bandwidth
+    taub = pysmooth.taubin(lam=LAM, mu=MU, steps=STEPS)
+    cheb = pysmooth.window(k_pb=0.1, degree=20)
+    res = {"mesh": ctx.main_mesh, "n": n, "copy_bandwidth": bw, "rows": []}
+    orders = {"as generated": None}
+    log("bound: RCM order")
+    orders["RCM (scipy)"] = _peers.rcm_order(n, F0)
+    orders["random"] = _peers.random_order(n)
+    tab = Table(f"kernels on {ctx.main_mesh} ({n} vertices, (n, 3) signal): time per pass / bound "
+                f"(bound = 8(n+1) + 4 nnz + 2*d*itemsize*n bytes at {bw / 1e9:.1f} GB/s copy bandwidth)",
+                ["vertex order", "reorder", "BFS", "thr", "lambda|mu f64", "x bound", "Cheb f64",
+                 "x bound", "Cheb f32", "x bound", "matvec", "x bound"],
+                [13, 7, 4, 3, 13, 7, 9, 7, 9, 7, 9, 7])
+    for oname, order in orders.items():
+        V, F = (V0, F0) if order is None else _peers.permute_mesh(V0, F0, order)
+        for reorder in (False, "auto"):
+            log(f"bound: {oname}, reorder={reorder}")
+            L = pysmooth.Laplacian.from_mesh(V, F, reorder=reorder)
+            b64 = pass_bound_bytes(n, L.nnz) / bw
+            b32 = pass_bound_bytes(n, L.nnz, itemsize=4) / bw
+            V32 = V.astype(np.float32)
+            for nt in (1, 2):
+                with pysmooth.num_threads(nt):
+                    tp = timed(lambda: pysmooth.filter(L, V, taub), R)[0] / taub.degree
+                    tc = timed(lambda: pysmooth.filter(L, V, cheb), R)[0] / cheb.degree
+                    tc32 = timed(lambda: pysmooth.filter(L, V32, cheb, dtype=np.float32), R)[0] / cheb.degree
+                    tm = timed(lambda: L.matvec(V), R)[0]
+                row = dict(order=oname, reorder=str(reorder), bfs=L.reordered, threads=nt, nnz=L.nnz,
+                           bound_f64=b64, bound_f32=b32, product=tp, chebyshev=tc, chebyshev_f32=tc32,
+                           matvec=tm)
+                res["rows"].append(row)
+                tab.add(oname, str(reorder), "yes" if L.reordered else "no", str(nt), fmt_t(tp),
+                        f"{tp / b64:.2f}", fmt_t(tc), f"{tc / b64:.2f}", fmt_t(tc32), f"{tc32 / b32:.2f}",
+                        fmt_t(tm), f"{tm / b64:.2f}")
+    tab.show()
+    print("  lambda|mu / Cheb: filter time / degree (one pass); matvec: L.matvec(V), a whole call incl. "
+          "the permutation in and out when BFS = yes.\n  Chebyshev degrees also read t_{j-1} and update "
+          "an accumulator: their own minimum traffic is above the one-pass bound.")
+    return res
+
+
+MEM_CHILD = r"""
+import sys, numpy as np
+V = np.load(sys.argv[1]); F = np.load(sys.argv[2])
+import pysmooth
+if sys.argv[3] == "smooth":
+    L = pysmooth.Laplacian.from_mesh(V, F)
+    Y = pysmooth.filter(L, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=10))
+"""
+
+MEM_WRAPPER = r"""
+import resource, subprocess, sys
+subprocess.run([sys.executable, "-c", sys.argv[1]] + sys.argv[2:], check=True)
+print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+"""
+
+
+def peak_memory(V, F):
+    """Peak RSS (bytes) of a child that smooths, minus a child that only
+    loads the arrays (both import pysmooth)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        pv, pf = os.path.join(tmp, "V.npy"), os.path.join(tmp, "F.npy")
+        np.save(pv, V)
+        np.save(pf, F)
+        out = {}
+        for mode in ("load", "smooth"):
+            r = subprocess.run([sys.executable, "-c", MEM_WRAPPER, MEM_CHILD, pv, pf, mode],
+                               capture_output=True, text=True, check=True,
+                               env=dict(os.environ, PYTHONPATH=os.pathsep.join(
+                                   [os.path.dirname(HERE), os.environ.get("PYTHONPATH", "")])))
+            out[mode] = int(r.stdout.split()[-1]) * 1024  # ru_maxrss is in KiB on Linux
+    return out["smooth"] - out["load"], out
+
+
+def section_scaling(ctx):
+    """Time per vertex from the bunny to 4M vertices; peak memory on 1M."""
+    names = ["bunny"] if ctx.quick else ["bunny", "sphere655k", "bunny1M", "bunny4M"]
+    design = pysmooth.taubin(lam=LAM, mu=MU, steps=STEPS)
+    res = {"rows": []}
+    tab = Table(f"scaling: lambda|mu {STEPS} steps, uniform weights, {pysmooth.get_num_threads()} threads; "
+                "ns per vertex (per pass for the filter)",
+                ["mesh", "vertices", "build", "ns/vert", "filter", "ns/vert/pass", "x bound/pass"],
+                [11, 9, 10, 8, 10, 12, 12])
+    for name in names:
+        V, F = ctx.meshes.get(name)
+        n = len(V)
+        log(f"scaling: {name}")
+        R = ctx.repeats if n < 2_000_000 else max(1, ctx.repeats // 2)
+        tb, L = timed(lambda: pysmooth.Laplacian.from_mesh(V, F), R)
+        tf, _ = timed(lambda: pysmooth.filter(L, V, design), R)
+        bound = pass_bound_bytes(n, L.nnz) / ctx.bandwidth
+        per_pass = tf / design.degree
+        res["rows"].append(dict(mesh=name, n=n, build=tb, filter=tf, per_vertex_pass_ns=per_pass / n * 1e9,
+                                build_ns_per_vertex=tb / n * 1e9, x_bound=per_pass / bound))
+        tab.add(name, str(n), fmt_t(tb), f"{tb / n * 1e9:.0f}", fmt_t(tf), f"{per_pass / n * 1e9:.2f}",
+                f"{per_pass / bound:.2f}")
+        if name == "bunny4M":
+            ctx.meshes.drop(name)
+    tab.show()
+    pv = [r["per_vertex_pass_ns"] for r in res["rows"]]
+    if len(pv) > 1:
+        print(f"  filter time per vertex and pass: max / min = {max(pv) / min(pv):.2f} over the meshes")
+    mname = ctx.main_mesh
+    V, F = ctx.meshes.get(mname)
+    log(f"scaling: peak memory on {mname} (child processes)")
+    try:
+        extra, raw = peak_memory(V, F)
+        own = V.nbytes + F.nbytes
+        res["memory"] = dict(mesh=mname, n=len(V), mesh_arrays=own, extra_peak=extra, raw=raw,
+                             multiple=extra / own)
+        print(f"  peak memory of smoothing {mname} ({len(V)} vertices, build + {STEPS} steps): "
+              f"{extra / 2**20:.0f} MiB above a child that only loads the arrays = "
+              f"{extra / own:.2f}x the mesh's own arrays ({own / 2**20:.0f} MiB: V float64 + F int32)")
+    except Exception as exc:
+        res["memory"] = f"failed: {exc}"
+        print(f"  peak memory: failed ({exc})")
+    return res
+
+
+# ---------------------------------------------------------------- main
+class Context:
+    pass
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="bunny only, tiny FFTs, 2 repeats (CI smoke test)")
+    ap.add_argument("--repeats", type=int, default=None, help="timed repeats per case (default 5, quick 2)")
+    ap.add_argument("--json", default=os.path.join(HERE, "results.json"), help="where to write the results")
+    ap.add_argument("--only", default=None, help=f"comma-separated sections of {','.join(SECTIONS)}")
+    args = ap.parse_args(argv)
+    only = SECTIONS if not args.only else tuple(s.strip() for s in args.only.split(","))
+    bad = [s for s in only if s not in SECTIONS]
+    if bad:
+        ap.error(f"unknown section(s) {bad}; choose from {SECTIONS}")
+
+    ctx = Context()
+    ctx.quick = args.quick
+    ctx.repeats = args.repeats or (2 if args.quick else 5)
+    ctx.meshes = Meshes()
+    ctx.main_mesh = "bunny" if args.quick else "bunny1M"
+    log("copy bandwidth")
+    ctx.bandwidth = copy_bandwidth(1 << 26 if args.quick else 1 << 30, 3 if args.quick else 5)
+
+    peers = {}
+    for name in ("pymeshlab", "trimesh", "open3d", "vtk", "pygsp", "pyfftw", "scipy"):
+        mod = optional(name)
+        peers[name] = NOT_INSTALLED if mod is None else str(version(mod))
+    results = dict(
+        machine=dict(platform=platform.platform(), python=platform.python_version(), cpus=os.cpu_count(),
+                     numpy=np.__version__, pysmooth=pysmooth.__version__,
+                     threads=pysmooth.get_num_threads(), copy_bandwidth=ctx.bandwidth),
+        quick=args.quick, repeats=ctx.repeats, peers=peers, sections={})
+    print(f"pysmooth {pysmooth.__version__} benchmark{' (--quick)' if args.quick else ''}: "
+          f"{os.cpu_count()} cpus, {pysmooth.get_num_threads()} kernel threads, median of {ctx.repeats} "
+          f"repeats after a warm-up")
+    print(f"copy bandwidth (numpy copy, read + write counted): {ctx.bandwidth / 1e9:.2f} GB/s")
+    print("peers: " + ", ".join(f"{k} {v}" for k, v in peers.items()))
+
+    def save():
+        with open(args.json, "w") as fh:
+            json.dump(results, fh, indent=1, default=float)
+
+    funcs = dict(taubin=section_taubin, vtk=section_vtk, analysis=section_analysis, fft=section_fft,
+                 bound=section_bound, scaling=section_scaling)
+    for name in only:
+        if name in ("taubin", "vtk", "scaling") and optional("pymeshlab") is None and name != "fft":
+            results["sections"][name] = "pymeshlab not installed: no meshes"
+            print(f"\n{name}: skipped, pymeshlab (which builds the meshes) is not installed")
+            continue
+        log(f"section {name}")
+        t0 = time.perf_counter()
+        try:
+            results["sections"][name] = funcs[name](ctx)
+        except Exception as exc:
+            traceback.print_exc(file=sys.stderr)
+            results["sections"][name] = f"failed: {exc!r}"
+            print(f"\n{name}: failed ({exc!r}); see stderr")
+        log(f"section {name} done in {time.perf_counter() - t0:.1f} s")
+        save()
+    save()
+    print(f"\nresults written to {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
