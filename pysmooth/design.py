@@ -409,3 +409,8 @@ def highpass(*, k_pb, degree, window="hamming", interval="spectrum", kmax=2.0, n
     normalised."""
     kw = dict(degree=degree, window=window, interval=interval, kmax=kmax, normalize=normalize)
     return _linear_design(kw, (k_pb,), (-1.0,), 1.0, f"highpass({window}, k_pb={k_pb:g}, N={degree})")
+
+
+# Specification-driven designs live in their own module; imported last because
+# lowpass.py builds on ChebyshevDesign and window above.
+from .lowpass import SpecificationError, lowpass  # noqa: E402

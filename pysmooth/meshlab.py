@@ -55,6 +55,7 @@ __all__ = [
     "apply_coord_lambda_mu_smoothing", "apply_coord_chebyshev_smoothing",
     "apply_color_lambda_mu_smoothing_per_vertex", "apply_color_chebyshev_smoothing_per_vertex",
     "apply_scalar_lambda_mu_smoothing_per_vertex", "apply_scalar_chebyshev_smoothing_per_vertex",
+    "apply_coord_spectral_denoising",
     "apply_design", "filter_list", "filter_parameter_values", "print_filter_parameter_list",
 ]
 
@@ -177,9 +178,10 @@ def _fixed_mask(mesh, n, selected, fixed):
 
 
 def _run(ms, signal, make_design, *, weights, boundary, selected, fixed, inplace, progress,
-         label, kmax=None):
+         label, kmax=None, transform=None):
     """The common body: design (validated first), copy layer, operator,
-    filter, write back, label."""
+    filter, write back, label.  ``transform(L, X) -> Y`` replaces the fixed
+    design for filters whose gain depends on the signal (make_design None)."""
     _check_meshset(ms)
     selected = _check_bool(selected, "selected")
     inplace = _check_bool(inplace, "inplace")
@@ -193,7 +195,7 @@ def _run(ms, signal, make_design, *, weights, boundary, selected, fixed, inplace
     # parameter errors must surface before a layer is added: validate on the
     # default interval, rebuild below if the operator asks for another one
     first = None if kmax is None else (2.0 if isinstance(kmax, str) else kmax)
-    design = make_design(first)
+    design = make_design(first) if make_design is not None else None
     source_id = ms.current_mesh_id()
     if not inplace:
         ms.generate_copy_of_current_mesh()
@@ -205,11 +207,14 @@ def _run(ms, signal, make_design, *, weights, boundary, selected, fixed, inplace
         V = mesh.vertex_matrix()
         mask = _fixed_mask(mesh, len(V), selected, fixed)
         L = _operator(mesh, V, weights, boundary, mask if mask.any() else None)
-        if kmax is not None:
+        if kmax is not None and design is not None:
             interval = _kmax_for(L, kmax)
             if interval != first:
                 design = make_design(interval)
-        Y = _apply(L, X, design, progress=progress)  # fixed rows come back exactly
+        if transform is not None:
+            Y = transform(L, X)
+        else:
+            Y = _apply(L, X, design, progress=progress)  # fixed rows come back exactly
         _write_signal(ms, Y, signal)
         if not inplace:
             ms.current_mesh().set_label(f"{source.label()} | {label}")
@@ -219,7 +224,8 @@ def _run(ms, signal, make_design, *, weights, boundary, selected, fixed, inplace
             ms.delete_current_mesh()
             ms.set_current_mesh(source_id)
         raise
-    return {"layer_id": layer, "design": design, "degree": design.degree,
+    return {"layer_id": layer, "design": design,
+            "degree": design.degree if design is not None else None,
             "k_pb": getattr(design, "k_pb", None)}
 
 
@@ -434,15 +440,69 @@ def apply_design(ms, design, signal="coord", *, boundary="graph", weights="unifo
 
 
 # ------------------------------------------------------------------ introspection
+def apply_coord_spectral_denoising(ms, noise=None, relative=False, bands=32, degree=256,
+                                   weights="uniform", selected=False, fixed=None, inplace=False):
+    """Parameter-free spectral Wiener denoising of the vertex coordinates
+    (:func:`pysmooth.denoise.denoise`): the power spectrum of the mesh is
+    estimated, the noise floor read off its high-frequency bands, and the
+    gain ``S / (S + N)`` applied as a Chebyshev polynomial of the Laplacian.
+
+    Parameters
+    ----------
+    noise : float or None, default None
+        the noise standard deviation per coordinate, in mesh units (None:
+        estimated from the spectrum).
+    relative : bool, default False
+        ``noise`` is a fraction of the bounding-box diagonal instead.
+    bands : int, default 32
+        bands of the spectrum estimate.
+    degree : int, default 256
+        mat-vecs of the spectrum estimate and degree of the applied gain.
+    weights : str, default "uniform"
+        Laplacian weights: "uniform" (recommended: they do not depend on the
+        noisy geometry), "cotangent", "inverse_length".
+    selected : bool, default False
+        denoise only the selected vertices (the others are fixed).
+    fixed : boolean mask (n,) or vertex indices, default None
+        vertices that must not move (in addition to ``selected``).
+    inplace : bool, default False
+        change the current layer instead of adding a new one.
+
+    The returned dict also holds ``noise`` (the level used, mesh units) and
+    ``noise_relative`` (as a fraction of the bounding-box diagonal).
+    """
+    relative = _check_bool(relative, "relative")
+    if noise is not None and (isinstance(noise, bool) or not np.isfinite(float(noise)) or float(noise) < 0):
+        raise ValueError(f"noise must be a non-negative number or None, got {noise!r}")
+    found = {}
+
+    def transform(L, X):
+        from .denoise import denoise
+
+        diag = float(np.linalg.norm(X.max(axis=0) - X.min(axis=0)))
+        sigma = None if noise is None else float(noise) * (diag if relative else 1.0)
+        Y, found["noise"] = denoise(L, X, noise=sigma, bands=bands, degree=degree)
+        found["noise_relative"] = found["noise"] / diag if diag else 0.0
+        return Y
+
+    label = "spectral_denoising(" + ("auto" if noise is None else f"noise={noise:g}") + ")"
+    out = _run(ms, "coord", None, weights=weights, boundary="graph", selected=selected,
+               fixed=fixed, inplace=inplace, progress=None, label=label, transform=transform)
+    out.update(found)
+    return out
+
+
 _FILTERS = {f.__name__: f for f in (
     apply_coord_lambda_mu_smoothing, apply_coord_chebyshev_smoothing,
     apply_color_lambda_mu_smoothing_per_vertex, apply_color_chebyshev_smoothing_per_vertex,
     apply_scalar_lambda_mu_smoothing_per_vertex, apply_scalar_chebyshev_smoothing_per_vertex,
+    apply_coord_spectral_denoising,
 )}
 
 
 for _f in _FILTERS.values():
     _f.__doc__ = _f.__doc__.replace("{cheb}", _CHEB_DOC).replace("{common}", _COMMON_DOC)
+
 
 
 def filter_list():

@@ -215,7 +215,7 @@ def test_progress_is_reported():
 def test_introspection():
     names = psm.filter_list()
     assert names == sorted(names) and "apply_coord_lambda_mu_smoothing" in names
-    assert len(names) == 6
+    assert len(names) == 7 and "apply_coord_spectral_denoising" in names
     p = psm.filter_parameter_values("apply_coord_lambda_mu_smoothing")
     assert p["lam"] == 0.5 and p["mu"] == -0.53 and p["stepsmoothnum"] == 10
     assert p["boundary"] == "meshlab" and p["selected"] is False
