@@ -1,12 +1,6 @@
 """The compiled C kernels and the glue every wrapper needs: error codes to
 exceptions, numpy arrays to C pointers, progress callbacks."""
-import os
-
 import numpy as np
-
-# Idle OpenMP threads sleep instead of spinning (see pysmooth.threads); read
-# by the OpenMP runtime when the kernels load, so it must be set first.
-os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 try:
     from ._kernels import ffi, lib

@@ -116,7 +116,7 @@ def signal(x, n, dtype=np.float64, name="signal", rows=None):
     if rows is None:
         out = np.array(arr.reshape(n, -1), dtype=dtype, order="C", copy=True)
     else:
-        out = np.ascontiguousarray(arr.reshape(n, -1)[rows], dtype=dtype)
+        out = np.ascontiguousarray(np.take(arr.reshape(n, -1), rows, axis=0), dtype=dtype)
     if not np.all(np.isfinite(out)):
         raise ValueError(f"{name} holds NaN or infinite values")
     return out, arr.ndim == 1

@@ -134,14 +134,15 @@ class Laplacian:
 
     def _poor_locality(self, samples=4096):
         """True for large operators whose neighbours are typically far apart
-        in memory: mean |i - j| over sampled rows above 8 sqrt(n) (a well
-        ordered surface mesh has a front of about sqrt(n) vertices)."""
+        in memory: median |i - j| over sampled rows above 8 sqrt(n) (a well
+        ordered surface mesh has a front of about sqrt(n) vertices; the
+        median ignores the few long jumps every numbering has)."""
         if self.n < 20000 or self.nnz == 0:
             return False
         rows = np.linspace(0, self.n - 1, samples).astype(np.int64)
         rows = rows[np.diff(self._rowptr)[rows] > 0]
         gap = np.abs(self._col[self._rowptr[rows]].astype(np.int64) - rows)
-        return float(gap.mean()) > 8.0 * np.sqrt(self.n)
+        return gap.size > 0 and float(np.median(gap)) > 8.0 * np.sqrt(self.n)
 
     @property
     def reordered(self):
@@ -149,12 +150,13 @@ class Laplacian:
         return self._perm is not None
 
     def _internal(self, x):
-        """(n, d) rows in vertex order -> internal order (a copy if permuted)."""
-        return x if self._perm is None else x[self._perm]
+        """(n, d) rows in vertex order -> internal order (a copy if permuted;
+        np.take gathers rows much faster than fancy indexing)."""
+        return x if self._perm is None else np.take(x, self._perm, axis=0)
 
     def _external(self, y):
         """(n, d) rows in internal order -> vertex order."""
-        return y if self._inv is None else y[self._inv]
+        return y if self._inv is None else np.take(y, self._inv, axis=0)
 
     # ------------------------------------------------------------ builders
     @classmethod
@@ -273,12 +275,13 @@ class Laplacian:
         return L
 
     @classmethod
-    def from_matrix(cls, W, *, mass=None):
+    def from_matrix(cls, W, *, mass=None, reorder="auto"):
         """The Laplacian ``K = diag(s) - W`` of any weight matrix W
         (scipy.sparse or dense, square, finite), with ``s_i = sum_j w_ij``
         over the off-diagonal entries (the diagonal of W is ignored: it does
         not enter ``sum_j w_ij (x_i - x_j)``).  ``mass`` may give the
-        diagonal in which K is self-adjoint; it is not checked."""
+        diagonal in which K is self-adjoint; it is not checked.  reorder:
+        as in :meth:`from_mesh`."""
         import scipy.sparse as sp
 
         if not sp.issparse(W):
@@ -289,9 +292,7 @@ class Laplacian:
         W = sp.csr_matrix(W, dtype=np.float64)
         if W.ndim != 2 or W.shape[0] != W.shape[1] or W.shape[0] == 0:
             raise ValueError(f"W must be a non-empty square matrix, got shape {W.shape}")
-        W = W.tolil()
-        W.setdiag(0.0)
-        W = W.tocsr()
+        W = (W - sp.diags(W.diagonal())).tocsr()
         W.eliminate_zeros()
         W.sort_indices()
         if not np.all(np.isfinite(W.data)):
@@ -303,8 +304,10 @@ class Laplacian:
             if np.any(m <= 0):
                 raise ValueError("mass must be positive")
             mass = m
-        return cls(n, W.indptr.astype(np.int64), W.indices.astype(np.int32), W.data,
-                   np.zeros(n), diag, mass=mass, weights="custom", boundary="graph")
+        L = cls(n, W.indptr.astype(np.int64), W.indices.astype(np.int32), W.data,
+                np.zeros(n), diag, mass=mass, weights="custom", boundary="graph")
+        L._reorder(reorder)
+        return L
 
     # ------------------------------------------------------------ queries
     def _gershgorin(self):

@@ -8,10 +8,11 @@ else the number of cores.  The setting is per calling thread (OpenMP's
 rule): each Python thread that calls :func:`set_num_threads` changes only
 its own later calls.
 
-Unless OMP_WAIT_POLICY is set, pysmooth sets it to PASSIVE before the
-kernels load: idle OpenMP threads then sleep instead of spinning, which
-costs microseconds per pass on an idle machine but avoids stalls of many
-milliseconds when the cores are shared with other work.
+OpenMP's threads wait for the next pass by spinning for a while before they
+sleep, which is what makes two threads twice as fast as one on an idle
+machine.  When the cores are busy with other work, spinning threads steal
+time from the working ones: then use ``num_threads(1)`` or set the
+environment variable OMP_WAIT_POLICY=PASSIVE before Python starts.
 """
 import contextlib
 

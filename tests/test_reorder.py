@@ -29,6 +29,8 @@ def test_reordering_is_bitwise_invisible(shuffled_bunny, boundary):
         assert np.array_equal(pysmooth.filter(a, V, d), pysmooth.filter(b, V, d))
         assert np.array_equal(pysmooth.filter(a, V[:, 1], d), pysmooth.filter(b, V[:, 1], d))
     assert np.array_equal(a.matvec(V), b.matvec(V))
+    assert np.array_equal(pysmooth.filter(a, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=2), dtype=np.float32),
+                          pysmooth.filter(b, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=2), dtype=np.float32))
     assert (a.to_scipy() != b.to_scipy()).nnz == 0
     assert np.array_equal(a.boundary_vertices, b.boundary_vertices)
     assert np.array_equal(a.fixed_vertices, b.fixed_vertices)
@@ -71,3 +73,27 @@ def test_thread_count_does_not_change_results():
         assert np.array_equal(a, b)
     with pytest.raises(ValueError):
         pysmooth.set_num_threads(0)
+
+
+@pytest.mark.parametrize("weights", ["cotangent", "inverse_length"])
+def test_reordering_with_geometric_weights(shuffled_bunny, weights):
+    V, F = shuffled_bunny
+    fixed = np.arange(0, len(V), 11)
+    a = pysmooth.Laplacian.from_mesh(V, F, weights=weights, fixed=fixed, reorder=False)
+    b = pysmooth.Laplacian.from_mesh(V, F, weights=weights, fixed=fixed, reorder=True)
+    d = pysmooth.window(k_pb=0.2, degree=8, kmax=max(2.0, a.kmax))
+    assert np.array_equal(pysmooth.filter(a, V, d), pysmooth.filter(b, V, d))
+    assert (a.to_scipy() != b.to_scipy()).nnz == 0 and a.kmax == b.kmax
+
+
+def test_graph_and_matrix_operators_reorder_too(shuffled_bunny):
+    V, F = shuffled_bunny
+    edges = np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]])
+    a = pysmooth.Laplacian.from_edges(len(V), edges, reorder=False)
+    b = pysmooth.Laplacian.from_edges(len(V), edges)
+    assert b.reordered
+    d = pysmooth.taubin(lam=0.5, mu=-0.53, steps=3)
+    assert np.array_equal(pysmooth.filter(a, V, d), pysmooth.filter(b, V, d))
+    m = pysmooth.Laplacian.from_matrix(a.to_scipy() * -1.0)
+    assert m.reordered
+    assert np.allclose(m.matvec(V), a.matvec(V), rtol=0, atol=1e-12)
