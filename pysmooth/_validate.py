@@ -23,7 +23,8 @@ def _as_real_array(x, name):
 
 
 def vertices(v, name="vertices"):
-    """(n, 3) float64, finite, n >= 1, as a new C-contiguous array."""
+    """(n, 3) float64, finite, n >= 1, C-contiguous: the caller's array
+    itself when it already is one (it is only read), else a converted copy."""
     arr = _as_real_array(v, name)
     if arr.ndim != 2 or arr.shape[1] != 3:
         raise ValueError(f"{name} must have shape (n, 3), got {arr.shape}")
@@ -31,10 +32,9 @@ def vertices(v, name="vertices"):
         raise ValueError(f"{name} is empty: the mesh has no vertices")
     if arr.shape[0] > INT32_MAX:
         raise ValueError(f"{name}: at most {INT32_MAX} vertices are supported")
-    out = np.array(arr, dtype=np.float64, order="C", copy=True)
-    bad = ~np.isfinite(out)
-    if bad.any():
-        row = int(np.argwhere(bad)[0][0])
+    out = np.ascontiguousarray(arr, dtype=np.float64)
+    if not np.isfinite(out).all():
+        row = int(np.argwhere(~np.isfinite(out))[0][0])
         raise ValueError(f"{name} holds NaN or infinite values (first at vertex {row})")
     return out
 

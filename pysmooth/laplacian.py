@@ -56,13 +56,15 @@ class Laplacian:
     """
 
     def __init__(self, n, rowptr, col, val, rowscale, diag, *, mass=None,
-                 boundary_vertices=None, weights="custom", boundary="graph"):
+                 boundary_vertices=None, weights="custom", boundary="graph", _trusted=False):
+        # _trusted: the arrays come from pysmooth's own C builders, which
+        # already guarantee what the checks below would verify again
         self.n = int(n)
         if not 0 <= self.n <= check.INT32_MAX:
             raise ValueError(f"n must be in 0 .. {check.INT32_MAX}, got {self.n}")
         col = np.asarray(col)
-        if col.size and (col.min() < 0 or col.max() >= self.n):  # before int32 wraps it
-            raise ValueError(f"col holds a column index outside 0 .. {self.n - 1}")
+        if not _trusted and col.size and (col.min() < 0 or col.max() >= self.n):
+            raise ValueError(f"col holds a column index outside 0 .. {self.n - 1}")  # before int32 wraps it
         self._rowptr = np.ascontiguousarray(rowptr, dtype=np.int64)
         self._col = np.ascontiguousarray(col, dtype=np.int32)
         self._val = None if val is None else np.ascontiguousarray(val, dtype=np.float64)
@@ -75,7 +77,8 @@ class Laplacian:
         for name, (arr, size) in sizes.items():
             if arr.shape != (size,):
                 raise ValueError(f"{name} must have shape ({size},), got {arr.shape}")
-        if self._rowptr[0] != 0 or np.any(np.diff(self._rowptr) < 0):
+        degree = np.diff(self._rowptr)
+        if self._rowptr[0] != 0 or (not _trusted and np.any(degree < 0)):
             raise ValueError("invalid operator: rowptr must start at 0 and be non-decreasing")
         nnz = int(self._rowptr[-1])
         for name, arr in (("col", self._col), ("val", self._val)):
@@ -86,15 +89,16 @@ class Laplacian:
         if boundary_vertices is None:
             boundary_vertices = np.zeros(self.n, dtype=bool)
         self.boundary_vertices = np.asarray(boundary_vertices, dtype=bool)
-        self.fixed_vertices = np.diff(self._rowptr) == 0
+        self.fixed_vertices = degree == 0
         self.weights = weights
         self.boundary = boundary
         self.factor_dtype = np.dtype(np.float32 if boundary == "meshlab" else np.float64)
-        self.kmax = self._gershgorin()
+        self.kmax = self._gershgorin(degree)
         self._perm = None  # internal row r is vertex _perm[r] (None: same numbering)
         self._inv = None
         self._make_op()
-        check_code(lib.ps_operator_check(self._op), "invalid operator")
+        if not _trusted:
+            check_code(lib.ps_operator_check(self._op), "invalid operator")
 
     def _make_op(self):
         self._empty_rows = np.flatnonzero(np.diff(self._rowptr) == 0)  # internal order
@@ -244,7 +248,6 @@ class Laplacian:
     def _build(cls, cfunc, n, topology, cap, v, w, b, flags, weights, boundary, reorder):
         rowptr = np.empty(n + 1, dtype=np.int64)
         col = np.empty(max(cap, 1), dtype=np.int32)
-        val = np.empty(max(cap, 1), dtype=np.float64)
         rowscale = np.empty(n, dtype=np.float64)
         diag = np.empty(n, dtype=np.float64)
         mass = np.empty(n, dtype=np.float64)
@@ -252,13 +255,24 @@ class Laplacian:
         uniform = ffi.new("int *")
         wsize = lib.ps_laplacian_work_size(n, cap)
         work = np.empty(max(int(wsize), 1), dtype=np.uint8)
-        check_code(cfunc(n, *topology, ptr(v), w, b, ptr(flags), cap, ptr(work), wsize,
+
+        def run(val):
+            return cfunc(n, *topology, ptr(v), w, b, ptr(flags), cap, ptr(work), wsize,
                          ptr(rowptr), ptr(col), ptr(val), ptr(rowscale), ptr(diag),
-                         ptr(mass), ptr(bflag), uniform),
-                   "could not build the Laplacian")
+                         ptr(mass), ptr(bflag), uniform)
+
+        # Uniform weights need no per-entry values (rows carry rowscale),
+        # which saves 8 bytes per half-edge; only the MeshLab rule on
+        # non-manifold edges gives unequal weights and needs them after all.
+        val = None
+        code = run(None) if weights == "uniform" else lib.PS_ECAPACITY
+        if code == lib.PS_ECAPACITY:
+            val = np.empty(max(cap, 1), dtype=np.float64)
+            code = run(val)
+        check_code(code, "could not build the Laplacian")
         nnz = int(rowptr[n])
         col = col[:nnz].copy()
-        val = None if uniform[0] else val[:nnz].copy()
+        val = None if uniform[0] or val is None else val[:nnz].copy()
         empty = np.diff(rowptr) == 0
         bverts = bflag.astype(bool)
         self_adjoint = not (flags is not None and flags.any())
@@ -270,7 +284,7 @@ class Laplacian:
             mass[empty] = 1.0
         L = cls(n, rowptr, col, val, rowscale, diag,
                 mass=mass if self_adjoint else None,
-                boundary_vertices=bverts, weights=weights, boundary=boundary)
+                boundary_vertices=bverts, weights=weights, boundary=boundary, _trusted=True)
         L._reorder(reorder)
         return L
 
@@ -310,8 +324,7 @@ class Laplacian:
         return L
 
     # ------------------------------------------------------------ queries
-    def _gershgorin(self):
-        degree = np.diff(self._rowptr)
+    def _gershgorin(self, degree):
         if self._val is None:
             rowsum = np.abs(self._rowscale) * degree
         else:

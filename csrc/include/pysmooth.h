@@ -131,6 +131,10 @@ size_t ps_laplacian_work_size(int64_t n, int64_t cap);
  *            weights are accepted with MESHLAB.
  *  fixed     n flags or NULL; a non-zero flag empties row i (vertex fixed).
  *  cap       capacity of col / val (use ps_faces_entry_bound).
+ * val may be NULL with UNIFORM weights, which saves its memory: rows then
+ * get only rowscale, and a row whose weights differ (MESHLAB rule with edges
+ * in different numbers of faces, i.e. non-manifold edges) makes the call
+ * fail with PS_ECAPACITY: call again with val.
  * Writes rowptr (n+1), col and val (rowptr[n] <= cap entries), rowscale (n),
  * diag (n), mass (n, may be NULL: the diagonal M in which K is
  * self-adjoint, the row sums of the symmetric A with W = M^-1 A; for

@@ -179,7 +179,8 @@ static int assign_weights(int64_t n, const weight_rule *r, int64_t *rowptr,
                       (r->boundary == PS_BOUNDARY_FIXED && on_boundary);
         int meshlab_border = r->boundary == PS_BOUNDARY_MESHLAB && on_boundary;
         int64_t row0 = out;
-        double sum = 0.0;
+        double sum = 0.0, first = 0.0;
+        int row_uniform = 1;
         for (int64_t k = start; k < end && !emptied; k++) {
             double a;
             if (meshlab_border && cnt[k] != 1)
@@ -192,12 +193,17 @@ static int assign_weights(int64_t n, const weight_rule *r, int64_t *rowptr,
                 if (!(len > 0.0))
                     return PS_EDEGENERATE;
                 a = 1.0 / len;
-            } else if (r->boundary == PS_BOUNDARY_MESHLAB)
+            } else if (r->boundary == PS_BOUNDARY_MESHLAB && !meshlab_border)
                 a = (double)cnt[k]; /* one count per incident face */
             else
                 a = 1.0;
+            if (out == row0)
+                first = a;
+            else if (a != first)
+                row_uniform = 0;
             col[out] = col[k];
-            val[out] = a;
+            if (val != NULL)
+                val[out] = a;
             sum += a;
             out++;
         }
@@ -211,8 +217,9 @@ static int assign_weights(int64_t n, const weight_rule *r, int64_t *rowptr,
             /* (x_i + sum_b x_b) / (1 + nb): the vertex itself is one of
              * the terms, so the off-diagonal weight is 1 / (1 + nb). */
             double w = 1.0 / (1.0 + (double)len);
-            for (int64_t k = row0; k < out; k++)
-                val[k] = w;
+            if (val != NULL)
+                for (int64_t k = row0; k < out; k++)
+                    val[k] = w;
             rowscale[i] = w;
             diag[i] = (double)len * w;
             if (mass != NULL)
@@ -220,13 +227,11 @@ static int assign_weights(int64_t n, const weight_rule *r, int64_t *rowptr,
         } else {
             if (!(sum > 0.0) || !isfinite(sum))
                 return PS_EDEGENERATE;
-            int row_uniform = 1;
-            const double first = val[row0];
-            for (int64_t k = row0; k < out; k++) {
-                if (val[k] != first)
-                    row_uniform = 0;
-                val[k] /= sum;
-            }
+            if (val != NULL)
+                for (int64_t k = row0; k < out; k++)
+                    val[k] /= sum;
+            else if (!row_uniform)
+                return PS_ECAPACITY; /* unequal weights need the val array */
             if (!row_uniform)
                 all_uniform = 0;
             rowscale[i] = row_uniform ? 1.0 / (double)len : 0.0;
@@ -237,7 +242,7 @@ static int assign_weights(int64_t n, const weight_rule *r, int64_t *rowptr,
     }
     rowptr[n] = out;
     /* uniform weights are exact only if every row is 1/len exactly */
-    if (all_uniform)
+    if (all_uniform && val != NULL)
         for (int64_t i = 0; i < n && all_uniform; i++)
             for (int64_t k = rowptr[i]; k < rowptr[i + 1]; k++)
                 if (val[k] != rowscale[i]) {
@@ -264,7 +269,7 @@ static int check_common(int64_t n, int weights, int boundary, int64_t cap,
         return PS_EINVAL;
     if (rowptr == NULL || rowscale == NULL || diag == NULL)
         return PS_ENULL;
-    if (cap > 0 && (col == NULL || val == NULL))
+    if (cap > 0 && (col == NULL || (val == NULL && weights != PS_WEIGHTS_UNIFORM)))
         return PS_ENULL;
     return PS_OK;
 }

@@ -186,8 +186,12 @@ static void test_from_faces_errors(check_state *st)
                                       o.val, o.rowscale, o.diag, NULL, NULL, NULL) == PS_ENULL);
     CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, NULL,
                                       o.val, o.rowscale, o.diag, NULL, NULL, NULL) == PS_ENULL);
+    /* val may be NULL for uniform weights only */
+    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, PS_WEIGHTS_COTANGENT, 0, NULL, 32, wbuf, ws,
+                                      o.rowptr, o.col, NULL, o.rowscale, o.diag, NULL, NULL,
+                                      NULL) == PS_ENULL);
     CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,
-                                      NULL, o.rowscale, o.diag, NULL, NULL, NULL) == PS_ENULL);
+                                      NULL, o.rowscale, o.diag, NULL, NULL, NULL) == PS_OK);
     CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,
                                       o.val, NULL, o.diag, NULL, NULL, NULL) == PS_ENULL);
     CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,

@@ -85,6 +85,29 @@ static void test_meshlab_rule(check_state *st)
     }
     CHECK(st, b.col[b.rowptr[1]] == 0 && b.col[b.rowptr[1] + 1] == 3);
 
+    /* without val: the same rows, weights in rowscale only */
+    {
+        ps_faces faces = {2, sq_fs, sq_fv};
+        int64_t rp[5];
+        int32_t col[32];
+        double rs[4], dg[4];
+        int uni = 0;
+        CHECK(st, ps_laplacian_from_faces(4, &faces, NULL, PS_WEIGHTS_UNIFORM,
+                                          PS_BOUNDARY_MESHLAB, NULL, 12, work_buf,
+                                          sizeof work_buf, rp, col, NULL, rs, dg, NULL,
+                                          NULL, &uni) == PS_OK);
+        CHECK(st, uni == 1 && rp[4] == b.rowptr[4] && dg[1] == b.diag[1]);
+        CHECK_CLOSE(st, rs[1], 1.0 / 3.0, 1e-16);
+        /* the tetrahedron with face 0-1-2 twice: edges in three faces make
+         * row 0 non-uniform under the MESHLAB rule, so val is needed */
+        int64_t dup_fs[] = {0, 3, 6, 9, 12, 15};
+        int32_t dup_fv[] = {0, 1, 2, 0, 3, 1, 1, 3, 2, 2, 3, 0, 0, 1, 2};
+        CHECK(st, ps_laplacian_from_faces(4, &(ps_faces){5, dup_fs, dup_fv}, NULL,
+                                          PS_WEIGHTS_UNIFORM, PS_BOUNDARY_MESHLAB, NULL, 30,
+                                          work_buf, sizeof work_buf, rp, col, NULL, rs, dg,
+                                          NULL, NULL, &uni) == PS_ECAPACITY);
+    }
+
     /* tetrahedron: closed, so MESHLAB equals the plain graph rule */
     CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, NULL, PS_WEIGHTS_UNIFORM,
                           PS_BOUNDARY_MESHLAB, NULL) == PS_OK);
