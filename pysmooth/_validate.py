@@ -102,10 +102,11 @@ def mask(fixed, n, name="fixed"):
     return flags
 
 
-def signal(x, n, dtype=np.float64, name="signal", rows=None):
+def signal(x, n, dtype=np.float64, name="signal", reorder=None):
     """A per-vertex signal: (n,) or (n, d) -> (C-contiguous (n, d) array of
     dtype, was_1d).  Always a copy, so the caller's array is never changed;
-    with ``rows`` (an index array) the copy holds the rows in that order."""
+    ``reorder(a)``, if given, makes that copy in another row order from the
+    C-contiguous (n, d) array a."""
     arr = _as_real_array(x, name)
     if arr.ndim not in (1, 2):
         raise ValueError(f"{name} must have shape (n,) or (n, d), got {arr.shape}")
@@ -113,10 +114,10 @@ def signal(x, n, dtype=np.float64, name="signal", rows=None):
         raise ValueError(f"{name} has {arr.shape[0]} rows but the operator has {n} vertices")
     if arr.ndim == 2 and arr.shape[1] == 0:
         raise ValueError(f"{name} has no columns")
-    if rows is None:
+    if reorder is None:
         out = np.array(arr.reshape(n, -1), dtype=dtype, order="C", copy=True)
     else:
-        out = np.ascontiguousarray(np.take(arr.reshape(n, -1), rows, axis=0), dtype=dtype)
+        out = reorder(np.ascontiguousarray(arr.reshape(n, -1), dtype=dtype))
     if not np.all(np.isfinite(out)):
         raise ValueError(f"{name} holds NaN or infinite values")
     return out, arr.ndim == 1

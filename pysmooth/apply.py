@@ -60,7 +60,8 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     dtype = np.dtype(dtype)
     if dtype not in _KERNELS:
         raise ValueError(f"dtype must be float64 or float32, got {dtype}")
-    x, was_1d = check.signal(X, L.n, dtype=dtype, name="X", rows=L._perm)
+    x, was_1d = check.signal(X, L.n, dtype=dtype, name="X",
+                             reorder=L._internal if L.reordered else None)
     n, d = x.shape
     if out is not None:
         if not isinstance(out, np.ndarray) or out.dtype != dtype or not out.flags.c_contiguous \

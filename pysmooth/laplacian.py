@@ -154,13 +154,13 @@ class Laplacian:
         return self._perm is not None
 
     def _internal(self, x):
-        """(n, d) rows in vertex order -> internal order (a copy if permuted;
-        np.take gathers rows much faster than fancy indexing)."""
-        return x if self._perm is None else np.take(x, self._perm, axis=0)
+        """(n, d) C-contiguous rows in vertex order -> internal order (a new
+        array if permuted)."""
+        return x if self._perm is None else _gather_rows(x, self._perm)
 
     def _external(self, y):
-        """(n, d) rows in internal order -> vertex order."""
-        return y if self._inv is None else np.take(y, self._inv, axis=0)
+        """(n, d) C-contiguous rows in internal order -> vertex order."""
+        return y if self._inv is None else _gather_rows(y, self._inv)
 
     # ------------------------------------------------------------ builders
     @classmethod
@@ -369,3 +369,13 @@ class Laplacian:
         return (f"Laplacian(n={self.n}, nnz={self.nnz}, weights={self.weights!r}, "
                 f"boundary={self.boundary!r}, kmax={self.kmax:.4g}, "
                 f"self_adjoint={self.mass is not None})")
+
+
+def _gather_rows(x, index):
+    """y[r] = x[index[r]] in C (ps_gather_rows, threaded), for C-contiguous x."""
+    x = np.ascontiguousarray(x)
+    y = np.empty_like(x)
+    row_bytes = x.strides[0] if x.ndim > 1 else x.itemsize
+    check_code(lib.ps_gather_rows(len(index), row_bytes, ptr(index), ffi.from_buffer(x),
+                                  ffi.from_buffer(y)), "gather rows")
+    return y

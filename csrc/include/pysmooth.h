@@ -197,6 +197,15 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
                         const int32_t *inverse, int64_t *rowptr, int32_t *col,
                         double *val, double *rowscale, double *diag);
 
+/*
+ * y[r] = x[index[r]] for rows of row_bytes bytes, r = 0 .. n-1: moves a
+ * signal between the vertex numbering and an operator's internal one.
+ * x and y must not overlap.  Errors: PS_EINVAL, PS_ENULL, PS_EINDEX (an
+ * index outside 0 .. n-1; y is then partly written).
+ */
+int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
+                   const void *x, void *y);
+
 /* ----------------------------------------------------------------- apply */
 
 /*

@@ -8,6 +8,8 @@
  */
 #include "pysmooth.h"
 
+#include <string.h>
+
 int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
                  int32_t *order, int32_t *inverse)
 {
@@ -61,6 +63,14 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
         const int32_t old = order[r];
         if (old < 0 || (int64_t)old >= n)
             return PS_EINDEX;
+        rowptr[r + 1] = rowptr[r] + (K->rowptr[old + 1] - K->rowptr[old]);
+    }
+    /* rows are independent once their offsets are known */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) if (n > 131072)
+#endif
+    for (int64_t r = 0; r < n; r++) {
+        const int32_t old = order[r];
         const int64_t k0 = K->rowptr[old], k1 = K->rowptr[old + 1];
         int64_t out = rowptr[r];
         /* same entries in the same order: sums run in the same order, so a
@@ -70,9 +80,38 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
             if (val != NULL)
                 val[out] = K->val[k];
         }
-        rowptr[r + 1] = out;
         rowscale[r] = K->rowscale != NULL ? K->rowscale[old] : 0.0;
         diag[r] = K->diag[old];
     }
     return PS_OK;
+}
+
+int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
+                   const void *x, void *y)
+{
+    if (n < 0)
+        return PS_EINVAL;
+    if (n == 0 || row_bytes == 0)
+        return PS_OK;
+    if (index == NULL || x == NULL || y == NULL)
+        return PS_ENULL;
+    const char *src = (const char *)x;
+    char *dst = (char *)y;
+    int bad = 0;
+    /* rows are independent; the parallel loop only splits the copying */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(| : bad) if (n > 131072)
+#endif
+    for (int64_t r = 0; r < n; r++) {
+        const int32_t i = index[r];
+        if (i < 0 || (int64_t)i >= n) {
+            bad = 1;
+            continue;
+        }
+        if (row_bytes == 3 * sizeof(double)) /* coordinates: a fixed-size copy, inlined */
+            memcpy(dst + (size_t)r * 24, src + (size_t)i * 24, 24);
+        else
+            memcpy(dst + (size_t)r * row_bytes, src + (size_t)i * row_bytes, row_bytes);
+    }
+    return bad ? PS_EINDEX : PS_OK;
 }

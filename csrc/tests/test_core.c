@@ -369,6 +369,20 @@ static void test_reorder(check_state *st)
     CHECK(st, ps_operator_permute(&b.K, order, inv, rp, col, NULL, rs, dg) == PS_EINVAL);
     CHECK(st, ps_bfs_order(4, b.rowptr, b.col, NULL, inv) == PS_ENULL);
     CHECK(st, ps_bfs_order(-1, b.rowptr, b.col, order, inv) == PS_EINVAL);
+    /* rows of a signal follow the order, for any row size */
+    double g[8];
+    CHECK(st, ps_gather_rows(4, 2 * sizeof(double), order, x, g) == PS_OK);
+    for (int r = 0; r < 4; r++)
+        CHECK(st, g[2 * r] == xp[2 * r] && g[2 * r + 1] == xp[2 * r + 1]);
+    double x3[12], g3[12];
+    for (int k = 0; k < 12; k++)
+        x3[k] = k;
+    CHECK(st, ps_gather_rows(4, 3 * sizeof(double), inv, x3, g3) == PS_OK);
+    for (int r = 0; r < 4; r++)
+        CHECK(st, g3[3 * r + 2] == x3[3 * inv[r] + 2]);
+    int32_t bad_index[4] = {0, 1, 2, 4};
+    CHECK(st, ps_gather_rows(4, 8, bad_index, x, g) == PS_EINDEX);
+    CHECK(st, ps_gather_rows(4, 8, NULL, x, g) == PS_ENULL);
 }
 
 int main(void)
