@@ -84,19 +84,43 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
     return PS_OK;
 }
 
-int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
-                      const double *s, const double *x, double *y,
-                      double *work, ps_progress_fn progress, void *ctx,
-                      int64_t chunk)
+/* Argument checks of the product kernels: nsteps factors s, work needed
+ * for nsteps > 0. */
+static int check_product(const ps_operator *K, int64_t d, int64_t nsteps,
+                         const double *s, const void *x, const void *y,
+                         const void *work)
 {
     int err = check_signal(K, d, x, y);
     if (!err)
         err = check_coefficients(nsteps, s);
     if (!err && nsteps > 0 && work == NULL)
         err = PS_ENULL;
-    if (err)
-        return err;
-    return filter_product_f64(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
+    return err;
+}
+
+/* Argument checks of the Chebyshev kernels: degree + 1 coefficients, a
+ * finite alpha, work needed for degree > 0. */
+static int check_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
+                           const double *c, double alpha, const void *x,
+                           const void *y, const void *work)
+{
+    int err = check_signal(K, d, x, y);
+    if (!err)
+        err = check_coefficients(degree < 0 ? -1 : degree + 1, c);
+    if (!err && !(isfinite(alpha)))
+        err = PS_ENONFINITE;
+    if (!err && degree > 0 && work == NULL)
+        err = PS_ENULL;
+    return err;
+}
+
+int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
+                      const double *s, const double *x, double *y,
+                      double *work, ps_progress_fn progress, void *ctx,
+                      int64_t chunk)
+{
+    int err = check_product(K, d, nsteps, s, x, y, work);
+    return err ? err : filter_product_f64(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
 }
 
 int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
@@ -104,17 +128,9 @@ int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
                         double *y, double *work, ps_progress_fn progress,
                         void *ctx, int64_t chunk)
 {
-    int err = check_signal(K, d, x, y);
-    if (!err)
-        err = check_coefficients(degree < 0 ? -1 : degree + 1, c);
-    if (!err && !(isfinite(alpha)))
-        err = PS_ENONFINITE;
-    if (!err && degree > 0 && work == NULL)
-        err = PS_ENULL;
-    if (err)
-        return err;
-    return filter_chebyshev_f64(K, d, degree, c, alpha, x, y, work, progress,
-                                ctx, chunk);
+    int err = check_chebyshev(K, d, degree, c, alpha, x, y, work);
+    return err ? err : filter_chebyshev_f64(K, d, degree, c, alpha, x, y, work, progress,
+                                            ctx, chunk);
 }
 
 int ps_filter_product_f32(const ps_operator *K, int64_t d, int64_t nsteps,
@@ -122,14 +138,8 @@ int ps_filter_product_f32(const ps_operator *K, int64_t d, int64_t nsteps,
                           float *work, ps_progress_fn progress, void *ctx,
                           int64_t chunk)
 {
-    int err = check_signal(K, d, x, y);
-    if (!err)
-        err = check_coefficients(nsteps, s);
-    if (!err && nsteps > 0 && work == NULL)
-        err = PS_ENULL;
-    if (err)
-        return err;
-    return filter_product_f32(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
+    int err = check_product(K, d, nsteps, s, x, y, work);
+    return err ? err : filter_product_f32(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
 }
 
 int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
@@ -137,17 +147,9 @@ int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
                             float *y, float *work, ps_progress_fn progress,
                             void *ctx, int64_t chunk)
 {
-    int err = check_signal(K, d, x, y);
-    if (!err)
-        err = check_coefficients(degree < 0 ? -1 : degree + 1, c);
-    if (!err && !(isfinite(alpha)))
-        err = PS_ENONFINITE;
-    if (!err && degree > 0 && work == NULL)
-        err = PS_ENULL;
-    if (err)
-        return err;
-    return filter_chebyshev_f32(K, d, degree, c, alpha, x, y, work, progress,
-                                ctx, chunk);
+    int err = check_chebyshev(K, d, degree, c, alpha, x, y, work);
+    return err ? err : filter_chebyshev_f32(K, d, degree, c, alpha, x, y, work, progress,
+                                            ctx, chunk);
 }
 
 int ps_set_num_threads(int nthreads)
