@@ -75,6 +75,29 @@ def test_thread_count_does_not_change_results():
         pysmooth.set_num_threads(0)
 
 
+@pytest.mark.parametrize("boundary,weights", [("meshlab", "uniform"), ("graph", "cotangent"),
+                                              ("fixed", "inverse_length")])
+def test_operator_build_is_the_same_on_any_thread_count(shuffled_bunny, boundary, weights):
+    """The threaded build (faces split between threads, rows merged in
+    parallel) gives bitwise the same operator as the serial one."""
+    V, F = shuffled_bunny
+    F = np.vstack([F, F[:50]])  # repeated faces: multiplicities cross thread chunks
+    built = []
+    for threads in (1, 2, 3):
+        with pysmooth.num_threads(threads):
+            built.append(pysmooth.Laplacian.from_mesh(V, F, boundary=boundary, weights=weights,
+                                                      reorder=False))
+    for L in built[1:]:
+        assert np.array_equal(L._rowptr, built[0]._rowptr)
+        assert np.array_equal(L._col, built[0]._col)
+        assert (L._val is None) == (built[0]._val is None)
+        if L._val is not None:
+            assert np.array_equal(L._val, built[0]._val)
+        assert np.array_equal(L._rowscale, built[0]._rowscale)
+        assert np.array_equal(L._diag, built[0]._diag)
+        assert np.array_equal(L.boundary_vertices, built[0].boundary_vertices)
+
+
 @pytest.mark.parametrize("weights", ["cotangent", "inverse_length"])
 def test_reordering_with_geometric_weights(shuffled_bunny, weights):
     V, F = shuffled_bunny

@@ -109,11 +109,15 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound);
 
 /*
  * Size in bytes of the scratch buffer ps_laplacian_from_faces and
- * ps_laplacian_from_edges need for n vertices and capacity cap entries:
- * n * 8 + cap * 4.  0 for negative arguments; SIZE_MAX when the size does
- * not fit in size_t (no buffer is that large, so the builders then fail
- * with PS_ECAPACITY).  The scratch needs no initialisation and no
- * particular alignment beyond that of int64_t.
+ * ps_laplacian_from_edges want for n vertices and capacity cap entries, to
+ * build with all the threads the calling thread would use (T <= 8, see
+ * ps_set_num_threads): (T + 1) * n * 8 + cap * 4.  A smaller buffer makes
+ * the build use fewer threads; one thread needs 2 * n * 8 + cap * 4 (less
+ * is PS_ECAPACITY).  The result is bitwise the same for every thread count.
+ * 0 for negative arguments; SIZE_MAX when the size does not fit in size_t
+ * (no buffer is that large, so the builders then fail with PS_ECAPACITY).
+ * The scratch needs no initialisation and no particular alignment beyond
+ * that of int64_t.
  */
 size_t ps_laplacian_work_size(int64_t n, int64_t cap);
 

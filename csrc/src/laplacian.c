@@ -1,49 +1,110 @@
 /*
  * laplacian.c -- builds the sparse operator K = diag(s) - W of a mesh or a
  * graph (paper section 2, eq. 2.2): CSR of the off-diagonal weights plus the
- * diagonal.  Three phases, each O(entries):
- *   1. scatter every directed half-edge (a -> b) into row a (counting sort);
+ * diagonal.  Phases, each O(entries):
+ *   1. count and scatter every directed half-edge (a -> b) into row a
+ *      (a counting sort; with T threads each thread takes a contiguous
+ *      range of faces and owns, in every row, the slots after those of the
+ *      threads before it, so rows hold their entries in face order exactly
+ *      as a serial scatter would put them);
  *   2. merge the repeats within each row, keeping how many faces
  *      contributed to each entry (1 = boundary edge) and summed weights;
- *   3. turn multiplicities / cotangents / lengths into row weights.
+ *   3. turn multiplicities / cotangents / lengths into row weights;
+ *   4. move the rows together (serial).
+ * Phases 2 and 3 work row by row in place, so threads split the rows.  The
+ * result is bitwise the same for every thread count.
  */
 #include "pysmooth.h"
 
 #include <math.h>
 #include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
-/* Scratch layout shared by both builders. */
-typedef struct build_work {
-    int64_t *cursor;  /* n: next free slot per row during the scatter */
-    int32_t *mark;    /* n: the merge's markers (reuses cursor's space) */
-    int32_t *pos;     /* n: the merge's positions (idem)               */
-    int32_t *count;   /* cap: how many faces / edges gave this entry  */
-} build_work;
+/* At most this many threads build an operator; below PS_BUILD_SERIAL
+ * half-edges one thread does it all. */
+#define PS_BUILD_MAX_THREADS 8
+#define PS_BUILD_SERIAL 262144
 
-size_t ps_laplacian_work_size(int64_t n, int64_t cap)
+static int build_threads_wanted(void)
+{
+#ifdef _OPENMP
+    int t = omp_get_max_threads();
+    return t < 1 ? 1 : (t > PS_BUILD_MAX_THREADS ? PS_BUILD_MAX_THREADS : t);
+#else
+    return 1;
+#endif
+}
+
+/* Scratch for t threads: t cursor arrays of n int64 (reused as the merge's
+ * markers and positions), n int64 row lengths, cap int32 multiplicities.
+ * SIZE_MAX when that does not fit in size_t. */
+static size_t work_bytes(int64_t n, int64_t cap, int t)
 {
     if (n < 0 || cap < 0)
         return 0;
-    /* saturate rather than wrap: no buffer of SIZE_MAX bytes exists */
-    if ((uint64_t)n > SIZE_MAX / sizeof(int64_t) ||
-        (uint64_t)cap > SIZE_MAX / sizeof(int32_t) ||
-        (size_t)n * sizeof(int64_t) > SIZE_MAX - (size_t)cap * sizeof(int32_t))
+    const uint64_t per_n = (uint64_t)(t + 1) * sizeof(int64_t);
+    if ((uint64_t)n > SIZE_MAX / per_n || (uint64_t)cap > SIZE_MAX / sizeof(int32_t))
         return SIZE_MAX;
-    return (size_t)n * sizeof(int64_t) + (size_t)cap * sizeof(int32_t);
+    const size_t a = (size_t)n * (size_t)per_n, b = (size_t)cap * sizeof(int32_t);
+    return a > SIZE_MAX - b ? SIZE_MAX : a + b;
 }
 
-static int split_work(int64_t n, int64_t cap, void *work, size_t work_size,
-                      build_work *w)
+size_t ps_laplacian_work_size(int64_t n, int64_t cap)
 {
-    if (work_size < ps_laplacian_work_size(n, cap))
+    return work_bytes(n, cap, build_threads_wanted());
+}
+
+typedef struct build_work {
+    int threads;      /* threads the build uses                        */
+    int64_t *cursor;  /* threads x n: scatter cursors, then markers     */
+    int64_t *length;  /* n: entries of each row after phases 2 and 3    */
+    int32_t *count;   /* cap: how many faces / edges gave this entry    */
+} build_work;
+
+/* Splits the caller's scratch; as many threads as the buffer allows (at
+ * least one), one thread for small inputs. */
+static int split_work(int64_t n, int64_t cap, int64_t entries, void *work,
+                      size_t work_size, build_work *w)
+{
+    int t = entries < PS_BUILD_SERIAL ? 1 : build_threads_wanted();
+    while (t > 1 && work_bytes(n, cap, t) > work_size)
+        t--;
+    if (work_size < work_bytes(n, cap, 1))
         return PS_ECAPACITY;
-    if (work == NULL && ps_laplacian_work_size(n, cap) > 0)
+    if (work == NULL && work_bytes(n, cap, 1) > 0)
         return PS_ENULL;
+    w->threads = t;
     w->cursor = (int64_t *)work;
-    w->mark = (int32_t *)work;
-    w->pos = (int32_t *)work + n;
-    w->count = (int32_t *)(void *)((char *)work + (size_t)n * sizeof(int64_t));
+    w->length = w->cursor + (size_t)t * (size_t)n;
+    w->count = (int32_t *)(void *)(w->length + n);
     return PS_OK;
+}
+
+/* Faces as the builder reads them: fstart NULL means every face is the
+ * two-vertex edge fvert[2f], fvert[2f + 1] (ps_laplacian_from_edges). */
+typedef struct face_view {
+    int64_t nf;
+    const int64_t *fstart;
+    const int32_t *fvert;
+} face_view;
+
+static int64_t face_begin(const face_view *v, int64_t f)
+{
+    return v->fstart != NULL ? v->fstart[f] : 2 * f;
+}
+
+static int64_t face_size(const face_view *v, int64_t f)
+{
+    return v->fstart != NULL ? v->fstart[f + 1] - v->fstart[f] : 2;
+}
+
+/* Edges of a face of m vertices: consecutive pairs and last-first; a
+ * two-vertex face is one edge. */
+static int64_t face_edges(int64_t m)
+{
+    return m < 2 ? 0 : (m == 2 ? 1 : m);
 }
 
 int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound)
@@ -66,35 +127,33 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound)
 /* ------------------------------------------------------------ row merging */
 
 /*
- * Phase 2 without sorting: a row's repeated columns are found with a
- * per-vertex marker (mark[j] == i: column j was already seen in row i, at
- * relative position pos[j]).  Rows keep the order of first appearance, which
- * is deterministic (face order).  cnt[k] counts how many times the column
- * was scattered (faces sharing the edge); acc, when not NULL, is summed.
- * mark and pos are scratch of n entries each; rows are compacted to the
- * front and rowptr is rewritten.
+ * Phase 2 for rows [r0, r1), in place: a row's repeated columns are found
+ * with a per-vertex marker (mark[j] == i: column j was already seen in row
+ * i, at relative position pos[j]); the distinct entries move to the front
+ * of the row's own slots, in the order of first appearance (face order),
+ * cnt[k] counts how many times each was scattered (faces sharing the edge)
+ * and acc, when not NULL, is summed.  length[i] receives the distinct
+ * count.  mark and pos are n entries each, private to the caller.
  */
-static void merge_rows(int64_t n, int64_t *rowptr, int32_t *col, double *acc,
-                       int32_t *cnt, int32_t *mark, int32_t *pos)
+static void merge_rows(int64_t n, int64_t r0, int64_t r1, const int64_t *rowptr,
+                       int32_t *col, double *acc, int32_t *cnt, int64_t *length,
+                       int32_t *mark, int32_t *pos)
 {
     for (int64_t j = 0; j < n; j++)
         mark[j] = -1;
-    int64_t out = 0;
-    int64_t start = rowptr[0];
-    for (int64_t i = 0; i < n; i++) {
-        const int64_t end = rowptr[i + 1];
-        const int64_t row0 = out;
-        rowptr[i] = out;
+    for (int64_t i = r0; i < r1; i++) {
+        const int64_t start = rowptr[i], end = rowptr[i + 1];
+        int64_t out = start;
         for (int64_t k = start; k < end; k++) {
             const int32_t j = col[k];
             if (mark[j] == (int32_t)i) {
-                const int64_t at = row0 + pos[j];
+                const int64_t at = start + pos[j];
                 cnt[at]++;
                 if (acc != NULL)
                     acc[at] += acc[k];
             } else {
                 mark[j] = (int32_t)i;
-                pos[j] = (int32_t)(out - row0);
+                pos[j] = (int32_t)(out - start);
                 col[out] = j;
                 cnt[out] = 1;
                 if (acc != NULL)
@@ -102,9 +161,8 @@ static void merge_rows(int64_t n, int64_t *rowptr, int32_t *col, double *acc,
                 out++;
             }
         }
-        start = end;
+        length[i] = out - start;
     }
-    rowptr[n] = out;
 }
 
 /* ------------------------------------------------------------ geometry */
@@ -150,107 +208,96 @@ typedef struct weight_rule {
     const unsigned char *fixed;
 } weight_rule;
 
-/* Phase 3: turns merged entries (acc = summed cotangent weight, cnt =
- * multiplicity) into the final operator.  Rows are rewritten in place and
- * compacted again when the MESHLAB rule drops interior edges of boundary
- * vertices or a fixed row is emptied. */
-static int assign_weights(int64_t n, const weight_rule *r, int64_t *rowptr,
-                          int32_t *col, double *val, int32_t *cnt,
-                          double *rowscale, double *diag, double *mass,
-                          unsigned char *bflag, int *uniform)
+/* Phase 3 for row i, whose length[i] merged entries start at `start`
+ * (acc in val = summed cotangent weight, cnt = multiplicity): writes the
+ * row's weights in place (the MESHLAB rule drops the interior edges of
+ * boundary vertices, a fixed row is emptied), its new length, rowscale,
+ * diag, mass and boundary flag.  *row_uniform tells whether the row's
+ * weights are all equal to rowscale[i] exactly.  Returns an error code. */
+static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *col,
+                      double *val, const int32_t *cnt, int64_t *length,
+                      double *rowscale, double *diag, double *mass,
+                      unsigned char *bflag, int *row_uniform)
 {
-    int all_uniform = 1;
-    int64_t out = 0;
-    int64_t start = rowptr[0];
-    for (int64_t i = 0; i < n; i++) {
-        int64_t end = rowptr[i + 1];
-        int on_boundary = 0;
-        if (r->from_faces) {
-            for (int64_t k = start; k < end; k++)
-                if (cnt[k] == 1)
-                    on_boundary = 1;
-        } else {
-            on_boundary = (end - start) == 1;
-        }
-        if (bflag != NULL)
-            bflag[i] = (unsigned char)on_boundary;
-
-        int emptied = (r->fixed != NULL && r->fixed[i]) ||
-                      (r->boundary == PS_BOUNDARY_FIXED && on_boundary);
-        int meshlab_border = r->boundary == PS_BOUNDARY_MESHLAB && on_boundary;
-        int64_t row0 = out;
-        double sum = 0.0, first = 0.0;
-        int row_uniform = 1;
-        for (int64_t k = start; k < end && !emptied; k++) {
-            double a;
-            if (meshlab_border && cnt[k] != 1)
-                continue; /* border vertices average along border edges only */
-            if (r->weights == PS_WEIGHTS_COTANGENT)
-                a = val[k];
-            else if (r->weights == PS_WEIGHTS_INVERSE_LENGTH) {
-                double len = dist3(r->vertices + 3 * (int64_t)i,
-                                   r->vertices + 3 * (int64_t)col[k]);
-                if (!(len > 0.0))
-                    return PS_EDEGENERATE;
-                a = 1.0 / len;
-            } else if (r->boundary == PS_BOUNDARY_MESHLAB && !meshlab_border)
-                a = (double)cnt[k]; /* one count per incident face */
-            else
-                a = 1.0;
-            if (out == row0)
-                first = a;
-            else if (a != first)
-                row_uniform = 0;
-            col[out] = col[k];
-            if (val != NULL)
-                val[out] = a;
-            sum += a;
-            out++;
-        }
-        int64_t len = out - row0;
-        if (mass != NULL)
-            mass[i] = sum;
-        if (len == 0) {
-            diag[i] = 0.0;
-            rowscale[i] = 0.0;
-        } else if (meshlab_border) {
-            /* (x_i + sum_b x_b) / (1 + nb): the vertex itself is one of
-             * the terms, so the off-diagonal weight is 1 / (1 + nb). */
-            double w = 1.0 / (1.0 + (double)len);
-            if (val != NULL)
-                for (int64_t k = row0; k < out; k++)
-                    val[k] = w;
-            rowscale[i] = w;
-            diag[i] = (double)len * w;
-            if (mass != NULL)
-                mass[i] = 1.0 + (double)len;
-        } else {
-            if (!(sum > 0.0) || !isfinite(sum))
-                return PS_EDEGENERATE;
-            if (val != NULL)
-                for (int64_t k = row0; k < out; k++)
-                    val[k] /= sum;
-            else if (!row_uniform)
-                return PS_ECAPACITY; /* unequal weights need the val array */
-            if (!row_uniform)
-                all_uniform = 0;
-            rowscale[i] = row_uniform ? 1.0 / (double)len : 0.0;
-            diag[i] = 1.0;
-        }
-        rowptr[i] = row0;
-        start = end;
+    const int64_t end = start + length[i];
+    int on_boundary = 0;
+    if (r->from_faces) {
+        for (int64_t k = start; k < end; k++)
+            if (cnt[k] == 1)
+                on_boundary = 1;
+    } else {
+        on_boundary = (end - start) == 1;
     }
-    rowptr[n] = out;
-    /* uniform weights are exact only if every row is 1/len exactly */
-    if (all_uniform && val != NULL)
-        for (int64_t i = 0; i < n && all_uniform; i++)
-            for (int64_t k = rowptr[i]; k < rowptr[i + 1]; k++)
-                if (val[k] != rowscale[i]) {
-                    all_uniform = 0;
-                    break;
-                }
-    if (uniform != NULL)
-        *uniform = all_uniform;
+    if (bflag != NULL)
+        bflag[i] = (unsigned char)on_boundary;
+
+    const int emptied = (r->fixed != NULL && r->fixed[i]) ||
+                        (r->boundary == PS_BOUNDARY_FIXED && on_boundary);
+    const int meshlab_border = r->boundary == PS_BOUNDARY_MESHLAB && on_boundary;
+    int64_t out = start;
+    double sum = 0.0, first = 0.0;
+    int equal = 1;
+    for (int64_t k = start; k < end && !emptied; k++) {
+        double a;
+        if (meshlab_border && cnt[k] != 1)
+            continue; /* border vertices average along border edges only */
+        if (r->weights == PS_WEIGHTS_COTANGENT)
+            a = val[k];
+        else if (r->weights == PS_WEIGHTS_INVERSE_LENGTH) {
+            double len = dist3(r->vertices + 3 * (int64_t)i,
+                               r->vertices + 3 * (int64_t)col[k]);
+            if (!(len > 0.0))
+                return PS_EDEGENERATE;
+            a = 1.0 / len;
+        } else if (r->boundary == PS_BOUNDARY_MESHLAB && !meshlab_border)
+            a = (double)cnt[k]; /* one count per incident face */
+        else
+            a = 1.0;
+        if (out == start)
+            first = a;
+        else if (a != first)
+            equal = 0;
+        col[out] = col[k];
+        if (val != NULL)
+            val[out] = a;
+        sum += a;
+        out++;
+    }
+    const int64_t len = out - start;
+    length[i] = len;
+    if (mass != NULL)
+        mass[i] = sum;
+    *row_uniform = equal;
+    if (len == 0) {
+        diag[i] = 0.0;
+        rowscale[i] = 0.0;
+        return PS_OK;
+    }
+    if (meshlab_border) {
+        /* (x_i + sum_b x_b) / (1 + nb): the vertex itself is one of the
+         * terms, so the off-diagonal weight is 1 / (1 + nb). */
+        const double w = 1.0 / (1.0 + (double)len);
+        if (val != NULL)
+            for (int64_t k = start; k < out; k++)
+                val[k] = w;
+        rowscale[i] = w;
+        diag[i] = (double)len * w;
+        if (mass != NULL)
+            mass[i] = 1.0 + (double)len;
+        return PS_OK;
+    }
+    if (!(sum > 0.0) || !isfinite(sum))
+        return PS_EDEGENERATE;
+    if (val == NULL && !equal)
+        return PS_ECAPACITY; /* unequal weights need the val array */
+    rowscale[i] = equal ? 1.0 / (double)len : 0.0;
+    diag[i] = 1.0;
+    if (val != NULL)
+        for (int64_t k = start; k < out; k++) {
+            val[k] /= sum;
+            if (val[k] != rowscale[i]) /* uniform only if exactly 1/len */
+                *row_uniform = 0;
+        }
     return PS_OK;
 }
 
@@ -271,6 +318,166 @@ static int check_common(int64_t n, int weights, int boundary, int64_t cap,
         return PS_ENULL;
     if (cap > 0 && (col == NULL || (val == NULL && weights != PS_WEIGHTS_UNIFORM)))
         return PS_ENULL;
+    return PS_OK;
+}
+
+/* The first error of face f, in the order a serial check finds them. */
+static int face_error(const face_view *v, int64_t n, int64_t f, int weights)
+{
+    const int64_t m = face_size(v, f);
+    if (m < 0)
+        return PS_EINVAL;
+    if (weights == PS_WEIGHTS_COTANGENT && m != 3)
+        return PS_ENOTTRI;
+    const int64_t b = face_begin(v, f);
+    for (int64_t k = b; k < b + m; k++)
+        if (v->fvert[k] < 0 || (int64_t)v->fvert[k] >= n)
+            return PS_EINDEX;
+    return PS_OK;
+}
+
+/* Faces [f0, f1) of thread chunk t of T. */
+static void chunk(int64_t count, int t, int T, int64_t *lo, int64_t *hi)
+{
+    *lo = count * t / T;
+    *hi = count * (t + 1) / T;
+}
+
+/* Phase 1, one thread's faces: counts (scatter == 0) or scatters
+ * (scatter == 1) their half-edges with this thread's cursors. */
+static void scatter_faces(const face_view *v, int64_t f0, int64_t f1, int scatter,
+                          int64_t *cur, int32_t *col, double *val,
+                          const double *vertices, int weights)
+{
+    for (int64_t f = f0; f < f1; f++) {
+        const int64_t m = face_size(v, f);
+        const int32_t *face = v->fvert + face_begin(v, f);
+        for (int64_t k = 0; k < face_edges(m); k++) {
+            const int32_t a = face[k], b = face[(k + 1) % m];
+            if (a == b)
+                continue; /* self-edges of repeated vertices are dropped */
+            if (!scatter) {
+                cur[a]++;
+                cur[b]++;
+                continue;
+            }
+            const int64_t pa = cur[a]++, pb = cur[b]++;
+            col[pa] = b;
+            col[pb] = a;
+            if (weights == PS_WEIGHTS_COTANGENT) {
+                const int32_t c = face[(k + 2) % 3];
+                const double cot = 0.5 * cot_at(vertices + 3 * (int64_t)a,
+                                                vertices + 3 * (int64_t)b,
+                                                vertices + 3 * (int64_t)c);
+                val[pa] = cot;
+                val[pb] = cot;
+            }
+        }
+    }
+}
+
+/* The builder behind ps_laplacian_from_faces and ps_laplacian_from_edges;
+ * arguments are checked by the callers, except the faces themselves. */
+static int build(int64_t n, const face_view *v, int64_t entries, const double *vertices,
+                 int weights, const weight_rule *rule, int64_t cap, void *work,
+                 size_t work_size, int64_t *rowptr, int32_t *col, double *val,
+                 double *rowscale, double *diag, double *mass,
+                 unsigned char *boundary_flag, int *uniform)
+{
+    build_work w;
+    int err = split_work(n, cap, entries, work, work_size, &w);
+    if (err != PS_OK)
+        return err;
+    const int T = w.threads;
+    const int64_t nf = v->nf;
+
+    /* the faces: report the first bad one, as a serial scan would */
+    int64_t bad = nf;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(min : bad) num_threads(T)
+#endif
+    for (int64_t f = 0; f < nf; f++)
+        if (f < bad && face_error(v, n, f, weights) != PS_OK)
+            bad = f;
+    if (bad < nf)
+        return face_error(v, n, bad, weights);
+
+    /* phase 1: per-thread counts, then each thread's first slot per row */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+#endif
+    for (int t = 0; t < T; t++) {
+        int64_t f0, f1;
+        chunk(nf, t, T, &f0, &f1);
+        int64_t *cur = w.cursor + (size_t)t * (size_t)n;
+        memset(cur, 0, (size_t)n * sizeof(int64_t));
+        scatter_faces(v, f0, f1, 0, cur, col, val, vertices, weights);
+    }
+    rowptr[0] = 0;
+    for (int64_t i = 0; i < n; i++) {
+        int64_t base = rowptr[i];
+        for (int t = 0; t < T; t++) {
+            int64_t *c = w.cursor + (size_t)t * (size_t)n + i;
+            const int64_t here = *c;
+            *c = base;
+            base += here;
+        }
+        rowptr[i + 1] = base;
+    }
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+#endif
+    for (int t = 0; t < T; t++) {
+        int64_t f0, f1;
+        chunk(nf, t, T, &f0, &f1);
+        scatter_faces(v, f0, f1, 1, w.cursor + (size_t)t * (size_t)n, col, val,
+                      vertices, weights);
+    }
+
+    /* phases 2 and 3, rows split between the threads */
+    int first_err[PS_BUILD_MAX_THREADS];
+    int all_uniform = 1;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) reduction(& : all_uniform) num_threads(T)
+#endif
+    for (int t = 0; t < T; t++) {
+        int64_t r0, r1;
+        chunk(n, t, T, &r0, &r1);
+        int32_t *mark = (int32_t *)(void *)(w.cursor + (size_t)t * (size_t)n);
+        merge_rows(n, r0, r1, rowptr, col, weights == PS_WEIGHTS_COTANGENT ? val : NULL,
+                   w.count, w.length, mark, mark + n);
+        first_err[t] = PS_OK;
+        for (int64_t i = r0; i < r1; i++) {
+            int row_uniform = 1;
+            const int e = assign_row(rule, i, rowptr[i], col, val, w.count, w.length,
+                                     rowscale, diag, mass, boundary_flag, &row_uniform);
+            if (e != PS_OK) {
+                first_err[t] = e;
+                break;
+            }
+            all_uniform &= row_uniform;
+        }
+    }
+    for (int t = 0; t < T; t++) /* the lowest row's error, as serially */
+        if (first_err[t] != PS_OK)
+            return first_err[t];
+
+    /* phase 4: rows moved together, in order (sources never lie before
+     * their destinations, so a forward pass is safe) */
+    int64_t out = 0;
+    for (int64_t i = 0; i < n; i++) {
+        const int64_t start = rowptr[i], len = w.length[i];
+        if (out != start) {
+            memmove(col + out, col + start, (size_t)len * sizeof(int32_t));
+            if (val != NULL)
+                memmove(val + out, val + start, (size_t)len * sizeof(double));
+        }
+        rowptr[i] = out;
+        out += len;
+    }
+    rowptr[n] = out;
+    if (uniform != NULL)
+        *uniform = all_uniform;
     return PS_OK;
 }
 
@@ -295,78 +502,10 @@ int ps_laplacian_from_faces(int64_t n, const ps_faces *faces,
         return PS_ECAPACITY;
     if (weights != PS_WEIGHTS_UNIFORM && (err = check_vertices(n, vertices)))
         return err;
-    build_work w;
-    if ((err = split_work(n, cap, work, work_size, &w)) != PS_OK)
-        return err;
-
-    const int64_t nf = faces->nfaces;
-    const int64_t *fs = faces->fstart;
-    const int32_t *fv = faces->fvert;
-    for (int64_t f = 0; f < nf; f++) {
-        if (fs[f + 1] < fs[f])
-            return PS_EINVAL;
-        int64_t m = fs[f + 1] - fs[f];
-        if (weights == PS_WEIGHTS_COTANGENT && m != 3)
-            return PS_ENOTTRI;
-        for (int64_t k = fs[f]; k < fs[f + 1]; k++)
-            if (fv[k] < 0 || (int64_t)fv[k] >= n)
-                return PS_EINDEX;
-    }
-
-    /* phase 1: count and scatter the half-edges of every face */
-    memset(rowptr, 0, (size_t)(n + 1) * sizeof(int64_t));
-    for (int64_t f = 0; f < nf; f++) {
-        int64_t m = fs[f + 1] - fs[f];
-        if (m < 2)
-            continue;
-        for (int64_t k = 0; k < m; k++) {
-            int32_t a = fv[fs[f] + k], b = fv[fs[f] + (k + 1) % m];
-            if (m == 2 && k == 1)
-                break; /* a two-vertex face is a single edge */
-            if (a == b)
-                continue;
-            rowptr[a + 1]++;
-            rowptr[b + 1]++;
-        }
-    }
-    for (int64_t i = 0; i < n; i++) {
-        rowptr[i + 1] += rowptr[i];
-        w.cursor[i] = rowptr[i];
-    }
-    for (int64_t f = 0; f < nf; f++) {
-        int64_t m = fs[f + 1] - fs[f];
-        if (m < 2)
-            continue;
-        for (int64_t k = 0; k < m; k++) {
-            if (m == 2 && k == 1)
-                break;
-            const int32_t *face = fv + fs[f];
-            int32_t a = face[k], b = face[(k + 1) % m];
-            if (a == b)
-                continue;
-            double cot = 0.0;
-            if (weights == PS_WEIGHTS_COTANGENT) {
-                int32_t c = face[(k + 2) % 3];
-                cot = 0.5 * cot_at(vertices + 3 * (int64_t)a,
-                                   vertices + 3 * (int64_t)b,
-                                   vertices + 3 * (int64_t)c);
-            }
-            int64_t pa = w.cursor[a]++, pb = w.cursor[b]++;
-            col[pa] = b;
-            col[pb] = a;
-            if (weights == PS_WEIGHTS_COTANGENT) {
-                val[pa] = cot;
-                val[pb] = cot;
-            }
-        }
-    }
-
-    /* phases 2 and 3 */
-    merge_rows(n, rowptr, col, weights == PS_WEIGHTS_COTANGENT ? val : NULL,
-               w.count, w.mark, w.pos);
+    face_view v = {faces->nfaces, faces->fstart, faces->fvert};
     weight_rule rule = {weights, boundary, 1, vertices, fixed};
-    return assign_weights(n, &rule, rowptr, col, val, w.count, rowscale, diag,
-                          mass, boundary_flag, uniform);
+    return build(n, &v, bound, vertices, weights, &rule, cap, work, work_size, rowptr,
+                 col, val, rowscale, diag, mass, boundary_flag, uniform);
 }
 
 int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
@@ -391,37 +530,10 @@ int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
         return PS_ECAPACITY;
     if (weights != PS_WEIGHTS_UNIFORM && (err = check_vertices(n, vertices)))
         return err;
-    build_work w;
-    if ((err = split_work(n, cap, work, work_size, &w)) != PS_OK)
-        return err;
-    for (int64_t e = 0; e < 2 * ne; e++)
-        if (edges[e] < 0 || (int64_t)edges[e] >= n)
-            return PS_EINDEX;
-
-    memset(rowptr, 0, (size_t)(n + 1) * sizeof(int64_t));
-    for (int64_t e = 0; e < ne; e++) {
-        int32_t a = edges[2 * e], b = edges[2 * e + 1];
-        if (a == b)
-            continue;
-        rowptr[a + 1]++;
-        rowptr[b + 1]++;
-    }
-    for (int64_t i = 0; i < n; i++) {
-        rowptr[i + 1] += rowptr[i];
-        w.cursor[i] = rowptr[i];
-    }
-    for (int64_t e = 0; e < ne; e++) {
-        int32_t a = edges[2 * e], b = edges[2 * e + 1];
-        if (a == b)
-            continue;
-        int64_t pa = w.cursor[a]++, pb = w.cursor[b]++;
-        col[pa] = b;
-        col[pb] = a;
-    }
-    merge_rows(n, rowptr, col, NULL, w.count, w.mark, w.pos);
+    face_view v = {ne, NULL, edges};
     weight_rule rule = {weights, boundary, 0, vertices, fixed};
-    return assign_weights(n, &rule, rowptr, col, val, w.count, rowscale, diag,
-                          mass, boundary_flag, uniform);
+    return build(n, &v, 2 * ne, vertices, weights, &rule, cap, work, work_size, rowptr,
+                 col, val, rowscale, diag, mass, boundary_flag, uniform);
 }
 
 int ps_operator_check(const ps_operator *K)

@@ -105,7 +105,11 @@ static void test_entry_bound(check_state *st)
 static void test_work_size(check_state *st)
 {
     CHECK(st, ps_laplacian_work_size(0, 0) == 0);
-    CHECK(st, ps_laplacian_work_size(5, 12) == 5 * sizeof(int64_t) + 12 * sizeof(int32_t));
+    /* (T + 1) n int64 + cap int32 for T build threads, 1 <= T <= 8 */
+    const size_t one = 2 * 5 * sizeof(int64_t) + 12 * sizeof(int32_t);
+    CHECK(st, ps_laplacian_work_size(5, 12) >= one);
+    CHECK(st, ps_laplacian_work_size(5, 12) <= one + 7 * 5 * sizeof(int64_t));
+    CHECK(st, (ps_laplacian_work_size(5, 12) - one) % (5 * sizeof(int64_t)) == 0);
     CHECK(st, ps_laplacian_work_size(-1, 12) == 0);
     CHECK(st, ps_laplacian_work_size(5, -1) == 0);
     /* a size that does not fit size_t saturates instead of wrapping */
@@ -198,7 +202,8 @@ static void test_from_faces_errors(check_state *st)
                                       o.val, o.rowscale, NULL, NULL, NULL, NULL) == PS_ENULL);
     /* capacity of the entries and of the scratch buffer */
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 11, wbuf, ws, &o) == PS_ECAPACITY);
-    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, ps_laplacian_work_size(5, 12) - 1, &o)
+    /* the one-thread minimum: 2 n int64 + cap int32 */
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, 2 * 5 * 8 + 12 * 4 - 1, &o)
                   == PS_ECAPACITY);
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, NULL, ws, &o) == PS_ENULL);
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, ps_laplacian_work_size(5, 12), &o)
