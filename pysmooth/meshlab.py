@@ -297,6 +297,15 @@ def apply_coord_lambda_mu_smoothing(ms, lam=0.5, mu=-0.53, stepsmoothnum=10, bou
                 label=_lm_label(lam, mu, stepsmoothnum))
 
 
+_LM_DOC = """
+    lam, mu : float, defaults 0.5, -0.53
+        the lambda|mu pair (dimensionless); ``k_pb = 1/lam + 1/mu``.
+    stepsmoothnum : int, default 10
+        lambda|mu pairs (``2 * stepsmoothnum`` mat-vecs).
+    boundary : str, default "graph"
+        "graph", "fixed" or "meshlab"."""
+
+
 _CHEB_DOC = """
     k_pb : float, default 0.1
         pass-band frequency, in units of the Laplacian's eigenvalues
@@ -353,14 +362,7 @@ def apply_color_lambda_mu_smoothing_per_vertex(ms, lam=0.5, mu=-0.53, stepsmooth
     changed.
 
     Parameters
-    ----------
-    lam, mu : float, defaults 0.5, -0.53
-        the lambda|mu pair (dimensionless); ``k_pb = 1/lam + 1/mu``.
-    stepsmoothnum : int, default 10
-        lambda|mu pairs (``2 * stepsmoothnum`` mat-vecs).
-    boundary : str, default "graph"
-        "graph", "fixed" or "meshlab".
-    {common}"""
+    ----------{lm}{common}"""
     return _run(ms, "color", _lambda_mu(lam, mu, stepsmoothnum), weights=weights, boundary=boundary,
                 selected=selected, fixed=fixed, inplace=inplace, progress=progress,
                 label="color " + _lm_label(lam, mu, stepsmoothnum))
@@ -392,14 +394,7 @@ def apply_scalar_lambda_mu_smoothing_per_vertex(ms, lam=0.5, mu=-0.53, stepsmoot
     Quality is stored in double precision; coordinates are not changed.
 
     Parameters
-    ----------
-    lam, mu : float, defaults 0.5, -0.53
-        the lambda|mu pair (dimensionless); ``k_pb = 1/lam + 1/mu``.
-    stepsmoothnum : int, default 10
-        lambda|mu pairs (``2 * stepsmoothnum`` mat-vecs).
-    boundary : str, default "graph"
-        "graph", "fixed" or "meshlab".
-    {common}"""
+    ----------{lm}{common}"""
     return _run(ms, "scalar", _lambda_mu(lam, mu, stepsmoothnum), weights=weights, boundary=boundary,
                 selected=selected, fixed=fixed, inplace=inplace, progress=progress,
                 label="quality " + _lm_label(lam, mu, stepsmoothnum))
@@ -501,7 +496,8 @@ _FILTERS = {f.__name__: f for f in (
 
 
 for _f in _FILTERS.values():
-    _f.__doc__ = _f.__doc__.replace("{cheb}", _CHEB_DOC).replace("{common}", _COMMON_DOC)
+    _f.__doc__ = (_f.__doc__.replace("{cheb}", _CHEB_DOC).replace("{lm}", _LM_DOC)
+                  .replace("{common}", _COMMON_DOC))
 
 
 
