@@ -410,7 +410,8 @@ static int build(int64_t n, const face_view *v, int64_t entries, const double *v
         int64_t f0, f1;
         chunk(nf, t, T, &f0, &f1);
         int64_t *cur = w.cursor + (size_t)t * (size_t)n;
-        memset(cur, 0, (size_t)n * sizeof(int64_t));
+        if (n > 0)
+            memset(cur, 0, (size_t)n * sizeof(int64_t));
         scatter_faces(v, f0, f1, 0, cur, col, val, vertices, weights);
     }
     rowptr[0] = 0;
@@ -467,7 +468,7 @@ static int build(int64_t n, const face_view *v, int64_t entries, const double *v
     int64_t out = 0;
     for (int64_t i = 0; i < n; i++) {
         const int64_t start = rowptr[i], len = w.length[i];
-        if (out != start) {
+        if (out != start && len > 0) {
             memmove(col + out, col + start, (size_t)len * sizeof(int32_t));
             if (val != NULL)
                 memmove(val + out, val + start, (size_t)len * sizeof(double));

@@ -10,6 +10,8 @@
  * cap = 2^62 the size n * 8 + cap * 4 overflowed size_t to a few bytes, so a
  * tiny scratch buffer passed the check and the builder wrote past it.
  * Found by review; the size now saturates at SIZE_MAX. */
+#define PS_TEST_THREADS_MAX 8
+
 static void work_size_overflow(check_state *st)
 {
     const int64_t fs[] = {0, 3};
@@ -22,10 +24,11 @@ static void work_size_overflow(check_state *st)
     int64_t rowptr[4];
     int32_t col[6];
     double val[6], rowscale[3], diag[3];
-    unsigned char work[64];
+    unsigned char work[(PS_TEST_THREADS_MAX + 1) * 3 * 8 + 6 * 4]; /* any build thread count */
     /* the wrapped size the old code computed: 3 * 8 + 2^64 (mod 2^64) */
     const size_t wrapped = (size_t)3 * 8 + (size_t)((uint64_t)cap * 4u);
     CHECK(st, wrapped < sizeof work);
+    CHECK(st, ps_laplacian_work_size(3, 6) <= sizeof work);
     CHECK(st, ps_laplacian_from_faces(3, &f, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH, NULL,
                                       cap, work, wrapped, rowptr, col, val, rowscale, diag,
                                       NULL, NULL, NULL) == PS_ECAPACITY);
