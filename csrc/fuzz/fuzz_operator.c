@@ -118,7 +118,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static int32_t col[2 * MAXVERT + 1];
     static double val[2 * MAXVERT + 1], rowscale[MAXN], diag[MAXN], mass[MAXN];
     static unsigned char bflag[MAXN];
-    static unsigned char work[MAXN * 8 + (2 * MAXVERT + 1) * 4];
+    /* the scratch of up to 8 build threads: (T + 1) n int64 + cap int32 */
+    static unsigned char work[9 * MAXN * 8 + (2 * MAXVERT + 1) * 4];
     size_t wsize = ps_laplacian_work_size(n, cap);
     FUZZ_ASSERT(wsize <= sizeof work);
     if ((squeeze & 15) == 1 && wsize > 0)
