@@ -23,6 +23,8 @@ import tempfile
 
 import numpy as np
 
+from pysmooth.gridmesh import grid_faces
+
 BOUND = 8.0  # stated bound: peak extra memory <= BOUND x the mesh's own arrays
 
 CASES = {
@@ -38,13 +40,7 @@ def torus(n, m):
     r = 1 + 0.01 * np.sin(40 * u) * np.cos(30 * v)
     V = np.column_stack([((2 + r * np.cos(v)) * np.cos(u)).ravel(),
                          ((2 + r * np.cos(v)) * np.sin(u)).ravel(), (r * np.sin(v)).ravel()])
-    i, j = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
-    a = (i * m + j).ravel()
-    b = (((i + 1) % n) * m + j).ravel()
-    c = (i * m + (j + 1) % m).ravel()
-    d = (((i + 1) % n) * m + (j + 1) % m).ravel()
-    F = np.concatenate([np.column_stack([a, b, c]), np.column_stack([c, b, d])])
-    return V, F.astype(np.int32)
+    return V, grid_faces(n, m, wrap_u=True, wrap_v=True)
 
 
 def pymeshlab_mesh(kind):

@@ -8,19 +8,20 @@ __all__ = ["grid_faces", "heightfield_to_mesh", "parametric_to_mesh", "RangeCame
            "RangeGrid", "read_ply_camera", "rangemap_grid", "load_rangemap", "fill_missing"]
 
 
-def grid_faces(rows, cols, *, wrap_u=False):
+def grid_faces(rows, cols, *, wrap_u=False, wrap_v=False):
     """Two triangles per cell of a ``rows x cols`` vertex grid (row-major
     vertex order), consistently oriented; ``wrap_u`` closes the first axis
-    (a periodic parameter such as the angle of a surface of revolution)."""
+    (a periodic parameter such as the angle of a surface of revolution),
+    ``wrap_v`` the second (both: a torus)."""
     if rows < 2 or cols < 2:
         raise ValueError(f"a grid mesh needs at least 2 x 2 vertices, got {rows} x {cols}")
     r = np.arange(rows if wrap_u else rows - 1)
-    c = np.arange(cols - 1)
+    c = np.arange(cols if wrap_v else cols - 1)
     i, j = np.meshgrid(r, c, indexing="ij")
     i, j = i.ravel(), j.ravel()
-    i1 = (i + 1) % rows
-    v00, v01 = i * cols + j, i * cols + j + 1
-    v10, v11 = i1 * cols + j, i1 * cols + j + 1
+    i1, j1 = (i + 1) % rows, (j + 1) % cols
+    v00, v01 = i * cols + j, i * cols + j1
+    v10, v11 = i1 * cols + j, i1 * cols + j1
     return np.vstack([np.column_stack([v00, v10, v11]),
                       np.column_stack([v00, v11, v01])]).astype(np.int32)
 

@@ -358,8 +358,7 @@ class Laplacian:
 
     def matvec(self, X):
         """K X for a signal X of shape (n,) or (n, d); returns the same shape."""
-        x, was_1d = check.signal(X, self.n)
-        x = np.ascontiguousarray(self._internal(x))
+        x, was_1d = check.signal(X, self.n, reorder=self._internal if self.reordered else None)
         y = np.empty_like(x)
         check_code(lib.ps_matvec(self._op, x.shape[1], ptr(x), ptr(y)), "matvec")
         y = self._external(y)

@@ -150,3 +150,19 @@ def test_cli_spline_fit_accepts_a_range_map(tmp_path, face):
     np.save(tmp_path / "grid.npy", np.zeros((8, 8)))
     args = parser.parse_args(["spline-fit", str(tmp_path / "grid.npy"), str(out)])
     assert args.func(args) == 2
+
+
+def test_grid_faces_wrap_both_axes_is_closed():
+    """wrap_u and wrap_v together give a torus: every edge in two faces, no
+    boundary, each vertex of degree 6 (the regular triangulated grid)."""
+    import pysmooth
+    from pysmooth.gridmesh import grid_faces
+    n, m = 7, 5
+    F = grid_faces(n, m, wrap_u=True, wrap_v=True)
+    assert F.shape == (2 * n * m, 3)
+    V = np.random.default_rng(0).random((n * m, 3))
+    L = pysmooth.Laplacian.from_mesh(V, F)
+    assert not L.boundary_vertices.any()
+    assert np.all(np.diff(L.to_scipy().indptr) == 7)  # 6 neighbours + the diagonal
+    open_grid = pysmooth.Laplacian.from_mesh(V, grid_faces(n, m, wrap_u=True))
+    assert open_grid.boundary_vertices.sum() == 2 * n  # the two rims

@@ -21,6 +21,7 @@ import pytest
 
 import pysmooth
 from pysmooth import design as D
+from pysmooth.gridmesh import grid_faces
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 NTHREADS = 8
@@ -33,12 +34,7 @@ def torus(n=40, m=30):
     r = 1 + 0.02 * np.sin(7 * u) * np.cos(5 * v)  # a little high-frequency noise
     V = np.column_stack([((2 + r * np.cos(v)) * np.cos(u)).ravel(),
                          ((2 + r * np.cos(v)) * np.sin(u)).ravel(), (r * np.sin(v)).ravel()])
-    i, j = np.meshgrid(np.arange(n), np.arange(m), indexing="ij")
-    a = (i * m + j).ravel()
-    b = (((i + 1) % n) * m + j).ravel()
-    c = (i * m + (j + 1) % m).ravel()
-    d = (((i + 1) % n) * m + (j + 1) % m).ravel()
-    return V, np.concatenate([np.column_stack([a, b, c]), np.column_stack([c, b, d])])
+    return V, grid_faces(n, m, wrap_u=True, wrap_v=True)
 
 
 def jobs():

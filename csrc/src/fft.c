@@ -719,18 +719,31 @@ static void c2c_blocked(const ps_fft_plan *plan, int64_t outer, int64_t inner,
     }
 }
 
+/* The argument checks every transform shares; sign matters for complex
+ * plans only. */
+static int check_transform(const ps_fft_plan *plan, int kind, int sign, int64_t outer,
+                           int64_t inner, const double *in, const double *out,
+                           const double *work, size_t work_size)
+{
+    if (!plan || !in || !out || !work)
+        return PS_ENULL;
+    if (plan->kind != kind || (kind == PS_FFT_COMPLEX && sign != -1 && sign != 1) ||
+        outer < 0 || inner < 0)
+        return PS_EINVAL;
+    if (work_size < plan->work)
+        return PS_ECAPACITY;
+    return PS_OK;
+}
+
 int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t s_outer, int64_t s_axis, int64_t s_inner,
                double *data, int sign, double scale, double *work,
                size_t work_size)
 {
-    if (!plan || !data || !work)
-        return PS_ENULL;
-    if (plan->kind != PS_FFT_COMPLEX || (sign != -1 && sign != 1) ||
-        outer < 0 || inner < 0)
-        return PS_EINVAL;
-    if (work_size < plan->work)
-        return PS_ECAPACITY;
+    int err = check_transform(plan, PS_FFT_COMPLEX, sign, outer, inner, data, data, work,
+                              work_size);
+    if (err)
+        return err;
     int64_t n = plan->n;
     double sg = sign < 0 ? 1.0 : -1.0;
     if (s_axis != 1 && plan->block > 1 && n > 1) {
@@ -772,13 +785,10 @@ int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                    const double *in, double *out, int sign, double scale,
                    double *work, size_t work_size)
 {
-    if (!plan || !in || !out || !work)
-        return PS_ENULL;
-    if (plan->kind != PS_FFT_COMPLEX || (sign != -1 && sign != 1) ||
-        outer < 0 || inner < 0)
-        return PS_EINVAL;
-    if (work_size < plan->work)
-        return PS_ECAPACITY;
+    int err = check_transform(plan, PS_FFT_COMPLEX, sign, outer, inner, in, out, work,
+                              work_size);
+    if (err)
+        return err;
     int64_t n = plan->n;
     if (s_axis == 1 && plan->c->m == 0 && n > 1) {
         /* contiguous lines: the first stage reads in, the last writes out */
@@ -859,12 +869,9 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t os_inner, double *out, double scale, double *work,
                size_t work_size)
 {
-    if (!plan || !in || !out || !work)
-        return PS_ENULL;
-    if (plan->kind != PS_FFT_REAL || outer < 0 || inner < 0)
-        return PS_EINVAL;
-    if (work_size < plan->work)
-        return PS_ECAPACITY;
+    int err = check_transform(plan, PS_FFT_REAL, 0, outer, inner, in, out, work, work_size);
+    if (err)
+        return err;
     int64_t n = plan->n, nout = n / 2 + 1;
     double *line = work, *cw = work + 2 * n + 2;
     if (n % 2 == 0 && plan->c->m == 0 && is_axis != 1 && plan->block > 1) {
@@ -941,12 +948,9 @@ int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t os_inner, double *out, double scale, double *work,
                size_t work_size)
 {
-    if (!plan || !in || !out || !work)
-        return PS_ENULL;
-    if (plan->kind != PS_FFT_REAL || outer < 0 || inner < 0)
-        return PS_EINVAL;
-    if (work_size < plan->work)
-        return PS_ECAPACITY;
+    int err = check_transform(plan, PS_FFT_REAL, 0, outer, inner, in, out, work, work_size);
+    if (err)
+        return err;
     int64_t n = plan->n;
     double *line = work, *cw = work + 2 * n + 2;
     if (n % 2 == 0 && plan->c->m == 0 && os_axis != 1 && plan->block > 1) {
