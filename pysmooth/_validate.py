@@ -56,15 +56,15 @@ def _index_array(idx, name, n):
 
 
 def faces(f, n):
-    """Faces as CSR (fstart int64 (m+1,), fvert int32): from an (m, k) integer
-    array (k >= 2) or a sequence of index sequences (polygons)."""
+    """Faces as (fstart, fvert int32, arity): from an (m, k) integer array
+    (k >= 2) fstart is None and every face has arity k vertices; from a
+    sequence of index sequences (polygons) fstart is the int64 (m+1,) CSR
+    offsets and arity 0."""
     if isinstance(f, np.ndarray) and f.dtype != object:
         arr = f
         if arr.ndim != 2 or (arr.shape[0] and arr.shape[1] < 2):
             raise ValueError(f"faces must have shape (m, k) with k >= 3 (triangles: (m, 3)), got {arr.shape}")
-        fvert = _index_array(arr.reshape(-1), "faces", n)
-        fstart = np.arange(arr.shape[0] + 1, dtype=np.int64) * arr.shape[1]
-        return fstart, fvert
+        return None, _index_array(arr.reshape(-1), "faces", n), arr.shape[1]
     try:
         polys = [np.asarray(p).reshape(-1) for p in f]
     except TypeError as exc:
@@ -75,7 +75,7 @@ def faces(f, n):
     fstart = np.zeros(len(polys) + 1, dtype=np.int64)
     np.cumsum(sizes, out=fstart[1:])
     flat = np.concatenate(polys) if polys else np.zeros(0, dtype=np.int64)
-    return fstart, _index_array(flat, "faces", n)
+    return fstart, _index_array(flat, "faces", n), 0
 
 
 def edges(e, n):

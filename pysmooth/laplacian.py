@@ -121,16 +121,14 @@ class Laplacian:
             return
         order = np.empty(self.n, dtype=np.int32)
         inverse = np.empty(self.n, dtype=np.int32)
-        check_code(lib.ps_bfs_order(self.n, ptr(self._rowptr), ptr(self._col) if self._col.size
-                                    else ffi.NULL, ptr(order), ptr(inverse)), "reorder")
         rowptr = np.empty_like(self._rowptr)
         col = np.empty_like(self._col)
         val = None if self._val is None else np.empty_like(self._val)
         rowscale = np.empty_like(self._rowscale)
         diag = np.empty_like(self._diag)
-        check_code(lib.ps_operator_permute(self._op, ptr(order), ptr(inverse), ptr(rowptr),
-                                           ptr(col) if col.size else ffi.NULL, ptr(val),
-                                           ptr(rowscale), ptr(diag)), "reorder")
+        check_code(lib.ps_operator_bfs_renumber(self._op, ptr(order), ptr(inverse), ptr(rowptr),
+                                                ptr(col) if col.size else ffi.NULL, ptr(val),
+                                                ptr(rowscale), ptr(diag)), "reorder")
         self._rowptr, self._col, self._val = rowptr, col, val
         self._rowscale, self._diag = rowscale, diag
         self._perm, self._inv = order, inverse
@@ -202,13 +200,14 @@ class Laplacian:
         b = BOUNDARIES[check.choice(boundary, "boundary", tuple(BOUNDARIES))]
         if boundary == "meshlab" and weights != "uniform":
             raise ValueError('boundary="meshlab" reproduces MeshLab\'s uniform-weight rule; use weights="uniform"')
-        fstart, fvert = check.faces(faces, n)
-        if weights == "cotangent" and np.any(np.diff(fstart) != 3):
+        fstart, fvert, arity = check.faces(faces, n)
+        if weights == "cotangent" and (arity != 3 if fstart is None else np.any(np.diff(fstart) != 3)):
             raise ValueError('weights="cotangent" needs a triangle mesh (every face with 3 vertices)')
         flags = check.mask(fixed, n)
         cfaces = ffi.new("ps_faces *")
-        cfaces.nfaces = len(fstart) - 1
-        cfaces.fstart = ptr(fstart)
+        cfaces.nfaces = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
+        cfaces.fstart = ffi.NULL if fstart is None else ptr(fstart)
+        cfaces.arity = arity
         cfaces.fvert = ptr(fvert) if fvert.size else ffi.NULL
         bound = ffi.new("int64_t *")
         check_code(lib.ps_faces_entry_bound(cfaces, bound), "faces")
@@ -270,9 +269,17 @@ class Laplacian:
             val = np.empty(max(cap, 1), dtype=np.float64)
             code = run(val)
         check_code(code, "could not build the Laplacian")
+        del work, run
+        # Shrink the entry arrays to the entries written, in place (realloc:
+        # no copy, the tail goes back to the system; no views of them exist).
         nnz = int(rowptr[n])
-        col = col[:nnz].copy()
-        val = None if uniform[0] or val is None else val[:nnz].copy()
+        col.resize(max(nnz, 1), refcheck=False)
+        col = col[:nnz]
+        if uniform[0] or val is None:
+            val = None
+        else:
+            val.resize(max(nnz, 1), refcheck=False)
+            val = val[:nnz]
         empty = np.diff(rowptr) == 0
         bverts = bflag.astype(bool)
         self_adjoint = not (flags is not None and flags.any())

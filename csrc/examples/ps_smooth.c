@@ -745,7 +745,7 @@ static int run(const options *o)
     if (read_mesh(o->input, &t, &m, &scratch, tok))
         goto done;
 
-    ps_faces faces = {m.nf, m.fstart, m.fvert};
+    ps_faces faces = {m.nf, m.fstart, m.fvert, 0};
     int64_t cap;
     if ((err = ps_faces_entry_bound(&faces, &cap)) != PS_OK) {
         fail("faces: %s", ps_strerror(err));

@@ -103,7 +103,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
 
     int64_t cap;
-    ps_faces faces = {nfaces, fstart, idx};
+    ps_faces faces = {nfaces, fstart, idx, 0};
     if (use_edges) {
         cap = 2 * (nidx / 2);
     } else {
@@ -118,8 +118,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static int32_t col[2 * MAXVERT + 1];
     static double val[2 * MAXVERT + 1], rowscale[MAXN], diag[MAXN], mass[MAXN];
     static unsigned char bflag[MAXN];
-    /* the scratch of up to 8 build threads: (T + 1) n int64 + cap int32 */
-    static unsigned char work[9 * MAXN * 8 + (2 * MAXVERT + 1) * 4];
+    /* the scratch of up to 8 build threads: T n (int64 + int32) + n int64 */
+    static unsigned char work[8 * MAXN * 12 + MAXN * 8];
     size_t wsize = ps_laplacian_work_size(n, cap);
     FUZZ_ASSERT(wsize <= sizeof work);
     if ((squeeze & 15) == 1 && wsize > 0)

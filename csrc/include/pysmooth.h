@@ -93,27 +93,34 @@ typedef struct ps_operator {
 /*
  * Face-vertex incidence of a polygon mesh, in CSR form: face f uses the
  * vertices fvert[fstart[f] .. fstart[f+1]-1], in order; its edges join
- * consecutive vertices and the last to the first.
+ * consecutive vertices and the last to the first.  When every face has the
+ * same number of vertices (a triangle mesh, say) fstart may be NULL and
+ * arity gives that number (>= 1): face f is fvert[arity f .. arity f +
+ * arity - 1].  arity is ignored when fstart is given, so an initialiser
+ * that leaves it 0 keeps the CSR form.
  */
 typedef struct ps_faces {
     int64_t nfaces;
-    const int64_t *fstart;  /* nfaces + 1 offsets, fstart[0] == 0        */
-    const int32_t *fvert;   /* fstart[nfaces] vertex indices             */
+    const int64_t *fstart;  /* nfaces + 1 offsets, fstart[0] == 0; or NULL */
+    const int32_t *fvert;   /* fstart[nfaces] (or nfaces * arity) indices */
+    int64_t arity;          /* vertices per face when fstart is NULL     */
 } ps_faces;
 
 /*
  * Upper bound of the number of CSR entries ps_laplacian_from_faces may
  * write: twice the number of face edges.  Reads faces->fstart only.
+ * Errors: PS_ENULL (fvert, or fstart with arity < 1, missing for
+ * nfaces > 0), PS_EINVAL (negative counts, fstart[0] != 0, overflow).
  */
 int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound);
 
 /*
  * Size in bytes of the scratch buffer ps_laplacian_from_faces and
- * ps_laplacian_from_edges want for n vertices and capacity cap entries, to
- * build with all the threads the calling thread would use (T <= 8, see
- * ps_set_num_threads): (T + 1) * n * 8 + cap * 4.  A smaller buffer makes
- * the build use fewer threads; one thread needs 2 * n * 8 + cap * 4 (less
- * is PS_ECAPACITY).  The result is bitwise the same for every thread count.
+ * ps_laplacian_from_edges want for n vertices, to build with all the
+ * threads the calling thread would use (T <= 8, see ps_set_num_threads):
+ * T * n * 12 + n * 8 (rows are merged in place, so the capacity cap, which
+ * must be >= 0, does not enter).  A smaller buffer makes the build use
+ * fewer threads; one thread needs n * 20 (less is PS_ECAPACITY).  The result is bitwise the same for every thread count.
  * 0 for negative arguments; SIZE_MAX when the size does not fit in size_t
  * (no buffer is that large, so the builders then fail with PS_ECAPACITY).
  * The scratch needs no initialisation and no particular alignment beyond
@@ -200,6 +207,16 @@ int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
 int ps_operator_permute(const ps_operator *K, const int32_t *order,
                         const int32_t *inverse, int64_t *rowptr, int32_t *col,
                         double *val, double *rowscale, double *diag);
+
+/*
+ * ps_bfs_order and ps_operator_permute in one sweep over K: writes the
+ * same order and inverse (n entries each) and the same renumbered operator
+ * (outputs as ps_operator_permute), reading each row of K once.
+ * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX.
+ */
+int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
+                             int32_t *inverse, int64_t *rowptr, int32_t *col,
+                             double *val, double *rowscale, double *diag);
 
 /*
  * y[r] = x[index[r]] for rows of row_bytes bytes, r = 0 .. n-1: moves a

@@ -37,18 +37,18 @@ static int build_threads_wanted(void)
 #endif
 }
 
-/* Scratch for t threads: t cursor arrays of n int64 (reused as the merge's
- * markers and positions), n int64 row lengths, cap int32 multiplicities.
- * SIZE_MAX when that does not fit in size_t. */
+/* Scratch for t threads: per thread n int64 cursors (reused as the
+ * merge's markers and positions) and n int32 multiplicities of the row
+ * being merged; n int64 row lengths.  SIZE_MAX when that does not fit in
+ * size_t.  The capacity does not enter: rows are merged in place. */
 static size_t work_bytes(int64_t n, int64_t cap, int t)
 {
     if (n < 0 || cap < 0)
         return 0;
-    const uint64_t per_n = (uint64_t)(t + 1) * sizeof(int64_t);
-    if ((uint64_t)n > SIZE_MAX / per_n || (uint64_t)cap > SIZE_MAX / sizeof(int32_t))
+    const uint64_t per_n = (uint64_t)t * (sizeof(int64_t) + sizeof(int32_t)) + sizeof(int64_t);
+    if ((uint64_t)n > SIZE_MAX / per_n)
         return SIZE_MAX;
-    const size_t a = (size_t)n * (size_t)per_n, b = (size_t)cap * sizeof(int32_t);
-    return a > SIZE_MAX - b ? SIZE_MAX : a + b;
+    return (size_t)n * (size_t)per_n;
 }
 
 size_t ps_laplacian_work_size(int64_t n, int64_t cap)
@@ -60,7 +60,8 @@ typedef struct build_work {
     int threads;      /* threads the build uses                        */
     int64_t *cursor;  /* threads x n: scatter cursors, then markers     */
     int64_t *length;  /* n: entries of each row after phases 2 and 3    */
-    int32_t *count;   /* cap: how many faces / edges gave this entry    */
+    int32_t *count;   /* threads x n: how many faces / edges gave each
+                       * entry of the row a thread is merging          */
 } build_work;
 
 /* Splits the caller's scratch; as many threads as the buffer allows (at
@@ -82,22 +83,23 @@ static int split_work(int64_t n, int64_t cap, int64_t entries, void *work,
     return PS_OK;
 }
 
-/* Faces as the builder reads them: fstart NULL means every face is the
- * two-vertex edge fvert[2f], fvert[2f + 1] (ps_laplacian_from_edges). */
+/* Faces as the builder reads them: fstart NULL means every face has arity
+ * vertices, fvert[arity f ..] (ps_laplacian_from_edges: arity 2). */
 typedef struct face_view {
     int64_t nf;
     const int64_t *fstart;
     const int32_t *fvert;
+    int64_t arity;
 } face_view;
 
 static int64_t face_begin(const face_view *v, int64_t f)
 {
-    return v->fstart != NULL ? v->fstart[f] : 2 * f;
+    return v->fstart != NULL ? v->fstart[f] : v->arity * f;
 }
 
 static int64_t face_size(const face_view *v, int64_t f)
 {
-    return v->fstart != NULL ? v->fstart[f + 1] - v->fstart[f] : 2;
+    return v->fstart != NULL ? v->fstart[f + 1] - v->fstart[f] : v->arity;
 }
 
 /* Edges of a face of m vertices: consecutive pairs and last-first; a
@@ -113,10 +115,20 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound)
         return PS_ENULL;
     if (faces->nfaces < 0)
         return PS_EINVAL;
-    if (faces->nfaces > 0 && (faces->fstart == NULL || faces->fvert == NULL))
+    if (faces->nfaces > 0 && (faces->fvert == NULL ||
+                              (faces->fstart == NULL && faces->arity < 1)))
         return PS_ENULL;
-    int64_t total = faces->nfaces > 0 ? faces->fstart[faces->nfaces] : 0;
-    if (total < 0 || (faces->nfaces > 0 && faces->fstart[0] != 0))
+    int64_t total = 0;
+    if (faces->nfaces > 0 && faces->fstart == NULL) {
+        if (faces->arity > INT64_MAX / faces->nfaces)
+            return PS_EINVAL;
+        total = faces->nfaces * faces->arity;
+    } else if (faces->nfaces > 0) {
+        total = faces->fstart[faces->nfaces];
+        if (faces->fstart[0] != 0)
+            return PS_EINVAL;
+    }
+    if (total < 0)
         return PS_EINVAL;
     if (total > INT64_MAX / 2)
         return PS_EINVAL;
@@ -127,42 +139,37 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound)
 /* ------------------------------------------------------------ row merging */
 
 /*
- * Phase 2 for rows [r0, r1), in place: a row's repeated columns are found
- * with a per-vertex marker (mark[j] == i: column j was already seen in row
- * i, at relative position pos[j]); the distinct entries move to the front
- * of the row's own slots, in the order of first appearance (face order),
- * cnt[k] counts how many times each was scattered (faces sharing the edge)
- * and acc, when not NULL, is summed.  length[i] receives the distinct
- * count.  mark and pos are n entries each, private to the caller.
+ * Phase 2 for row i, in place: repeated columns are found with a
+ * per-vertex marker (mark[j] == i: column j was already seen in row i, at
+ * relative position pos[j]; mark starts as all -1); the distinct entries
+ * move to the front of the row's own slots, in the order of first
+ * appearance (face order), cnt[r] counts how many times the r-th was
+ * scattered (faces sharing the edge) and acc, when not NULL, is summed.
+ * Returns the distinct count.  mark, pos and cnt are n entries each,
+ * private to the calling thread.
  */
-static void merge_rows(int64_t n, int64_t r0, int64_t r1, const int64_t *rowptr,
-                       int32_t *col, double *acc, int32_t *cnt, int64_t *length,
-                       int32_t *mark, int32_t *pos)
+static int64_t merge_row(int64_t i, const int64_t *rowptr, int32_t *col, double *acc,
+                         int32_t *cnt, int32_t *mark, int32_t *pos)
 {
-    for (int64_t j = 0; j < n; j++)
-        mark[j] = -1;
-    for (int64_t i = r0; i < r1; i++) {
-        const int64_t start = rowptr[i], end = rowptr[i + 1];
-        int64_t out = start;
-        for (int64_t k = start; k < end; k++) {
-            const int32_t j = col[k];
-            if (mark[j] == (int32_t)i) {
-                const int64_t at = start + pos[j];
-                cnt[at]++;
-                if (acc != NULL)
-                    acc[at] += acc[k];
-            } else {
-                mark[j] = (int32_t)i;
-                pos[j] = (int32_t)(out - start);
-                col[out] = j;
-                cnt[out] = 1;
-                if (acc != NULL)
-                    acc[out] = acc[k];
-                out++;
-            }
+    const int64_t start = rowptr[i], end = rowptr[i + 1];
+    int64_t out = start;
+    for (int64_t k = start; k < end; k++) {
+        const int32_t j = col[k];
+        if (mark[j] == (int32_t)i) {
+            cnt[pos[j]]++;
+            if (acc != NULL)
+                acc[start + pos[j]] += acc[k];
+        } else {
+            mark[j] = (int32_t)i;
+            pos[j] = (int32_t)(out - start);
+            col[out] = j;
+            cnt[out - start] = 1;
+            if (acc != NULL)
+                acc[out] = acc[k];
+            out++;
         }
-        length[i] = out - start;
     }
+    return out - start;
 }
 
 /* ------------------------------------------------------------ geometry */
@@ -209,7 +216,8 @@ typedef struct weight_rule {
 } weight_rule;
 
 /* Phase 3 for row i, whose length[i] merged entries start at `start`
- * (acc in val = summed cotangent weight, cnt = multiplicity): writes the
+ * (acc in val = summed cotangent weight, cnt[k - start] = multiplicity of
+ * entry k): writes the
  * row's weights in place (the MESHLAB rule drops the interior edges of
  * boundary vertices, a fixed row is emptied), its new length, rowscale,
  * diag, mass and boundary flag.  *row_uniform tells whether the row's
@@ -223,7 +231,7 @@ static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *c
     int on_boundary = 0;
     if (r->from_faces) {
         for (int64_t k = start; k < end; k++)
-            if (cnt[k] == 1)
+            if (cnt[k - start] == 1)
                 on_boundary = 1;
     } else {
         on_boundary = (end - start) == 1;
@@ -239,7 +247,7 @@ static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *c
     int equal = 1;
     for (int64_t k = start; k < end && !emptied; k++) {
         double a;
-        if (meshlab_border && cnt[k] != 1)
+        if (meshlab_border && cnt[k - start] != 1)
             continue; /* border vertices average along border edges only */
         if (r->weights == PS_WEIGHTS_COTANGENT)
             a = val[k];
@@ -250,7 +258,7 @@ static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *c
                 return PS_EDEGENERATE;
             a = 1.0 / len;
         } else if (r->boundary == PS_BOUNDARY_MESHLAB && !meshlab_border)
-            a = (double)cnt[k]; /* one count per incident face */
+            a = (double)cnt[k - start]; /* one count per incident face */
         else
             a = 1.0;
         if (out == start)
@@ -353,7 +361,7 @@ static void scatter_faces(const face_view *v, int64_t f0, int64_t f1, int scatte
         const int64_t m = face_size(v, f);
         const int32_t *face = v->fvert + face_begin(v, f);
         for (int64_t k = 0; k < face_edges(m); k++) {
-            const int32_t a = face[k], b = face[(k + 1) % m];
+            const int32_t a = face[k], b = face[k + 1 < m ? k + 1 : 0];
             if (a == b)
                 continue; /* self-edges of repeated vertices are dropped */
             if (!scatter) {
@@ -445,12 +453,15 @@ static int build(int64_t n, const face_view *v, int64_t entries, const double *v
         int64_t r0, r1;
         chunk(n, t, T, &r0, &r1);
         int32_t *mark = (int32_t *)(void *)(w.cursor + (size_t)t * (size_t)n);
-        merge_rows(n, r0, r1, rowptr, col, weights == PS_WEIGHTS_COTANGENT ? val : NULL,
-                   w.count, w.length, mark, mark + n);
+        int32_t *cnt = w.count + (size_t)t * (size_t)n;
+        for (int64_t j = 0; j < n; j++)
+            mark[j] = -1;
         first_err[t] = PS_OK;
         for (int64_t i = r0; i < r1; i++) {
             int row_uniform = 1;
-            const int e = assign_row(rule, i, rowptr[i], col, val, w.count, w.length,
+            w.length[i] = merge_row(i, rowptr, col, weights == PS_WEIGHTS_COTANGENT ? val : NULL,
+                                    cnt, mark, mark + n);
+            const int e = assign_row(rule, i, rowptr[i], col, val, cnt, w.length,
                                      rowscale, diag, mass, boundary_flag, &row_uniform);
             if (e != PS_OK) {
                 first_err[t] = e;
@@ -503,7 +514,8 @@ int ps_laplacian_from_faces(int64_t n, const ps_faces *faces,
         return PS_ECAPACITY;
     if (weights != PS_WEIGHTS_UNIFORM && (err = check_vertices(n, vertices)))
         return err;
-    face_view v = {faces->nfaces, faces->fstart, faces->fvert};
+    face_view v = {faces->nfaces, faces->fstart, faces->fvert,
+                   faces->fstart != NULL ? 0 : faces->arity};
     weight_rule rule = {weights, boundary, 1, vertices, fixed};
     return build(n, &v, bound, vertices, weights, &rule, cap, work, work_size, rowptr,
                  col, val, rowscale, diag, mass, boundary_flag, uniform);
@@ -531,7 +543,7 @@ int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
         return PS_ECAPACITY;
     if (weights != PS_WEIGHTS_UNIFORM && (err = check_vertices(n, vertices)))
         return err;
-    face_view v = {ne, NULL, edges};
+    face_view v = {ne, NULL, edges, 2};
     weight_rule rule = {weights, boundary, 0, vertices, fixed};
     return build(n, &v, 2 * ne, vertices, weights, &rule, cap, work, work_size, rowptr,
                  col, val, rowscale, diag, mass, boundary_flag, uniform);

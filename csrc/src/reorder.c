@@ -4,7 +4,8 @@
  * neighbours have nearby numbers those rows share cache lines, which on
  * meshes whose vertices were appended out of order (subdivision, merging)
  * makes a pass several times faster.  Breadth-first (Cuthill-McKee) order:
- * O(n + entries).
+ * O(n + entries); ps_operator_bfs_renumber finds it and writes the
+ * renumbered operator in the same sweep.
  */
 #include "pysmooth.h"
 
@@ -41,6 +42,83 @@ int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
                     order[tail++] = j;
                 }
             }
+        }
+    }
+    return PS_OK;
+}
+
+/* Software prefetch where the compiler has it (a hint: no effect on
+ * results). */
+#if defined(__GNUC__) || defined(__clang__)
+#define PS_PREFETCH(addr) __builtin_prefetch(addr)
+#else
+#define PS_PREFETCH(addr) ((void)0)
+#endif
+
+/* How far ahead in the queue ps_operator_bfs_renumber prefetches: the
+ * row offsets of the vertex 16 places on, the entries of the one 8 on. */
+#define PS_AHEAD_ROWPTR 16
+#define PS_AHEAD_ROW 8
+
+int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
+                             int32_t *inverse, int64_t *rowptr, int32_t *col,
+                             double *val, double *rowscale, double *diag)
+{
+    if (K == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
+        rowscale == NULL || diag == NULL)
+        return PS_ENULL;
+    const int64_t n = K->n;
+    if (n < 0 || n > INT32_MAX || K->rowptr == NULL || K->diag == NULL)
+        return n < 0 || n > INT32_MAX ? PS_EINVAL : PS_ENULL;
+    if ((K->val != NULL) != (val != NULL))
+        return PS_EINVAL;
+    rowptr[0] = 0;
+    if (n == 0)
+        return PS_OK;
+    const int64_t nnz = K->rowptr[n];
+    if (nnz > 0 && (K->col == NULL || col == NULL))
+        return PS_ENULL;
+    for (int64_t i = 0; i < n; i++)
+        inverse[i] = -1;
+    /* The queue is order itself: order[0 .. head) have had their rows
+     * written, order[head .. tail) are numbered and waiting.  When vertex
+     * order[head] leaves the queue every neighbour has just been numbered,
+     * so its renumbered row can be written at once: one sweep does both
+     * the breadth-first order and the permutation. */
+    int64_t head = 0, tail = 0, out = 0;
+    for (int64_t seed = 0; seed < n; seed++) {
+        if (inverse[seed] >= 0)
+            continue;
+        inverse[seed] = (int32_t)tail;
+        order[tail++] = (int32_t)seed;
+        while (head < tail) {
+            if (head + PS_AHEAD_ROWPTR < tail)
+                PS_PREFETCH(K->rowptr + order[head + PS_AHEAD_ROWPTR]);
+            if (head + PS_AHEAD_ROW < tail) {
+                const int32_t u = order[head + PS_AHEAD_ROW];
+                PS_PREFETCH(K->col + K->rowptr[u]);
+                PS_PREFETCH(K->diag + u);
+            }
+            const int32_t v = order[head];
+            const int64_t k0 = K->rowptr[v], k1 = K->rowptr[v + 1];
+            if (k0 < 0 || k1 < k0 || k1 > nnz)
+                return PS_EINVAL;
+            for (int64_t k = k0; k < k1; k++, out++) {
+                const int32_t j = K->col[k];
+                if (j < 0 || (int64_t)j >= n)
+                    return PS_EINDEX;
+                if (inverse[j] < 0) {
+                    inverse[j] = (int32_t)tail;
+                    order[tail++] = j;
+                }
+                col[out] = inverse[j];
+                if (val != NULL)
+                    val[out] = K->val[k];
+            }
+            rowptr[head + 1] = out;
+            rowscale[head] = K->rowscale != NULL ? K->rowscale[v] : 0.0;
+            diag[head] = K->diag[v];
+            head++;
         }
     }
     return PS_OK;

@@ -30,7 +30,7 @@ static unsigned char wbuf[4096];
 
 static int build_sq(op *o, int weights, int boundary, const unsigned char *fixed)
 {
-    ps_faces f = {2, sq_fs, sq_fv};
+    ps_faces f = {2, sq_fs, sq_fv, 0};
     int err = ps_laplacian_from_faces(5, &f, sq_v, weights, boundary, fixed, 32, wbuf,
                                       sizeof wbuf, o->rowptr, o->col, o->val,
                                       o->rowscale, o->diag, o->mass, o->bflag,
@@ -78,42 +78,89 @@ static void test_strerror_version(check_state *st)
 static void test_entry_bound(check_state *st)
 {
     int64_t bound = -7;
-    ps_faces f = {2, sq_fs, sq_fv};
+    ps_faces f = {2, sq_fs, sq_fv, 0};
     CHECK(st, ps_faces_entry_bound(&f, &bound) == PS_OK && bound == 12);
     CHECK(st, ps_faces_entry_bound(NULL, &bound) == PS_ENULL);
     CHECK(st, ps_faces_entry_bound(&f, NULL) == PS_ENULL);
-    ps_faces neg = {-1, sq_fs, sq_fv};
+    ps_faces neg = {-1, sq_fs, sq_fv, 0};
     CHECK(st, ps_faces_entry_bound(&neg, &bound) == PS_EINVAL);
-    ps_faces nofs = {2, NULL, sq_fv}, nofv = {2, sq_fs, NULL};
+    ps_faces nofs = {2, NULL, sq_fv, 0}, nofv = {2, sq_fs, NULL, 0};
     CHECK(st, ps_faces_entry_bound(&nofs, &bound) == PS_ENULL);
     CHECK(st, ps_faces_entry_bound(&nofv, &bound) == PS_ENULL);
-    ps_faces none = {0, NULL, NULL};
+    ps_faces none = {0, NULL, NULL, 0};
     bound = -7;
     CHECK(st, ps_faces_entry_bound(&none, &bound) == PS_OK && bound == 0);
     const int64_t off1[] = {1, 3, 6};
-    ps_faces bad0 = {2, off1, sq_fv};
+    ps_faces bad0 = {2, off1, sq_fv, 0};
     CHECK(st, ps_faces_entry_bound(&bad0, &bound) == PS_EINVAL);
     const int64_t negtot[] = {0, 3, -3};
-    ps_faces badn = {2, negtot, sq_fv};
+    ps_faces badn = {2, negtot, sq_fv, 0};
     CHECK(st, ps_faces_entry_bound(&badn, &bound) == PS_EINVAL);
     const int64_t huge[] = {0, INT64_MAX / 2 + 1};
-    ps_faces badh = {1, huge, sq_fv};
+    ps_faces badh = {1, huge, sq_fv, 0};
     bound = -7;
     CHECK(st, ps_faces_entry_bound(&badh, &bound) == PS_EINVAL && bound == -7);
+    /* fixed arity instead of offsets: the same bound; arity < 1 is missing
+     * offsets, and nfaces * arity must not overflow */
+    ps_faces tri = {2, NULL, sq_fv, 3};
+    CHECK(st, ps_faces_entry_bound(&tri, &bound) == PS_OK && bound == 12);
+    ps_faces noar = {2, NULL, sq_fv, -3}, hugear = {4, NULL, sq_fv, INT64_MAX / 3};
+    CHECK(st, ps_faces_entry_bound(&noar, &bound) == PS_ENULL);
+    CHECK(st, ps_faces_entry_bound(&hugear, &bound) == PS_EINVAL);
+}
+
+/* A triangle mesh given by arity 3 builds exactly the operator its CSR
+ * offsets build, for every weight and boundary rule. */
+static void test_fixed_arity(check_state *st)
+{
+    static const int64_t fs[] = {0, 3, 6, 9, 12};
+    static const int32_t fv[] = {0, 1, 2, 1, 3, 2, 2, 3, 4, 0, 2, 4};
+    static const double v[] = {0, 0, 0, 1, 0, 0.1, 0.4, 1, 0, 1.5, 1, 0.2, 0.2, 1.4, 0.3};
+    unsigned char wbuf[8 * 5 * 12 + 5 * 8];
+    for (int w = 0; w < 3; w++)
+        for (int b = 0; b < 3; b++) {
+            if (b == PS_BOUNDARY_MESHLAB && w != PS_WEIGHTS_UNIFORM)
+                continue;
+            ps_faces csr = {4, fs, fv, 0}, tri = {4, NULL, fv, 3};
+            int64_t rp1[6], rp2[6];
+            int32_t c1[24], c2[24];
+            double v1[24], v2[24], rs1[5], rs2[5], d1[5], d2[5], m1[5], m2[5];
+            unsigned char b1[5], b2[5];
+            int u1, u2;
+            CHECK(st, ps_laplacian_from_faces(5, &csr, v, w, b, NULL, 24, wbuf, sizeof wbuf, rp1,
+                                              c1, v1, rs1, d1, m1, b1, &u1) == PS_OK);
+            CHECK(st, ps_laplacian_from_faces(5, &tri, v, w, b, NULL, 24, wbuf, sizeof wbuf, rp2,
+                                              c2, v2, rs2, d2, m2, b2, &u2) == PS_OK);
+            CHECK(st, memcmp(rp1, rp2, sizeof rp1) == 0 && u1 == u2);
+            CHECK(st, memcmp(c1, c2, (size_t)rp1[5] * sizeof(int32_t)) == 0);
+            CHECK(st, memcmp(v1, v2, (size_t)rp1[5] * sizeof(double)) == 0);
+            CHECK(st, memcmp(rs1, rs2, sizeof rs1) == 0 && memcmp(d1, d2, sizeof d1) == 0);
+            CHECK(st, memcmp(m1, m2, sizeof m1) == 0 && memcmp(b1, b2, sizeof b1) == 0);
+        }
+    /* a face index out of range is found in the fixed-arity form too */
+    static const int32_t bad[] = {0, 1, 2, 1, 3, 9};
+    ps_faces tri = {2, NULL, bad, 3};
+    int64_t rp[6];
+    int32_t c[24];
+    double rs[5], d[5];
+    CHECK(st, ps_laplacian_from_faces(5, &tri, NULL, 0, 0, NULL, 24, wbuf, sizeof wbuf, rp, c,
+                                      NULL, rs, d, NULL, NULL, NULL) == PS_EINDEX);
 }
 
 static void test_work_size(check_state *st)
 {
     CHECK(st, ps_laplacian_work_size(0, 0) == 0);
-    /* (T + 1) n int64 + cap int32 for T build threads, 1 <= T <= 8 */
-    const size_t one = 2 * 5 * sizeof(int64_t) + 12 * sizeof(int32_t);
+    /* T n (int64 + int32) + n int64 for T build threads, 1 <= T <= 8;
+     * the capacity does not enter */
+    const size_t one = 5 * 20, per_thread = 5 * 12;
     CHECK(st, ps_laplacian_work_size(5, 12) >= one);
-    CHECK(st, ps_laplacian_work_size(5, 12) <= one + 7 * 5 * sizeof(int64_t));
-    CHECK(st, (ps_laplacian_work_size(5, 12) - one) % (5 * sizeof(int64_t)) == 0);
+    CHECK(st, ps_laplacian_work_size(5, 12) <= one + 7 * per_thread);
+    CHECK(st, (ps_laplacian_work_size(5, 12) - one) % per_thread == 0);
+    CHECK(st, ps_laplacian_work_size(5, 12) == ps_laplacian_work_size(5, 1000));
     CHECK(st, ps_laplacian_work_size(-1, 12) == 0);
     CHECK(st, ps_laplacian_work_size(5, -1) == 0);
     /* a size that does not fit size_t saturates instead of wrapping */
-    CHECK(st, ps_laplacian_work_size(1, INT64_MAX) == SIZE_MAX);
+    CHECK(st, ps_laplacian_work_size(1, INT64_MAX) == ps_laplacian_work_size(1, 0));
     CHECK(st, ps_laplacian_work_size(INT64_MAX, 1) == SIZE_MAX);
 }
 
@@ -138,7 +185,7 @@ static void test_from_faces_ok(check_state *st)
     }
     /* optional outputs may be NULL; the result is the same */
     op p;
-    ps_faces f = {2, sq_fs, sq_fv};
+    ps_faces f = {2, sq_fs, sq_fv, 0};
     CHECK(st, ps_laplacian_from_faces(5, &f, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH,
                                       NULL, 32, wbuf, sizeof wbuf, p.rowptr, p.col, p.val,
                                       p.rowscale, p.diag, NULL, NULL, NULL) == PS_OK);
@@ -163,7 +210,7 @@ static void test_from_faces_ok(check_state *st)
             CHECK_CLOSE(st, k1[i], 0.0, 1e-15);
     }
     /* n = 0, no faces: a valid empty operator */
-    ps_faces none = {0, NULL, NULL};
+    ps_faces none = {0, NULL, NULL, 0};
     CHECK(st, ps_laplacian_from_faces(0, &none, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH,
                                       NULL, 0, NULL, 0, p.rowptr, NULL, NULL, p.rowscale,
                                       p.diag, NULL, NULL, &p.uniform) == PS_OK);
@@ -173,7 +220,7 @@ static void test_from_faces_ok(check_state *st)
 static void test_from_faces_errors(check_state *st)
 {
     op o;
-    ps_faces f = {2, sq_fs, sq_fv};
+    ps_faces f = {2, sq_fs, sq_fv, 0};
     const size_t ws = sizeof wbuf;
     CHECK(st, faces_call(-1, &f, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINVAL);
     CHECK(st, faces_call((int64_t)INT32_MAX + 1, &f, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINVAL);
@@ -202,9 +249,9 @@ static void test_from_faces_errors(check_state *st)
                                       o.val, o.rowscale, NULL, NULL, NULL, NULL) == PS_ENULL);
     /* capacity of the entries and of the scratch buffer */
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 11, wbuf, ws, &o) == PS_ECAPACITY);
-    /* the one-thread minimum: 2 n int64 + cap int32 */
-    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, 2 * 5 * 8 + 12 * 4 - 1, &o)
-                  == PS_ECAPACITY);
+    /* the one-thread minimum: n (2 int64 + int32) */
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, 5 * 20 - 1, &o) == PS_ECAPACITY);
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, 5 * 20, &o) == PS_OK);
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, NULL, ws, &o) == PS_ENULL);
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, ps_laplacian_work_size(5, 12), &o)
                   == PS_OK);
@@ -223,17 +270,17 @@ static void test_from_faces_errors(check_state *st)
     /* topology */
     const int64_t dec[] = {0, 4, 3, 6};
     const int32_t fv6[] = {0, 1, 2, 3, 1, 2};
-    ps_faces fdec = {3, dec, fv6};
+    ps_faces fdec = {3, dec, fv6, 0};
     CHECK(st, faces_call(5, &fdec, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINVAL);
     const int64_t quad_fs[] = {0, 4};
     const int32_t quad_fv[] = {0, 1, 3, 2};
-    ps_faces quad = {1, quad_fs, quad_fv};
+    ps_faces quad = {1, quad_fs, quad_fv, 0};
     CHECK(st, faces_call(5, &quad, sq_v, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o)
                   == PS_ENOTTRI);
     CHECK(st, faces_call(5, &quad, sq_v, PS_WEIGHTS_UNIFORM, 0, 32, wbuf, ws, &o) == PS_OK);
     int32_t badv[6];
     memcpy(badv, sq_fv, sizeof badv);
-    ps_faces fb = {2, sq_fs, badv};
+    ps_faces fb = {2, sq_fs, badv, 0};
     badv[4] = -1;
     CHECK(st, faces_call(5, &fb, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINDEX);
     badv[4] = 5;
@@ -629,6 +676,7 @@ int main(void)
     test_strerror_version(&st);
     test_entry_bound(&st);
     test_work_size(&st);
+    test_fixed_arity(&st);
     test_from_faces_ok(&st);
     test_from_faces_errors(&st);
     test_from_edges(&st);

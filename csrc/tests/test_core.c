@@ -21,7 +21,7 @@ static int build_faces(built *b, int64_t n, int64_t nf, const int64_t *fs,
                        const int32_t *fv, const double *v, int weights,
                        int boundary, const unsigned char *fixed)
 {
-    ps_faces faces = {nf, fs, fv};
+    ps_faces faces = {nf, fs, fv, 0};
     b->n = n;
     int err = ps_laplacian_from_faces(n, &faces, v, weights, boundary, fixed, 64,
                                       work_buf, sizeof work_buf, b->rowptr,
@@ -87,7 +87,7 @@ static void test_meshlab_rule(check_state *st)
 
     /* without val: the same rows, weights in rowscale only */
     {
-        ps_faces faces = {2, sq_fs, sq_fv};
+        ps_faces faces = {2, sq_fs, sq_fv, 0};
         int64_t rp[5];
         int32_t col[32];
         double rs[4], dg[4];
@@ -102,7 +102,7 @@ static void test_meshlab_rule(check_state *st)
          * row 0 non-uniform under the MESHLAB rule, so val is needed */
         int64_t dup_fs[] = {0, 3, 6, 9, 12, 15};
         int32_t dup_fv[] = {0, 1, 2, 0, 3, 1, 1, 3, 2, 2, 3, 0, 0, 1, 2};
-        CHECK(st, ps_laplacian_from_faces(4, &(ps_faces){5, dup_fs, dup_fv}, NULL,
+        CHECK(st, ps_laplacian_from_faces(4, &(ps_faces){5, dup_fs, dup_fv, 0}, NULL,
                                           PS_WEIGHTS_UNIFORM, PS_BOUNDARY_MESHLAB, NULL, 30,
                                           work_buf, sizeof work_buf, rp, col, NULL, rs, dg,
                                           NULL, NULL, &uni) == PS_ECAPACITY);
@@ -182,7 +182,7 @@ static void test_errors(check_state *st)
     CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, tet_v,
                           PS_WEIGHTS_COTANGENT, PS_BOUNDARY_MESHLAB,
                           NULL) == PS_EINVAL);
-    ps_faces faces = {4, tet_fs, tet_fv};
+    ps_faces faces = {4, tet_fs, tet_fv, 0};
     int64_t rp[5];
     int32_t col[4];
     double val[4], rs[4], dg[4];
@@ -332,6 +332,54 @@ static void test_progress(check_state *st)
     CHECK(st, seen == 2);
 }
 
+/* The one-sweep renumbering writes exactly what ps_bfs_order followed by
+ * ps_operator_permute writes, on a scrambled graph of several components
+ * with empty rows and rows of every length from 0 to 6. */
+static void test_bfs_renumber(check_state *st)
+{
+    enum { N = 600, CAP = 8 * N };
+    static int64_t rp[N + 1], rp1[N + 1], rp2[N + 1];
+    static int32_t col[CAP], col1[CAP], col2[CAP], ord1[N], inv1[N], ord2[N], inv2[N];
+    static double val[CAP], val1[CAP], val2[CAP], rs[N], dg[N], rs1[N], dg1[N], rs2[N], dg2[N];
+    uint32_t seed = 12345u;
+    rp[0] = 0;
+    for (int i = 0; i < N; i++) {
+        seed = seed * 1103515245u + 12345u;
+        const int len = (i % 97 == 0) ? 0 : (int)(seed >> 16) % 7; /* some empty rows */
+        for (int k = 0; k < len; k++) {
+            seed = seed * 1103515245u + 12345u;
+            /* two components: even and odd vertices, neighbours scattered */
+            int j = (int)((seed >> 8) % (N / 2)) * 2 + (i & 1);
+            col[rp[i] + k] = j;
+            val[rp[i] + k] = 0.125 * (k + 1) + 1e-3 * i;
+        }
+        rp[i + 1] = rp[i] + len;
+        rs[i] = 1.0 / (1 + i % 5);
+        dg[i] = 0.5 + i % 3;
+    }
+    ps_operator K = {N, rp, col, val, rs, dg};
+    CHECK(st, ps_operator_check(&K) == PS_OK);
+    CHECK(st, ps_bfs_order(N, rp, col, ord1, inv1) == PS_OK);
+    CHECK(st, ps_operator_permute(&K, ord1, inv1, rp1, col1, val1, rs1, dg1) == PS_OK);
+    CHECK(st, ps_operator_bfs_renumber(&K, ord2, inv2, rp2, col2, val2, rs2, dg2) == PS_OK);
+    CHECK(st, memcmp(ord1, ord2, sizeof ord1) == 0 && memcmp(inv1, inv2, sizeof inv1) == 0);
+    CHECK(st, memcmp(rp1, rp2, sizeof rp1) == 0);
+    CHECK(st, memcmp(col1, col2, (size_t)rp[N] * sizeof(int32_t)) == 0);
+    CHECK(st, memcmp(val1, val2, (size_t)rp[N] * sizeof(double)) == 0);
+    CHECK(st, memcmp(rs1, rs2, sizeof rs1) == 0 && memcmp(dg1, dg2, sizeof dg1) == 0);
+    /* without values, and the errors */
+    ps_operator U = {N, rp, col, NULL, rs, dg};
+    CHECK(st, ps_operator_bfs_renumber(&U, ord2, inv2, rp2, col2, NULL, rs2, dg2) == PS_OK);
+    CHECK(st, memcmp(col1, col2, (size_t)rp[N] * sizeof(int32_t)) == 0);
+    CHECK(st, ps_operator_bfs_renumber(&U, ord2, inv2, rp2, col2, val2, rs2, dg2) == PS_EINVAL);
+    CHECK(st, ps_operator_bfs_renumber(&K, NULL, inv2, rp2, col2, val2, rs2, dg2) == PS_ENULL);
+    col[5] = N; /* out of range */
+    CHECK(st, ps_operator_bfs_renumber(&K, ord2, inv2, rp2, col2, val2, rs2, dg2) == PS_EINDEX);
+    ps_operator E = {0, rp, NULL, NULL, rs, dg};
+    CHECK(st, ps_operator_bfs_renumber(&E, ord2, inv2, rp2, NULL, NULL, rs2, dg2) == PS_OK);
+    CHECK(st, rp2[0] == 0);
+}
+
 /* BFS renumbering: a permutation, and filters give bitwise equal results */
 static void test_reorder(check_state *st)
 {
@@ -397,5 +445,6 @@ int main(void)
     test_kernels(&st);
     test_progress(&st);
     test_reorder(&st);
+    test_bfs_renumber(&st);
     return check_summary(&st, "C core tests");
 }

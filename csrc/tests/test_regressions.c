@@ -9,33 +9,33 @@
 /* ps_laplacian_work_size wrapped around for a huge capacity: with
  * cap = 2^62 the size n * 8 + cap * 4 overflowed size_t to a few bytes, so a
  * tiny scratch buffer passed the check and the builder wrote past it.
- * Found by review; the size now saturates at SIZE_MAX. */
+ * Found by review; the size saturates at SIZE_MAX, and since rows are merged
+ * in place it no longer depends on the capacity at all. */
 #define PS_TEST_THREADS_MAX 8
 
 static void work_size_overflow(check_state *st)
 {
     const int64_t fs[] = {0, 3};
     const int32_t fv[] = {0, 1, 2};
-    ps_faces f = {1, fs, fv};
+    ps_faces f = {1, fs, fv, 0};
     const int64_t cap = (int64_t)1 << 62;
-    CHECK(st, ps_laplacian_work_size(3, cap) == SIZE_MAX);
+    CHECK(st, ps_laplacian_work_size(3, cap) == ps_laplacian_work_size(3, 6));
     CHECK(st, ps_laplacian_work_size(INT64_MAX, INT64_MAX) == SIZE_MAX);
     CHECK(st, ps_laplacian_work_size((int64_t)(SIZE_MAX / 8 + 1), 1) == SIZE_MAX);
     int64_t rowptr[4];
     int32_t col[6];
     double val[6], rowscale[3], diag[3];
-    unsigned char work[(PS_TEST_THREADS_MAX + 1) * 3 * 8 + 6 * 4]; /* any build thread count */
-    /* the wrapped size the old code computed: 3 * 8 + 2^64 (mod 2^64) */
-    const size_t wrapped = (size_t)3 * 8 + (size_t)((uint64_t)cap * 4u);
-    CHECK(st, wrapped < sizeof work);
+    unsigned char work[PS_TEST_THREADS_MAX * 3 * 12 + 3 * 8]; /* any build thread count */
+    const size_t one_thread = 3 * 20;
     CHECK(st, ps_laplacian_work_size(3, 6) <= sizeof work);
+    /* the scratch the old code accepted: too small for one thread */
     CHECK(st, ps_laplacian_from_faces(3, &f, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH, NULL,
-                                      cap, work, wrapped, rowptr, col, val, rowscale, diag,
-                                      NULL, NULL, NULL) == PS_ECAPACITY);
-    /* the honest capacity still works */
+                                      cap, work, one_thread - 1, rowptr, col, val, rowscale,
+                                      diag, NULL, NULL, NULL) == PS_ECAPACITY);
+    /* the honest size works, whatever capacity the caller states */
     CHECK(st, ps_laplacian_from_faces(3, &f, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH, NULL,
-                                      6, work, ps_laplacian_work_size(3, 6), rowptr, col, val,
-                                      rowscale, diag, NULL, NULL, NULL) == PS_OK);
+                                      cap, work, ps_laplacian_work_size(3, cap), rowptr, col,
+                                      val, rowscale, diag, NULL, NULL, NULL) == PS_OK);
     CHECK(st, rowptr[3] == 6);
 }
 
