@@ -104,6 +104,7 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
                 done[0] += c.size - 1
         else:  # pragma: no cover - every design reduces to the two forms
             raise TypeError(f"cannot apply design stage {stage!r}")
+    del work  # before the result is permuted back: a lower peak of memory
     if not np.isfinite(y).all():
         raise ValueError(
             f"the filtered signal overflowed to NaN or infinity: {design!r} amplifies part of "

@@ -178,12 +178,15 @@ static int FN(filter_product)(const ps_operator *K, int64_t d, int64_t nsteps,
             memmove(y, x, bytes);
         return PS_OK;
     }
-    if (x == y) { /* the gather must not read what this step writes */
+    /* Alternate the destinations so that the last factor lands in y: the
+     * first goes to y when nsteps is odd.  In place (x == y) that first
+     * step would overwrite what it gathers from, so x is copied to work
+     * first; for an even nsteps it goes to work and no copy is needed. */
+    if (x == y && nsteps % 2 == 1) {
         memcpy(work, x, bytes);
         src = work;
     }
-    /* Alternate the destinations so that the last factor lands in y. */
-    int to_y = (src == work) ? 1 : (int)(nsteps % 2);
+    int to_y = (int)(nsteps % 2);
     for (int64_t j = 0; j < nsteps; j++) {
         REAL *dst = to_y ? y : work;
         FN(product_step)(K, d, s[j], src, dst);
