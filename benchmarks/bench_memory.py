@@ -4,7 +4,7 @@ them).
 
 Each measurement runs in a fresh child process, which loads the mesh, notes
 its resident memory (/proc/self/statm), then builds the Laplacian and filters
-the coordinates; the peak RSS (``resource.getrusage``) minus that baseline
+the coordinates; the peak RSS (VmHWM of /proc/self/status) minus that baseline
 is the memory pysmooth needed.  tracemalloc's peak (numpy reports its buffers to
 it) is printed beside it as a cross-check that counts Python-side arrays only
 (the C kernels allocate nothing).
@@ -67,8 +67,14 @@ import pysmooth
 from pysmooth import design as D
 d = D.window(k_pb=0.1, degree=20) if case.pop("design") == "window" else \
     D.taubin(lam=0.6307, mu=-0.6732, steps=10)
-def rss():  # peak resident set, bytes (ru_maxrss is in kB on Linux)
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+def rss():  # peak resident set of this process image, bytes
+    # VmHWM, not ru_maxrss: ru_maxrss carries over the parent's resident set
+    # at the time it spawned this process, which would hide our own peak
+    try:
+        with open("/proc/self/status") as f:
+            return next(int(l.split()[1]) * 1024 for l in f if l.startswith("VmHWM:"))
+    except (OSError, StopIteration):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024  # kB on Linux
 def current():  # resident set now (Linux); else the peak so far
     try:
         with open("/proc/self/statm") as f:

@@ -595,12 +595,10 @@ import pysmooth
 if sys.argv[3] == "smooth":
     L = pysmooth.Laplacian.from_mesh(V, F)
     Y = pysmooth.filter(L, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=10))
-"""
-
-MEM_WRAPPER = r"""
-import resource, subprocess, sys
-subprocess.run([sys.executable, "-c", sys.argv[1]] + sys.argv[2:], check=True)
-print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)
+# VmHWM: this process image's own peak (ru_maxrss would carry over the
+# resident set of the parent that spawned it)
+with open("/proc/self/status") as f:
+    print(next(int(l.split()[1]) for l in f if l.startswith("VmHWM:")))
 """
 
 
@@ -613,11 +611,11 @@ def peak_memory(V, F):
         np.save(pf, F)
         out = {}
         for mode in ("load", "smooth"):
-            r = subprocess.run([sys.executable, "-c", MEM_WRAPPER, MEM_CHILD, pv, pf, mode],
+            r = subprocess.run([sys.executable, "-c", MEM_CHILD, pv, pf, mode],
                                capture_output=True, text=True, check=True,
                                env=dict(os.environ, PYTHONPATH=os.pathsep.join(
                                    [os.path.dirname(HERE), os.environ.get("PYTHONPATH", "")])))
-            out[mode] = int(r.stdout.split()[-1]) * 1024  # ru_maxrss is in KiB on Linux
+            out[mode] = int(r.stdout.split()[-1]) * 1024  # VmHWM is in kB
     return out["smooth"] - out["load"], out
 
 

@@ -1,7 +1,7 @@
 """How many threads the C kernels use.
 
 With OpenMP (built in when the compiler supports it) the row loops of the
-filter kernels run in parallel on operators of more than 131072 vertices.
+filter kernels run in parallel on operators of more than 16384 vertices.
 Each row is computed by one thread in the serial order, so results are
 bitwise identical for every thread count.  The default is OMP_NUM_THREADS,
 else the number of cores.  The setting is per calling thread (OpenMP's

@@ -58,7 +58,7 @@ def test_fixed_vertices_follow_the_vertices(shuffled_bunny):
 
 def test_thread_count_does_not_change_results():
     """Row-parallel kernels: bitwise equal for one and two threads (163842
-    vertices: above the 131072-row threshold where the loops go parallel)."""
+    vertices: above the 16384-row threshold where the loops go parallel)."""
     _, V, F = created("create_sphere", subdiv=7)
     V = V + np.random.default_rng(2).normal(scale=1e-3, size=V.shape)
     L = pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab")

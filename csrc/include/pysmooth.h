@@ -272,9 +272,10 @@ int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
  * kernels and ps_matvec run on several threads for operators of more than
- * 131072 rows (smaller ones run serially: a pass then takes well under a
- * millisecond and waking threads would cost more than it saves).  Results are bitwise identical for every thread count: each
- * row is computed by one thread in the serial order.
+ * 16384 rows (smaller ones run serially: a pass then takes tens of
+ * microseconds and waking threads would cost more than it saves).  Results
+ * are bitwise identical for every thread count: each row is computed by one
+ * thread in the serial order.
  * ps_set_num_threads sets the number of threads for later calls made from
  * the calling thread only (OpenMP's per-thread setting; the default comes
  * from OMP_NUM_THREADS, else the number of cores); it returns PS_EINVAL for
