@@ -22,9 +22,11 @@ def _as_real_array(x, name):
     return arr
 
 
-def vertices(v, name="vertices"):
+def vertices(v, name="vertices", convert=True):
     """(n, 3) float64, finite, n >= 1, C-contiguous: the caller's array
-    itself when it already is one (it is only read), else a converted copy."""
+    itself when it already is one (it is only read), else a converted copy.
+    With convert=False the checks are the same but the caller's array comes
+    back as it is (for callers that need only its size)."""
     arr = _as_real_array(v, name)
     if arr.ndim != 2 or arr.shape[1] != 3:
         raise ValueError(f"{name} must have shape (n, 3), got {arr.shape}")
@@ -32,7 +34,7 @@ def vertices(v, name="vertices"):
         raise ValueError(f"{name} is empty: the mesh has no vertices")
     if arr.shape[0] > INT32_MAX:
         raise ValueError(f"{name}: at most {INT32_MAX} vertices are supported")
-    out = np.ascontiguousarray(arr, dtype=np.float64)
+    out = np.ascontiguousarray(arr, dtype=np.float64) if convert else arr
     if not np.isfinite(out).all():
         row = int(np.argwhere(~np.isfinite(out))[0][0])
         raise ValueError(f"{name} holds NaN or infinite values (first at vertex {row})")

@@ -194,7 +194,8 @@ class Laplacian:
         to the boundary rules); edges of three or more faces are interior;
         vertices no face uses get empty rows and never move.
         """
-        v = check.vertices(vertices)
+        # uniform weights need only the vertex count: no contiguous copy
+        v = check.vertices(vertices, convert=weights != "uniform")
         n = v.shape[0]
         w = WEIGHTS[check.choice(weights, "weights", tuple(WEIGHTS))]
         b = BOUNDARIES[check.choice(boundary, "boundary", tuple(BOUNDARIES))]
@@ -211,7 +212,8 @@ class Laplacian:
         cfaces.fvert = ptr(fvert) if fvert.size else ffi.NULL
         bound = ffi.new("int64_t *")
         check_code(lib.ps_faces_entry_bound(cfaces, bound), "faces")
-        return cls._build(lib.ps_laplacian_from_faces, n, (cfaces,), int(bound[0]), v,
+        return cls._build(lib.ps_laplacian_from_faces, n, (cfaces,), int(bound[0]),
+                          None if weights == "uniform" else v,
                           w, b, flags, weights, boundary, reorder)
 
     @classmethod
