@@ -36,16 +36,23 @@ but a band's estimate is no longer the energy of an orthogonal projection
 import numpy as np
 
 from . import _validate as check
+from ._lib import check as check_code
+from ._lib import lib, ptr
 from .laplacian import Laplacian
 
 METHODS = ("moments", "bank")
 
 
 # ---------------------------------------------------------------- helpers
-def _operator(L):
+def _laplacian(L):
     if not isinstance(L, Laplacian):
         raise TypeError(f"L must be a pysmooth.Laplacian, got {type(L).__name__}")
-    K = getattr(L, "_spectrum_csr", None)
+    return L
+
+
+def _operator(L):
+    """K as scipy.sparse CSR in vertex order (built once per operator)."""
+    K = getattr(_laplacian(L), "_spectrum_csr", None)
     if K is None:
         K = L.to_scipy()
         L._spectrum_csr = K  # cached: the operator never changes
@@ -64,7 +71,7 @@ def _mass(L, mass):
 
 
 def _interval(L, kmax):
-    _operator(L)  # type check
+    _laplacian(L)
     if kmax is None:
         return float(L.kmax)
     if isinstance(kmax, str):
@@ -128,29 +135,43 @@ def theta_edges(bands, kmax):
 def chebyshev_moments(L, X, degree, *, kmax=None, mass=None, per_column=False):
     """The ``2 degree + 1`` moments ``mu_j = <x, T_j(I - 2K/kmax) x>_M`` of
     X from ``degree`` mat-vecs, summed over the columns (shape (2N+1,)) or
-    per column (shape (2N+1, d)).  Returns ``(mu, kmax)``."""
-    K = _operator(L)
+    per column (shape (2N+1, d)).  Returns ``(mu, kmax)``.
+
+    Each mat-vec and its two dot products are one fused pass of the C
+    kernel ``ps_chebyshev_moment_step`` (threaded; the same sums for any
+    thread count), run in the operator's internal vertex order (the
+    moments do not depend on the numbering)."""
     kint = _interval(L, kmax)
-    m = _mass(L, mass)[:, None]
-    x, _ = _signal(L, X)
+    m = _mass(L, mass)
     N = check.count(degree, "degree", minimum=1)
+    x, _ = check.signal(X, L.n, name="X", reorder=L._internal if L.reordered else None)
+    if L.reordered:
+        m = m[L._perm]
+    m = np.ascontiguousarray(m)
     a = 2.0 / kint
     d = x.shape[1]
     mu = np.empty((2 * N + 1, d))
 
     def dot(u, v):
-        return np.einsum("ij,ij->j", m * u, v)
+        return np.einsum("ij,ij->j", m[:, None] * u, v)
 
-    v0 = x
-    v1 = x - a * (K @ x)
+    v0 = x  # our own copy: the recurrence overwrites it
+    v1 = np.empty_like(x)
+    check_code(lib.ps_matvec(L._op, d, ptr(v0), ptr(v1)), "moments")
+    v1 *= -a
+    v1 += v0
     mu[0] = dot(v0, v0)
     mu[1] = dot(v1, v0)
     mu[2] = 2.0 * dot(v1, v1) - mu[0]
+    dots = np.empty(2 * d)
+    work = np.empty(max(int(lib.ps_moment_work_size(L.n, d)), 1))
     for j in range(1, N):
-        v2 = 2.0 * (v1 - a * (K @ v1)) - v0
-        mu[2 * j + 1] = 2.0 * dot(v2, v1) - mu[1]
-        mu[2 * j + 2] = 2.0 * dot(v2, v2) - mu[0]
-        v0, v1 = v1, v2
+        # v0 <- v2 = 2 (v1 - a K v1) - v0, dots = (<v2, v1>_M, <v2, v2>_M)
+        check_code(lib.ps_chebyshev_moment_step(L._op, d, a, ptr(v1), ptr(v0), ptr(m),
+                                                ptr(dots), ptr(work)), "moments")
+        mu[2 * j + 1] = 2.0 * dots[:d] - mu[1]
+        mu[2 * j + 2] = 2.0 * dots[d:] - mu[0]
+        v0, v1 = v1, v0
     return (mu if per_column else mu.sum(axis=1)), kint
 
 

@@ -199,3 +199,44 @@ def test_plot(tmp_path):
     S.plot_spectrum(edges, e, path=str(path), title="sphere")
     assert path.stat().st_size > 1000
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _moments_reference(K, m, x, a, N):
+    """The moments of chebyshev_moments by the plain recurrence in numpy
+    on the scipy operator in vertex order (the oracle of the C kernel)."""
+    mu = np.empty((2 * N + 1, x.shape[1]))
+
+    def dot(u, v):
+        return np.einsum("ij,ij->j", m[:, None] * u, v)
+
+    v0, v1 = x, x - a * (K @ x)
+    mu[0], mu[1] = dot(v0, v0), dot(v1, v0)
+    mu[2] = 2.0 * dot(v1, v1) - mu[0]
+    for j in range(1, N):
+        v2 = 2.0 * (v1 - a * (K @ v1)) - v0
+        mu[2 * j + 1] = 2.0 * dot(v2, v1) - mu[1]
+        mu[2 * j + 2] = 2.0 * dot(v2, v2) - mu[0]
+        v0, v1 = v1, v2
+    return mu
+
+
+def test_moment_kernel_matches_numpy_recurrence_and_threads():
+    """The fused C moment step on a renumbered operator of 40962 vertices
+    (20 blocks of PS_MOMENT_BLOCK rows, threaded): the same moments as the
+    numpy recurrence in vertex order, and bitwise the same for 1 and 2
+    threads."""
+    _, V, F = created("create_sphere", subdiv=6)
+    V = V * (1 + 0.05 * np.sin(7 * V[:, :1]))
+    L = pysmooth.Laplacian.from_mesh(V, F, weights="cotangent", reorder=True)
+    assert L.reordered and L.n > 16384
+    X = np.column_stack([V, np.random.default_rng(3).standard_normal((L.n, 2))])
+    N = 40
+    with pysmooth.num_threads(1):
+        one, kint = S.chebyshev_moments(L, X, N, per_column=True)
+    with pysmooth.num_threads(2):
+        two, _ = S.chebyshev_moments(L, X, N, per_column=True)
+    assert np.array_equal(one, two)
+    ref = _moments_reference(L.to_scipy(), L.mass, X, 2.0 / kint, N)
+    assert np.all(np.abs(one - ref) <= 1e-11 * ref[0])
+    # the moments are bounded by mu_0 (|T_j| <= 1 on the spectrum)
+    assert np.all(np.abs(one) <= ref[0] * (1 + 1e-9))

@@ -269,6 +269,24 @@ int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
                         void *ctx, int64_t chunk);
 
 /*
+ * One step of the Chebyshev recurrence that spectral moments are made of
+ * (paper section 6; mu_j = <x, T_j(S) x>_M with S = I - alpha K):
+ *   t_new = 2 S t1 - t0, written over t0, and for every column c
+ *   dots[c]     = sum_i mass_i t_new[i, c] t1[i, c]
+ *   dots[d + c] = sum_i mass_i t_new[i, c]^2
+ * (mass NULL: all ones).  The sums are taken over blocks of
+ * PS_MOMENT_BLOCK rows, then over the blocks in order, so they are bitwise
+ * the same for every thread count.  work holds ps_moment_work_size(n, d)
+ * doubles.  t1 and t0 (n, d) must not overlap.
+ * Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE (alpha).
+ */
+#define PS_MOMENT_BLOCK 2048
+size_t ps_moment_work_size(int64_t n, int64_t d);
+int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
+                             const double *t1, double *t0, const double *mass,
+                             double *dots, double *work);
+
+/*
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
  * kernels and ps_matvec run on several threads for operators of more than

@@ -22,6 +22,10 @@
 #define PS_PARALLEL_FOR(rows)
 #endif
 
+/* Signals wider than 3 are gathered PS_COLUMN_BLOCK columns at a time: one
+ * sweep over a row's neighbours per block (probes of 16 columns: one). */
+#define PS_COLUMN_BLOCK 32
+
 #define REAL double
 #define SUFFIX _f64
 #include "apply_impl.h"
@@ -71,11 +75,21 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
         return err;
     if (x == y)
         return PS_EINVAL;
+    if (d == 3) {
+        PS_PARALLEL_FOR(K->n)
+        for (int64_t i = 0; i < K->n; i++) {
+            double g[3];
+            gather3_f64(K, i, x, &g[0], &g[1], &g[2]);
+            for (int c = 0; c < 3; c++)
+                y[3 * i + c] = K->diag[i] * x[3 * i + c] - g[c];
+        }
+        return PS_OK;
+    }
     PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
-        double sum[8];
-        for (int64_t c0 = 0; c0 < d; c0 += 8) {
-            const int64_t nc = d - c0 < 8 ? d - c0 : 8;
+        double sum[PS_COLUMN_BLOCK];
+        for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
+            const int64_t nc = d - c0 < PS_COLUMN_BLOCK ? d - c0 : PS_COLUMN_BLOCK;
             gather_f64(K, i, d, c0, nc, x, sum);
             for (int64_t c = 0; c < nc; c++)
                 y[i * d + c0 + c] = K->diag[i] * x[i * d + c0 + c] - sum[c];
@@ -150,6 +164,66 @@ int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
     int err = check_chebyshev(K, d, degree, c, alpha, x, y, work);
     return err ? err : filter_chebyshev_f32(K, d, degree, c, alpha, x, y, work, progress,
                                             ctx, chunk);
+}
+
+size_t ps_moment_work_size(int64_t n, int64_t d)
+{
+    if (n < 0 || d < 1)
+        return 0;
+    const uint64_t blocks = ((uint64_t)n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
+    if (blocks > 0 && (uint64_t)d > SIZE_MAX / 2 / blocks)
+        return SIZE_MAX;
+    return (size_t)(blocks * 2 * (uint64_t)d);
+}
+
+int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
+                             const double *t1, double *t0, const double *mass,
+                             double *dots, double *work)
+{
+    int err = check_signal(K, d, t1, t0);
+    if (err)
+        return err;
+    if (dots == NULL || (K->n > 0 && work == NULL))
+        return PS_ENULL;
+    if (!isfinite(alpha))
+        return PS_ENONFINITE;
+    if (t1 == t0 || (K->n > 0 && d > INT64_MAX / 2 / K->n))
+        return PS_EINVAL;
+    const int64_t n = K->n, nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
+    /* each block of rows sums into its own slot of work, in row order */
+    PS_PARALLEL_FOR(n)
+    for (int64_t b = 0; b < nb; b++) {
+        double *restrict part = work + b * 2 * d; /* overlaps neither signal */
+        const int64_t r0 = b * PS_MOMENT_BLOCK;
+        const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
+        for (int64_t c = 0; c < 2 * d; c++)
+            part[c] = 0.0;
+        for (int64_t i = r0; i < r1; i++) {
+            const double di = K->diag[i], mi = mass != NULL ? mass[i] : 1.0;
+            double sum[PS_COLUMN_BLOCK];
+            for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
+                const int64_t nc = d - c0 < PS_COLUMN_BLOCK ? d - c0 : PS_COLUMN_BLOCK;
+                if (d == 3)
+                    gather3_f64(K, i, t1, &sum[0], &sum[1], &sum[2]);
+                else
+                    gather_f64(K, i, d, c0, nc, t1, sum);
+                const double *restrict t1i = t1 + i * d + c0;
+                double *restrict t0i = t0 + i * d + c0;
+                for (int64_t c = 0; c < nc; c++) {
+                    const double tn = 2.0 * (t1i[c] - alpha * (di * t1i[c] - sum[c])) - t0i[c];
+                    t0i[c] = tn;
+                    part[c0 + c] += mi * tn * t1i[c];
+                    part[d + c0 + c] += mi * tn * tn;
+                }
+            }
+        }
+    }
+    for (int64_t c = 0; c < 2 * d; c++)
+        dots[c] = 0.0;
+    for (int64_t b = 0; b < nb; b++) /* the blocks in order: any thread count */
+        for (int64_t c = 0; c < 2 * d; c++)
+            dots[c] += work[b * 2 * d + c];
+    return PS_OK;
 }
 
 int ps_set_num_threads(int nthreads)

@@ -11,7 +11,7 @@
 #define PS_CAT(a, b) PS_CAT2(a, b)
 #define FN(name) PS_CAT(name, SUFFIX)
 
-/* sum_j w_ij x_j for columns [c0, c0 + nc) of row i, nc <= PS_BLOCK. */
+/* sum_j w_ij x_j for columns [c0, c0 + nc) of row i, nc <= PS_COLUMN_BLOCK. */
 static inline void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
                               int64_t c0, int64_t nc, const REAL *x,
                               double *sum)
@@ -62,8 +62,6 @@ static inline void FN(gather3)(const ps_operator *K, int64_t i, const REAL *x,
     *s0 = a; *s1 = b; *s2 = c;
 }
 
-/* Blocks of columns for signals of any width. */
-#define PS_BLOCK 8
 
 /* One lambda-mu factor: y = x - s K x. */
 static void FN(product_step)(const ps_operator *K, int64_t d, double s,
@@ -85,9 +83,9 @@ static void FN(product_step)(const ps_operator *K, int64_t d, double s,
     PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
         const double di = K->diag[i];
-        double sum[PS_BLOCK];
-        for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
-            const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
+        double sum[PS_COLUMN_BLOCK];
+        for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
+            const int64_t nc = d - c0 < PS_COLUMN_BLOCK ? d - c0 : PS_COLUMN_BLOCK;
             FN(gather)(K, i, d, c0, nc, x, sum);
             const REAL *xi = x + i * d + c0;
             REAL *yi = y + i * d + c0;
@@ -124,9 +122,9 @@ static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
     PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
         const double di = K->diag[i];
-        double sum[PS_BLOCK];
-        for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
-            const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
+        double sum[PS_COLUMN_BLOCK];
+        for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
+            const int64_t nc = d - c0 < PS_COLUMN_BLOCK ? d - c0 : PS_COLUMN_BLOCK;
             FN(gather)(K, i, d, c0, nc, t1, sum);
             const REAL *t1i = t1 + i * d + c0;
             REAL *t0i = t0 + i * d + c0;
@@ -149,9 +147,9 @@ static void FN(chebyshev_first)(const ps_operator *K, int64_t d, double alpha,
     PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
         const double di = K->diag[i];
-        double sum[PS_BLOCK];
-        for (int64_t c0 = 0; c0 < d; c0 += PS_BLOCK) {
-            const int64_t nc = d - c0 < PS_BLOCK ? d - c0 : PS_BLOCK;
+        double sum[PS_COLUMN_BLOCK];
+        for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
+            const int64_t nc = d - c0 < PS_COLUMN_BLOCK ? d - c0 : PS_COLUMN_BLOCK;
             FN(gather)(K, i, d, c0, nc, t0, sum);
             const REAL *t0i = t0 + i * d + c0;
             REAL *t1i = t1 + i * d + c0;
@@ -227,7 +225,6 @@ static int FN(filter_chebyshev)(const ps_operator *K, int64_t d,
     return PS_OK;
 }
 
-#undef PS_BLOCK
 #undef FN
 #undef PS_CAT
 #undef PS_CAT2

@@ -315,6 +315,56 @@ static int cancel_after_two(void *ctx, int64_t done, int64_t total)
     return done >= 2;
 }
 
+/* One moment step against the dense K: t_new = 2 (I - a K) t1 - t0 and the
+ * mass-weighted column dot products, for d = 10 (more than one column
+ * block of the gather). */
+static void test_moment_step(check_state *st)
+{
+    built b;
+    CHECK(st, build_faces(&b, 4, 4, tet_fs, tet_fv, tet_v, PS_WEIGHTS_INVERSE_LENGTH,
+                          PS_BOUNDARY_GRAPH, NULL) == PS_OK);
+    enum { n = 4, d = 10 };
+    double A[16], t1[n * d], t0[n * d], ref[n * d], dots[2 * d], work[2 * d];
+    const double a = 0.7, mass[n] = {1.5, 0.5, 2.0, 1.0};
+    dense(&b.K, A);
+    for (int k = 0; k < n * d; k++) {
+        t1[k] = sin(0.3 + 1.7 * k);
+        t0[k] = cos(0.9 * k);
+    }
+    for (int i = 0; i < n; i++)
+        for (int c = 0; c < d; c++) {
+            double kx = 0;
+            for (int j = 0; j < n; j++)
+                kx += A[i * n + j] * t1[j * d + c];
+            ref[i * d + c] = 2.0 * (t1[i * d + c] - a * kx) - t0[i * d + c];
+        }
+    CHECK(st, ps_moment_work_size(n, d) == 2 * d);
+    double t1copy[n * d];
+    memcpy(t1copy, t1, sizeof t1);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, mass, dots, work) == PS_OK);
+    for (int c = 0; c < d; c++) {
+        double s1 = 0, s2 = 0;
+        for (int i = 0; i < n; i++) {
+            CHECK_CLOSE(st, t0[i * d + c], ref[i * d + c], 1e-14);
+            s1 += mass[i] * ref[i * d + c] * t1[i * d + c];
+            s2 += mass[i] * ref[i * d + c] * ref[i * d + c];
+        }
+        CHECK_CLOSE(st, dots[c], s1, 1e-13);
+        CHECK_CLOSE(st, dots[d + c], s2, 1e-13);
+    }
+    CHECK(st, memcmp(t1, t1copy, sizeof t1) == 0); /* t1 is only read */
+    /* no mass: weights one */
+    memcpy(t0, ref, sizeof t0);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, 1, a, t1, t0, NULL, dots, work) == PS_OK);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t1, NULL, dots, work) == PS_EINVAL);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, NULL, NULL, work) == PS_ENULL);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, NULL, dots, NULL) == PS_ENULL);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, NAN, t1, t0, NULL, dots, work) == PS_ENONFINITE);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, 0, a, t1, t0, NULL, dots, work) == PS_EINVAL);
+    CHECK(st, ps_moment_work_size(-1, 3) == 0 && ps_moment_work_size(5, 0) == 0);
+    CHECK(st, ps_moment_work_size(PS_MOMENT_BLOCK + 1, 3) == 2 * 2 * 3);
+}
+
 static void test_progress(check_state *st)
 {
     built b;
@@ -445,6 +495,7 @@ int main(void)
     test_kernels(&st);
     test_progress(&st);
     test_reorder(&st);
+    test_moment_step(&st);
     test_bfs_renumber(&st);
     return check_summary(&st, "C core tests");
 }
