@@ -355,7 +355,7 @@ def estimate_kmax(L, *, steps=40, mass=None, seed=0, margin=0.01, return_ritz=Fa
     Without a mass (not self-adjoint, no ``mass=`` given) the Gershgorin
     bound ``L.kmax`` is returned unchanged.
     """
-    K = _operator(L)
+    _laplacian(L)
     if L.mass is None and mass is None:
         return float(L.kmax) if not return_ritz else (float(L.kmax), None)
     m = _mass(L, mass)
@@ -366,12 +366,23 @@ def estimate_kmax(L, *, steps=40, mass=None, seed=0, margin=0.01, return_ritz=Fa
     rng = np.random.default_rng(seed)
     q = rng.standard_normal(L.n)
     q /= np.linalg.norm(q)
+    # in the operator's internal numbering (the spectrum does not depend
+    # on it): mat-vecs are then plain calls of the C kernel
+    if L.reordered:
+        r, q = r[L._perm], q[L._perm]
+    Kv = np.empty(L.n)
+
+    def K_times(v):
+        v = np.ascontiguousarray(v)
+        check_code(lib.ps_matvec(L._op, 1, ptr(v), ptr(Kv)), "estimate_kmax")
+        return Kv
+
     Q = np.zeros((steps, L.n))
     alpha, beta = [], []
     b = 0.0
     for j in range(steps):
         Q[j] = q
-        w = r * (K @ (q / r))
+        w = r * K_times(q / r)
         a = float(q @ w)
         w = w - a * q - (b * Q[j - 1] if j else 0.0)
         w -= Q[:j + 1].T @ (Q[:j + 1] @ w)  # full reorthogonalisation

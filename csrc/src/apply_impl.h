@@ -12,9 +12,9 @@
 #define FN(name) PS_CAT(name, SUFFIX)
 
 /* sum_j w_ij x_j for columns [c0, c0 + nc) of row i, nc <= PS_COLUMN_BLOCK. */
-static inline void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
-                              int64_t c0, int64_t nc, const REAL *x,
-                              double *sum)
+static inline void FN(gather_n)(const ps_operator *K, int64_t i, int64_t d,
+                                int64_t c0, int64_t nc, const REAL *x,
+                                double *sum)
 {
     const int64_t k0 = K->rowptr[i], k1 = K->rowptr[i + 1];
     for (int64_t c = 0; c < nc; c++)
@@ -34,6 +34,21 @@ static inline void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
             for (int64_t c = 0; c < nc; c++)
                 sum[c] += wk * xj[c];
         }
+    }
+}
+
+/* gather_n with the narrow widths (scalars, colours) as constants, so the
+ * compiler unrolls their column loops; the same sums in the same order. */
+static inline void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
+                              int64_t c0, int64_t nc, const REAL *x,
+                              double *sum)
+{
+    switch (nc) {
+    case 1: FN(gather_n)(K, i, d, c0, 1, x, sum); break;
+    case 2: FN(gather_n)(K, i, d, c0, 2, x, sum); break;
+    case 3: FN(gather_n)(K, i, d, c0, 3, x, sum); break;
+    case 4: FN(gather_n)(K, i, d, c0, 4, x, sum); break;
+    default: FN(gather_n)(K, i, d, c0, nc, x, sum); break;
     }
 }
 
