@@ -69,6 +69,26 @@ def test_1d_reproduces_data_both_methods(n, degree, boundary):
     assert np.max(np.abs(cf - cr)) <= 1e-12 * np.max(np.abs(cr))
 
 
+@pytest.mark.parametrize("n", [5003, 65537])
+@pytest.mark.parametrize("boundary", ["periodic", "mirror"])
+def test_long_lines_recursive_in_pieces(n, boundary):
+    """Lines long enough for the recursive prefilter to run each pole's
+    recursion in independent pieces (each started from its truncated
+    exact value): the data are reproduced, and the coefficients agree with
+    the Fourier route and with scipy's spline_filter1d."""
+    rng = np.random.default_rng(n)
+    f = rng.standard_normal(n) + np.sin(np.arange(n) / 50.0)
+    mode = {"periodic": "grid-wrap", "mirror": "mirror"}[boundary]
+    for degree in (2, 3, 5, 7):
+        cr = sp.interpolate(f, degree=degree, boundary=boundary, method="recursive")
+        assert interp_residual(cr, f, degree, boundary) < 1e-12
+        cf = sp.interpolate(f, degree=degree, boundary=boundary, method="fft")
+        assert np.max(np.abs(cf - cr)) <= 1e-12 * np.max(np.abs(cr))
+        if degree <= 5:
+            ref = ndimage.spline_filter1d(f, order=degree, mode=mode)
+            assert np.max(np.abs(cr - ref)) <= 1e-12 * np.max(np.abs(ref))
+
+
 @pytest.mark.parametrize("degree", range(1, 8))
 def test_2d_3d_reproduce_data(degree):
     rng = np.random.default_rng(degree)

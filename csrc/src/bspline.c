@@ -10,6 +10,7 @@
 #define MAXD PS_BSPLINE_MAX_DEGREE
 #define CHUNK 64                 /* inner columns filtered together        */
 #define POLE_TOL 1e-19           /* truncation of the initial-value sums   */
+#define LANES 8                  /* independent pieces of a long line      */
 
 static const double PS_2PI = 6.283185307179586476925286766559;
 
@@ -224,6 +225,49 @@ static void pole_pass(double z, int boundary, int64_t n, int64_t inner, int w,
     }
 }
 
+/*
+ * The causal recursion y_k = x_k + z y_{k-1} over k in [1, n), y_0 given,
+ * in place.  A first-order recursion is a chain of dependent multiply-adds
+ * (one sample per latency of the FPU); on long lines the range is cut into
+ * LANES pieces run side by side.  Piece p > 0 starts from
+ * y_{s-1} = sum_{j < horizon} z^j x_{s-1-j}, the recursion's own value
+ * with the terms below POLE_TOL dropped (as the boundary initial values
+ * are), computed from the input before any piece overwrites it.  The
+ * anti-causal recursion is the same on the reversed line (step = -1).
+ */
+static void recursion(double z, int64_t n, int64_t horizon, double *x, int64_t step)
+{
+    /* element k of the line in recursion order: x[base + k * step] */
+    double *base = step > 0 ? x : x + (n - 1);
+#define AT(k) base[(k) * step]
+    const int64_t len = (n - 1) / LANES;
+    if (len < 4 * horizon) {
+        for (int64_t k = 1; k < n; k++)
+            AT(k) += z * AT(k - 1);
+        return;
+    }
+    double prev[LANES];
+    prev[0] = AT(0);
+    for (int p = 1; p < LANES; p++) {
+        const int64_t s = 1 + p * len;
+        double acc = 0.0, zj = 1.0;
+        for (int64_t j = 0; j < horizon; j++) {
+            acc += zj * AT(s - 1 - j);
+            zj *= z;
+        }
+        prev[p] = acc;
+    }
+    for (int64_t t = 0; t < len; t++)
+        for (int p = 0; p < LANES; p++) {
+            double *xk = &AT(1 + p * len + t);
+            prev[p] = *xk + z * prev[p];
+            *xk = prev[p];
+        }
+    for (int64_t k = 1 + LANES * len; k < n; k++) /* the rest, after the last piece */
+        AT(k) += z * AT(k - 1);
+#undef AT
+}
+
 /* scalar version of pole_pass for inner == 1 (contiguous lines) */
 static void pole_pass_line(double z, int boundary, int64_t n, double *x)
 {
@@ -243,11 +287,7 @@ static void pole_pass_line(double z, int boundary, int64_t n, double *x)
     }
     double scale = full ? 1.0 / (1.0 - pow(z, (double)period)) : 1.0;
     x[0] = acc * scale;
-    double y = x[0];
-    for (int64_t k = 1; k < n; k++) {
-        y = x[k] + z * y;
-        x[k] = y;
-    }
+    recursion(z, n, horizon, x, 1);
     if (boundary == PS_SPLINE_PERIODIC) {
         acc = 0.0;
         zj = 1.0;
@@ -264,11 +304,7 @@ static void pole_pass_line(double z, int boundary, int64_t n, double *x)
     } else {
         x[n - 1] = (x[n - 1] + z * x[n - 2]) / (1.0 - z * z);
     }
-    double c = x[n - 1];
-    for (int64_t k = n - 2; k >= 0; k--) {
-        c = x[k] + z * c;
-        x[k] = c;
-    }
+    recursion(z, n, horizon, x, -1);
 }
 
 int ps_bspline_prefilter(int degree, int boundary, int64_t outer, int64_t n,
