@@ -135,16 +135,23 @@ class Laplacian:
         self._make_op()
 
     def _poor_locality(self, samples=4096):
-        """True for large operators whose neighbours are typically far apart
-        in memory: median |i - j| over sampled rows above 8 sqrt(n) (a well
-        ordered surface mesh has a front of about sqrt(n) vertices; the
-        median ignores the few long jumps every numbering has)."""
+        """True for large operators where more than 5 % of the entries of
+        sampled rows join vertices more than 8 sqrt(n) apart in memory (a
+        well ordered surface mesh has a front of about sqrt(n) vertices; a
+        grid-ordered one has next to no such entries, a subdivided one
+        where new vertices were appended has many).  Measured: 88 % on the
+        1M-vertex subdivided bunny, 21 % on pymeshlab's bunny (a pass 1.4-1.8x
+        faster after renumbering), 2-4 % on create_sphere (1.1-1.2x, less
+        than the renumbering costs one filter), 0.1 % on a grid torus."""
         if self.n < 20000 or self.nnz == 0:
             return False
-        rows = np.linspace(0, self.n - 1, samples).astype(np.int64)
-        rows = rows[np.diff(self._rowptr)[rows] > 0]
-        gap = np.abs(self._col[self._rowptr[rows]].astype(np.int64) - rows)
-        return gap.size > 0 and float(np.median(gap)) > 8.0 * np.sqrt(self.n)
+        rows = np.unique(np.linspace(0, self.n - 1, samples).astype(np.int64))
+        start, count = self._rowptr[rows], np.diff(self._rowptr)[rows]
+        if count.sum() == 0:
+            return False
+        entry = np.repeat(start - np.cumsum(count) + count, count) + np.arange(count.sum())
+        gap = np.abs(self._col[entry].astype(np.int64) - np.repeat(rows, count))
+        return float(np.mean(gap > 8.0 * np.sqrt(self.n))) > 0.05
 
     @property
     def reordered(self):

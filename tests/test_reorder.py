@@ -39,9 +39,20 @@ def test_reordering_is_bitwise_invisible(shuffled_bunny, boundary):
 
 
 def test_auto_keeps_a_well_ordered_mesh(shuffled_bunny):
+    """A grid-ordered torus (40000 vertices) stays as it is; pymeshlab's
+    bunny, whose vertex order joins a fifth of its neighbours across far
+    parts of memory, is renumbered; reorder=True and False force it."""
+    from pysmooth.gridmesh import grid_faces
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 200, endpoint=False),
+                       np.linspace(0, 2 * np.pi, 200, endpoint=False), indexing="ij")
+    T = np.column_stack([((2 + np.cos(v)) * np.cos(u)).ravel(), ((2 + np.cos(v)) * np.sin(u)).ravel(),
+                         np.sin(v).ravel()])
+    G = grid_faces(200, 200, wrap_u=True, wrap_v=True)
+    assert not pysmooth.Laplacian.from_mesh(T, G).reordered
+    assert pysmooth.Laplacian.from_mesh(T, G, reorder=True).reordered
     _, V, F = load_sample("bunny.obj")
-    assert not pysmooth.Laplacian.from_mesh(V, F).reordered
-    assert pysmooth.Laplacian.from_mesh(V, F, reorder=True).reordered
+    assert pysmooth.Laplacian.from_mesh(V, F).reordered
+    assert not pysmooth.Laplacian.from_mesh(V, F, reorder=False).reordered
     with pytest.raises(ValueError, match="reorder"):
         pysmooth.Laplacian.from_mesh(V, F, reorder="yes")
 
