@@ -64,6 +64,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int weights = (mode >> 1) % 4 == 3 ? (int)(int8_t)take_u8(&in) : (mode >> 1) % 4;
     int boundary = (mode >> 3) % 4 == 3 ? (int)(int8_t)take_u8(&in) : (mode >> 3) % 4;
     const int with_fixed = (mode >> 5) & 1, with_outputs = !((mode >> 6) & 1);
+    const int same_size = (mode >> 7) & 1; /* every face as large as the first */
     const int64_t n = take_below(&in, MAXN + 1);
 
     static double v[3 * MAXN];
@@ -82,8 +83,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     int64_t nidx = 0, nfaces = 0;
     const int64_t want = take_below(&in, MAXVERT);
     fstart[0] = 0;
+    int64_t first_size = -1;
     while (nidx < want && nfaces < MAXVERT) {
         int64_t m = use_edges ? 2 : take_below(&in, 7); /* faces of 0..6 vertices */
+        if (same_size && first_size >= 0)
+            m = first_size;
+        first_size = m;
         if (nidx + m > MAXVERT)
             break;
         for (int64_t k = 0; k < m; k++) {
@@ -141,7 +146,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_ASSERT(uniform == 0 || uniform == 1);
         check_operator(n, rowptr, col, val, rowscale, diag, mass, bflag, uniform, cap,
                        weights, boundary);
-        /* deterministic: a second build gives the same bits */
+        /* deterministic: a second build gives the same bits; faces of one
+         * size are given the second time by their arity, without offsets */
+        int64_t arity = nfaces > 0 ? fstart[1] : 0;
+        for (int64_t f = 1; f < nfaces; f++)
+            if (fstart[f + 1] - fstart[f] != arity)
+                arity = 0;
+        ps_faces by_arity = {nfaces, NULL, idx, arity};
+        const ps_faces *again = arity >= 1 ? &by_arity : &faces;
         static int64_t rowptr2[MAXN + 1];
         static int32_t col2[2 * MAXVERT + 1];
         static double val2[2 * MAXVERT + 1], rs2[MAXN], diag2[MAXN];
@@ -149,7 +161,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             ? ps_laplacian_from_edges(n, nidx / 2, nidx ? idx : NULL, v, weights, boundary,
                                       with_fixed ? fixed : NULL, cap, work, wsize, rowptr2,
                                       col2, val2, rs2, diag2, NULL, NULL, NULL)
-            : ps_laplacian_from_faces(n, &faces, v, weights, boundary,
+            : ps_laplacian_from_faces(n, again, v, weights, boundary,
                                       with_fixed ? fixed : NULL, cap, work, wsize, rowptr2,
                                       col2, val2, rs2, diag2, NULL, NULL, NULL);
         FUZZ_ASSERT(err2 == PS_OK);
