@@ -120,7 +120,8 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound);
  * threads the calling thread would use (T <= 8, see ps_set_num_threads):
  * T * n * 12 + n * 8 (rows are merged in place, so the capacity cap, which
  * must be >= 0, does not enter).  A smaller buffer makes the build use
- * fewer threads; one thread needs n * 20 (less is PS_ECAPACITY).  The result is bitwise the same for every thread count.
+ * fewer threads; one thread needs n * 20 (less is PS_ECAPACITY).  The
+ * result is bitwise the same for every thread count.
  * 0 for negative arguments; SIZE_MAX when the size does not fit in size_t
  * (no buffer is that large, so the builders then fail with PS_ECAPACITY).
  * The scratch needs no initialisation and no particular alignment beyond
@@ -277,7 +278,7 @@ int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
  * (mass NULL: all ones).  The sums are taken over blocks of
  * PS_MOMENT_BLOCK rows, then over the blocks in order, so they are bitwise
  * the same for every thread count.  work holds ps_moment_work_size(n, d)
- * doubles.  t1 and t0 (n, d) must not overlap.
+ * doubles.  t1, t0 (n, d each), dots and work must not overlap.
  * Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE (alpha).
  */
 #define PS_MOMENT_BLOCK 2048

@@ -217,11 +217,11 @@ typedef struct weight_rule {
 
 /* Phase 3 for row i, whose length[i] merged entries start at `start`
  * (acc in val = summed cotangent weight, cnt[k - start] = multiplicity of
- * entry k): writes the
- * row's weights in place (the MESHLAB rule drops the interior edges of
- * boundary vertices, a fixed row is emptied), its new length, rowscale,
- * diag, mass and boundary flag.  *row_uniform tells whether the row's
- * weights are all equal to rowscale[i] exactly.  Returns an error code. */
+ * entry k): writes the row's weights in place (the MESHLAB rule drops the
+ * interior edges of boundary vertices, a fixed row is emptied), its new
+ * length, rowscale, diag, mass and boundary flag.  *row_uniform tells
+ * whether the row's weights are all equal to rowscale[i] exactly.  Returns
+ * an error code. */
 static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *col,
                       double *val, const int32_t *cnt, int64_t *length,
                       double *rowscale, double *diag, double *mass,
