@@ -17,7 +17,7 @@ from .spectrum import choose_passband, estimate_kmax
 from .spline import condition_number, evaluate, interpolate, resample
 from .threads import get_num_threads, num_threads, set_num_threads
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 __all__ = [
     "Laplacian", "filter", "design", "taubin", "taubin_schedule", "window",
