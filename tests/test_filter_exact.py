@@ -157,3 +157,22 @@ def test_progress_and_cancel(sphere):
         raise KeyError("from the callback")
     with pytest.raises(KeyError):
         pysmooth.filter(L, V, d, progress=boom)
+
+
+@pytest.mark.filterwarnings("ignore::pysmooth.UnstableDesignWarning")
+@pytest.mark.parametrize("weights", ["uniform", "cotangent"])
+def test_every_signal_width(weights):
+    """Signals of 1 to 40 columns (the kernels special-case 1, 2, 3 and 4
+    columns and gather wider ones 32 at a time) filter exactly, and
+    matvec is K X, with and without per-entry weights."""
+    L, spec = operator("sphere", weights, "graph")
+    K = L.to_scipy()
+    rng = np.random.default_rng(5)
+    kmax = max(2.0, L.kmax)
+    des = (D.taubin(lam=0.5, mu=-0.53, steps=3, kmax=kmax), D.window(k_pb=0.2, degree=8, kmax=kmax))
+    for d in (1, 2, 3, 4, 5, 16, 40):
+        X = rng.standard_normal((L.n, d))
+        np.testing.assert_allclose(L.matvec(X), K @ X, rtol=0, atol=1e-12 * np.abs(X).max())
+        for design in des:
+            got = pysmooth.filter(L, X, design)
+            assert relative_error(got, spec.apply(design.response, X)) < 1e-10, (d, design)
