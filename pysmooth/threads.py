@@ -1,9 +1,11 @@
 """How many threads the C kernels use.
 
 With OpenMP (built in when the compiler supports it) the row loops of the
-filter kernels run in parallel on operators of more than 16384 vertices.
-Each row is computed by one thread in the serial order, so results are
-bitwise identical for every thread count.  The default is OMP_NUM_THREADS,
+filter kernels run in parallel on operators of more than 65536 vertices, and
+the operator build on meshes of more than 2^20 half-edges (smaller ones run
+serially, which also keeps them fast when the cores are busy).  Each row is
+computed by one thread in the serial order, so results are bitwise identical
+for every thread count.  The default is OMP_NUM_THREADS,
 else the number of cores.  The setting is per calling thread (OpenMP's
 rule): each Python thread that calls :func:`set_num_threads` changes only
 its own later calls.

@@ -69,7 +69,7 @@ def test_fixed_vertices_follow_the_vertices(shuffled_bunny):
 
 def test_thread_count_does_not_change_results():
     """Row-parallel kernels: bitwise equal for one and two threads (163842
-    vertices: above the 16384-row threshold where the loops go parallel)."""
+    vertices: above the 65536-row threshold where the loops go parallel)."""
     _, V, F = created("create_sphere", subdiv=7)
     V = V + np.random.default_rng(2).normal(scale=1e-3, size=V.shape)
     L = pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab")
@@ -88,11 +88,19 @@ def test_thread_count_does_not_change_results():
 
 @pytest.mark.parametrize("boundary,weights", [("meshlab", "uniform"), ("graph", "cotangent"),
                                               ("fixed", "inverse_length")])
-def test_operator_build_is_the_same_on_any_thread_count(shuffled_bunny, boundary, weights):
+def test_operator_build_is_the_same_on_any_thread_count(boundary, weights):
     """The threaded build (faces split between threads, rows merged in
-    parallel) gives bitwise the same operator as the serial one."""
-    V, F = shuffled_bunny
+    parallel) gives bitwise the same operator as the serial one, on a
+    scrambled sphere of 327680 faces (2M half-edges: above the 1M where
+    builds go parallel)."""
+    _, V, F = created("create_sphere", subdiv=7)
+    p = np.random.default_rng(1).permutation(len(V))
+    inv = np.empty_like(p)
+    inv[p] = np.arange(len(p))
+    V, F = V[p], inv[F].astype(np.int32)
     F = np.vstack([F, F[:50]])  # repeated faces: multiplicities cross thread chunks
+    if boundary == "fixed":
+        F = F[len(F) // 10:]  # an open mesh: boundary vertices to fix
     built = []
     for threads in (1, 2, 3):
         with pysmooth.num_threads(threads):

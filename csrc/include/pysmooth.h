@@ -291,10 +291,11 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
  * kernels and ps_matvec run on several threads for operators of more than
- * 16384 rows (smaller ones run serially: a pass then takes tens of
- * microseconds and waking threads would cost more than it saves).  Results
- * are bitwise identical for every thread count: each row is computed by one
- * thread in the serial order.
+ * 65536 rows (smaller ones run serially: a pass then takes well under a
+ * millisecond, and on a machine whose cores are busy waiting for a
+ * descheduled thread at the end of every pass would cost more than the
+ * parallel loop saves).  Results are bitwise identical for every thread
+ * count: each row is computed by one thread in the serial order.
  * ps_set_num_threads sets the number of threads for later calls made from
  * the calling thread only (OpenMP's per-thread setting; the default comes
  * from OMP_NUM_THREADS, else the number of cores); it returns PS_EINVAL for

@@ -25,7 +25,7 @@
 /* At most this many threads build an operator; below PS_BUILD_SERIAL
  * half-edges one thread does it all. */
 #define PS_BUILD_MAX_THREADS 8
-#define PS_BUILD_SERIAL 262144
+#define PS_BUILD_SERIAL 1048576
 
 static int build_threads_wanted(void)
 {

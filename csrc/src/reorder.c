@@ -145,7 +145,7 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
     }
     /* rows are independent once their offsets are known */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > 16384)
+#pragma omp parallel for schedule(static) if (n > 65536)
 #endif
     for (int64_t r = 0; r < n; r++) {
         const int32_t old = order[r];
@@ -178,7 +178,7 @@ int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
     int bad = 0;
     /* rows are independent; the parallel loop only splits the copying */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(| : bad) if (n > 16384)
+#pragma omp parallel for schedule(static) reduction(| : bad) if (n > 65536)
 #endif
     for (int64_t r = 0; r < n; r++) {
         const int32_t i = index[r];
