@@ -669,12 +669,40 @@ class Context:
     pass
 
 
+def run_section_child(name, args):
+    """One section in a fresh interpreter (its tables go straight to our
+    stdout); returns what it recorded, or a failure note."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, "section.json")
+        cmd = [sys.executable, os.path.abspath(__file__), "--child", "--only", name, "--json", out]
+        if args.quick:
+            cmd.append("--quick")
+        if args.repeats:
+            cmd += ["--repeats", str(args.repeats)]
+        sys.stdout.flush()
+        proc = subprocess.run(cmd)
+        try:
+            with open(out) as fh:
+                recorded = json.load(fh)["sections"].get(name)
+        except (OSError, ValueError, KeyError):
+            recorded = None
+        if proc.returncode != 0 or recorded is None:
+            print(f"\n{name}: failed (child process exit code {proc.returncode}); see stderr")
+            return recorded if recorded is not None else f"failed: child exit code {proc.returncode}"
+        return recorded
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="bunny only, tiny FFTs, 2 repeats (CI smoke test)")
     ap.add_argument("--repeats", type=int, default=None, help="timed repeats per case (default 5, quick 2)")
     ap.add_argument("--json", default=os.path.join(HERE, "results.json"), help="where to write the results")
     ap.add_argument("--only", default=None, help=f"comma-separated sections of {','.join(SECTIONS)}")
+    ap.add_argument("--same-process", action="store_true",
+                    help="run every section in this process (default: each section in a fresh "
+                         "child process, so that no peer's thread pool or allocator state from "
+                         "one section affects the next)")
+    ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     only = SECTIONS if not args.only else tuple(s.strip() for s in args.only.split(","))
     bad = [s for s in only if s not in SECTIONS]
@@ -698,11 +726,15 @@ def main(argv=None):
                      numpy=np.__version__, pysmooth=pysmooth.__version__,
                      threads=pysmooth.get_num_threads(), copy_bandwidth=ctx.bandwidth),
         quick=args.quick, repeats=ctx.repeats, peers=peers, sections={})
-    print(f"pysmooth {pysmooth.__version__} benchmark{' (--quick)' if args.quick else ''}: "
-          f"{os.cpu_count()} cpus, {pysmooth.get_num_threads()} kernel threads, median of {ctx.repeats} "
-          f"repeats after a warm-up")
-    print(f"copy bandwidth (numpy copy, read + write counted): {ctx.bandwidth / 1e9:.2f} GB/s")
-    print("peers: " + ", ".join(f"{k} {v}" for k, v in peers.items()))
+    if not args.child:
+        print(f"pysmooth {pysmooth.__version__} benchmark{' (--quick)' if args.quick else ''}: "
+              f"{os.cpu_count()} cpus, {pysmooth.get_num_threads()} kernel threads, median of "
+              f"{ctx.repeats} repeats after a warm-up"
+              f"{'' if args.same_process or len(only) == 1 else ', each section in its own process'}")
+        print(f"copy bandwidth (numpy copy, read + write counted): {ctx.bandwidth / 1e9:.2f} GB/s")
+        print("peers: " + ", ".join(f"{k} {v}" for k, v in peers.items()))
+    elif only[0] in ("bound", "scaling"):  # they divide by the bandwidth this process measured
+        print(f"\n[{only[0]}: copy bandwidth measured in this process {ctx.bandwidth / 1e9:.2f} GB/s]")
 
     def save():
         with open(args.json, "w") as fh:
@@ -710,6 +742,13 @@ def main(argv=None):
 
     funcs = dict(taubin=section_taubin, vtk=section_vtk, analysis=section_analysis, fft=section_fft,
                  bound=section_bound, scaling=section_scaling)
+    if not args.same_process and not args.child and len(only) > 1:
+        for name in only:
+            log(f"section {name} (child process)")
+            results["sections"][name] = run_section_child(name, args)
+            save()
+        print(f"\nresults written to {args.json}")
+        return 0
     for name in only:
         if name in ("taubin", "vtk", "scaling") and optional("pymeshlab") is None and name != "fft":
             results["sections"][name] = "pymeshlab not installed: no meshes"
@@ -726,7 +765,8 @@ def main(argv=None):
         log(f"section {name} done in {time.perf_counter() - t0:.1f} s")
         save()
     save()
-    print(f"\nresults written to {args.json}")
+    if not args.child:
+        print(f"\nresults written to {args.json}")
     return 0
 
 
