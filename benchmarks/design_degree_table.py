@@ -24,16 +24,22 @@ SPECS = [dict(k_pb=0.1, k_stop=0.3, ripple=0.05, attenuation=0.05),
 KMAXES = [2.0, 1.5]
 
 
+def design_meets(make, N, measure):
+    """Whether the design make(N) exists (no ValueError) and measure(its
+    response) <= 1; design warnings are silenced."""
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            d = make(N)
+    except ValueError:
+        return False
+    return callable(getattr(d, "response", None)) and measure(d.response) <= 1
+
+
 def smallest(make, spec, kmax, limit=3000):
     """Smallest N with meets(make(N)) <= 1 (linear scan after doubling)."""
     def ok(N):
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                d = make(N)
-        except ValueError:
-            return False
-        return meets(d.response, **spec, kmax=kmax) <= 1 if callable(getattr(d, "response", None)) else False
+        return design_meets(make, N, lambda f: meets(f, **spec, kmax=kmax))
     hi = 1
     while not ok(hi):
         hi *= 2
@@ -80,13 +86,7 @@ def window_degree(spec, kmax, win):
         return D.window(k_pb=spec["k_pb"], degree=N, window=win, sigma="auto", kmax=kmax)
 
     def ok(N):
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")
-                d = make(N)
-        except ValueError:
-            return False
-        return meets_fn(d.response, spec, kmax) <= 1
+        return design_meets(make, N, lambda f: meets_fn(f, spec, kmax))
 
     hi = 4
     while not ok(hi):

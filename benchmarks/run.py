@@ -431,34 +431,16 @@ def section_analysis(ctx):
         t, _ = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, **kw), ctx.repeats)
         res[label] = t
         tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
+    from pysmooth import denoise, spectrum
+
     L = pysmooth.Laplacian.from_mesh(V, F)
-    spectrum = optional("pysmooth.spectrum")
+    noisy = V + np.random.default_rng(0).normal(scale=1e-3 * bbox_diagonal(V), size=V.shape)
     for label, call in (("spectrum.spectrum(L, V) (defaults)", lambda: spectrum.spectrum(L, V)),
-                        ("spectrum.estimate_kmax(L)", lambda: spectrum.estimate_kmax(L))):
-        if spectrum is None or not hasattr(spectrum, label.split("(")[0].split(".")[1]):
-            res[label] = "not available"
-            tab.add(label, "not available", "")
-            continue
+                        ("spectrum.estimate_kmax(L)", lambda: spectrum.estimate_kmax(L)),
+                        ("denoise.denoise(L, V + noise)", lambda: denoise.denoise(L, noisy))):
         log(f"analysis: {label}")
         try:
             t, _ = timed(call, R, warmup=0 if n > 100_000 else 1)
-            res[label] = t
-            tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
-        except Exception as exc:
-            res[label] = f"failed: {exc}"
-            tab.add(label, "failed", "")
-            log(f"  failed: {exc!r}")
-    denoise = optional("pysmooth.denoise")
-    label = "denoise.denoise(L, V + noise)"
-    if denoise is None or not hasattr(denoise, "denoise"):
-        res[label] = "not available"
-        tab.add(label, "not available", "")
-    else:
-        log(f"analysis: {label}")
-        rng = np.random.default_rng(0)
-        X = V + rng.normal(scale=1e-3 * bbox_diagonal(V), size=V.shape)
-        try:
-            t, _ = timed(lambda: denoise.denoise(L, X), R, warmup=0 if n > 100_000 else 1)
             res[label] = t
             tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
         except Exception as exc:
