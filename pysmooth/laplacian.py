@@ -182,7 +182,9 @@ class Laplacian:
             edges facing obtuse angles are negative and are kept as they
             are: K stays self-adjoint in ``mass`` and positive
             semi-definite, but its spectrum can exceed 2 (``kmax`` says how
-            far) and a row whose weights sum to 0 or less raises ValueError.
+            far).  A row whose weights sum to 0 or less, or cancel to 1e-6
+            of their absolute sum or less (a sliver triangle on a boundary,
+            whose normalised weights would be huge), raises ValueError.
             Degenerate (zero-area) triangles add no cotangent weight.
         boundary : "graph" (plain first-order neighbourhoods), "fixed"
             (vertices on a boundary edge do not move) or "meshlab" (VCG's

@@ -7,6 +7,8 @@
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
+#include <float.h>
+
 #define MAXN 48
 #define MAXVERT 512
 
@@ -24,7 +26,7 @@ static void check_operator(int64_t n, const int64_t *rowptr, const int32_t *col,
         FUZZ_ASSERT(rowptr[i + 1] >= rowptr[i]);
         FUZZ_ASSERT(bflag[i] <= 1);
         FUZZ_ASSERT(isfinite(diag[i]) && isfinite(rowscale[i]) && isfinite(mass[i]));
-        double sum = 0.0;
+        double sum = 0.0, sumabs = 0.0;
         for (int64_t k = rowptr[i]; k < rowptr[i + 1]; k++) {
             FUZZ_ASSERT(col[k] != i);
             for (int64_t l = rowptr[i]; l < k; l++)
@@ -33,12 +35,19 @@ static void check_operator(int64_t n, const int64_t *rowptr, const int32_t *col,
             if (uniform)
                 FUZZ_ASSERT(val[k] == rowscale[i]);
             sum += val[k];
+            sumabs += fabs(val[k]);
         }
         if (rowptr[i + 1] == rowptr[i]) {
             FUZZ_ASSERT(diag[i] == 0.0);
         } else {
-            /* K 1 = 0: the diagonal is the sum of the row's weights */
-            FUZZ_ASSERT(fabs(diag[i] - sum) <= 1e-9 * (1.0 + fabs(diag[i])));
+            /* K 1 = 0: the diagonal is the sum of the row's weights, up to
+             * the rounding of normalising and of summing here (which grows
+             * with the absolute sum when cotangent weights cancel); rows
+             * that cancel to 1e-6 are rejected, so that sum stays < 1e6 */
+            const double len = (double)(rowptr[i + 1] - rowptr[i]);
+            FUZZ_ASSERT(fabs(diag[i] - sum) <= 1e-9 * (1.0 + fabs(diag[i])) +
+                                                   4.0 * (len + 1.0) * DBL_EPSILON * sumabs);
+            FUZZ_ASSERT(sumabs <= 1e6 * (1.0 + 1e-9) * fabs(diag[i]));
             if (boundary != PS_BOUNDARY_MESHLAB || !bflag[i])
                 FUZZ_ASSERT(diag[i] == 1.0);
             if (weights != PS_WEIGHTS_COTANGENT)

@@ -158,7 +158,8 @@ size_t ps_laplacian_work_size(int64_t n, int64_t cap);
  * as separate faces.  Vertices no face uses get empty rows.
  * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX, PS_ENONFINITE, PS_ENOTTRI,
  * PS_ECAPACITY, PS_EDEGENERATE (zero-length edge with INVERSE_LENGTH, or a
- * cotangent row whose weights sum to <= 0).
+ * cotangent row whose weights sum to <= 0 or cancel to <= 1e-6 of the sum of
+ * their absolute values).
  */
 int ps_laplacian_from_faces(int64_t n, const ps_faces *faces,
                             const double *vertices, int weights, int boundary,

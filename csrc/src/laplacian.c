@@ -27,6 +27,13 @@
 #define PS_BUILD_MAX_THREADS 8
 #define PS_BUILD_SERIAL 1048576
 
+/* A row's weights are normalised by their sum.  Cotangent weights of
+ * obtuse angles are negative; when they cancel to less than this fraction
+ * of their absolute sum (a sliver triangle at a boundary), the normalised
+ * weights exceed 1 / PS_CANCELLATION in size and their sum is no longer 1
+ * to working precision, so the row is rejected as degenerate. */
+#define PS_CANCELLATION 1e-6
+
 static int build_threads_wanted(void)
 {
 #ifdef _OPENMP
@@ -243,7 +250,7 @@ static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *c
                         (r->boundary == PS_BOUNDARY_FIXED && on_boundary);
     const int meshlab_border = r->boundary == PS_BOUNDARY_MESHLAB && on_boundary;
     int64_t out = start;
-    double sum = 0.0, first = 0.0;
+    double sum = 0.0, sumabs = 0.0, first = 0.0;
     int equal = 1;
     for (int64_t k = start; k < end && !emptied; k++) {
         double a;
@@ -269,6 +276,7 @@ static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *c
         if (val != NULL)
             val[out] = a;
         sum += a;
+        sumabs += fabs(a);
         out++;
     }
     const int64_t len = out - start;
@@ -294,7 +302,7 @@ static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *c
             mass[i] = 1.0 + (double)len;
         return PS_OK;
     }
-    if (!(sum > 0.0) || !isfinite(sum))
+    if (!(sum > 0.0) || !isfinite(sum) || sum <= PS_CANCELLATION * sumabs)
         return PS_EDEGENERATE;
     if (val == NULL && !equal)
         return PS_ECAPACITY; /* unequal weights need the val array */

@@ -295,6 +295,24 @@ static void test_from_faces_errors(check_state *st)
                   == PS_EDEGENERATE);
     CHECK(st, faces_call(5, &f, same, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o)
                   == PS_EDEGENERATE);
+    /* a sliver triangle (0, 1, 2): the angle at 0 is about d, at 1 obtuse,
+     * so row 0's cotangents +-1/2 cancel to about d of their absolute sum */
+    const int64_t tri_fs[] = {0, 3};
+    const int32_t tri_fv[] = {0, 1, 2};
+    ps_faces tri = {1, tri_fs, tri_fv, 0};
+    const double d[2] = {1e-4, 1e-8};
+    for (int a = 0; a < 2; a++) {
+        double sliver[15] = {0, 0, 0, 1, 0, 0, 1 + d[a], d[a], 0};
+        int err = faces_call(5, &tri, sliver, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o);
+        if (a == 1) {
+            CHECK(st, err == PS_EDEGENERATE); /* weights ~ 5e7 would not sum to 1 */
+            continue;
+        }
+        CHECK(st, err == PS_OK); /* weights ~ 5e3, still summing to 1 */
+        CHECK(st, o.rowptr[1] == 2 && o.diag[0] == 1.0);
+        if (err == PS_OK && o.rowptr[1] == 2)
+            CHECK(st, fabs(o.val[0] + o.val[1] - 1.0) < 1e-11 && fabs(o.val[0]) > 4e3);
+    }
     /* an argument error writes no output */
     o.rowptr[0] = -99;
     CHECK(st, faces_call(5, &fb, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_EINDEX);
