@@ -370,9 +370,9 @@ def test_degenerate_faces():
            weights="inverse_length")
     raises(ValueError, "degenerate", pysmooth.Laplacian.from_mesh, np.zeros((5, 3)), Ft[:2],
            weights="cotangent")
-    # a sliver triangle: vertex 0's cotangents (about +-1/(2 d)) cancel to
-    # about d of their absolute sum; at d = 1e-8 the normalised weights would
-    # be 5e7 and no longer sum to 1, so the row is rejected
+    # a sliver triangle: vertex 0's cotangent weights +-1/2 cancel to about
+    # d of their absolute sum, so its normalised weights are about +-1/(2 d);
+    # at d = 1e-8 (5e7, summing to 1 only to about 1e-8) the row is rejected
     for d, ok in [(1e-4, True), (1e-8, False)]:
         Vs = np.array([[0, 0, 0], [1, 0, 0], [1 + d, d, 0.0]])
         if ok:

@@ -305,7 +305,7 @@ static void test_from_faces_errors(check_state *st)
         double sliver[15] = {0, 0, 0, 1, 0, 0, 1 + d[a], d[a], 0};
         int err = faces_call(5, &tri, sliver, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o);
         if (a == 1) {
-            CHECK(st, err == PS_EDEGENERATE); /* weights ~ 5e7 would not sum to 1 */
+            CHECK(st, err == PS_EDEGENERATE); /* weights ~ 5e7: sum 1 only to ~1e-8 */
             continue;
         }
         CHECK(st, err == PS_OK); /* weights ~ 5e3, still summing to 1 */
