@@ -291,18 +291,20 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
 /*
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
- * kernels and ps_matvec run on several threads for operators of more than
- * 65536 rows (smaller ones run serially: a pass then takes well under a
- * millisecond, and on a machine whose cores are busy waiting for a
- * descheduled thread at the end of every pass would cost more than the
- * parallel loop saves).  Results are bitwise identical for every thread
- * count: each row is computed by one thread in the serial order.
+ * kernels, ps_matvec, ps_operator_permute and ps_gather_rows run on several
+ * threads for more than PS_PARALLEL_ROWS = 65536 rows (smaller ones run
+ * serially: a pass then takes well under a millisecond, and on a machine
+ * whose cores are busy waiting for a descheduled thread at the end of
+ * every pass would cost more than the parallel loop saves).  Results are
+ * bitwise identical for every thread count: each row is computed by one
+ * thread in the serial order.
  * ps_set_num_threads sets the number of threads for later calls made from
  * the calling thread only (OpenMP's per-thread setting; the default comes
  * from OMP_NUM_THREADS, else the number of cores); it returns PS_EINVAL for
  * nthreads < 1 and is a no-op without OpenMP.  ps_get_num_threads returns
  * the number the calling thread would use (1 without OpenMP).
  */
+#define PS_PARALLEL_ROWS 65536
 int ps_set_num_threads(int nthreads);
 int ps_get_num_threads(void);
 

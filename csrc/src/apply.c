@@ -17,7 +17,7 @@
  * every thread count. */
 #ifdef _OPENMP
 #define PS_PRAGMA(x) _Pragma(#x)
-#define PS_PARALLEL_FOR(rows) PS_PRAGMA(omp parallel for schedule(static) if ((rows) > 65536))
+#define PS_PARALLEL_FOR(rows) PS_PRAGMA(omp parallel for schedule(static) if ((rows) > PS_PARALLEL_ROWS))
 #else
 #define PS_PARALLEL_FOR(rows)
 #endif

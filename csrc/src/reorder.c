@@ -68,8 +68,10 @@ int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
         rowscale == NULL || diag == NULL)
         return PS_ENULL;
     const int64_t n = K->n;
-    if (n < 0 || n > INT32_MAX || K->rowptr == NULL || K->diag == NULL)
-        return n < 0 || n > INT32_MAX ? PS_EINVAL : PS_ENULL;
+    if (n < 0 || n > INT32_MAX)
+        return PS_EINVAL;
+    if (K->rowptr == NULL || K->diag == NULL)
+        return PS_ENULL;
     if ((K->val != NULL) != (val != NULL))
         return PS_EINVAL;
     rowptr[0] = 0;
@@ -145,7 +147,7 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
     }
     /* rows are independent once their offsets are known */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > 65536)
+#pragma omp parallel for schedule(static) if (n > PS_PARALLEL_ROWS)
 #endif
     for (int64_t r = 0; r < n; r++) {
         const int32_t old = order[r];
@@ -178,7 +180,7 @@ int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
     int bad = 0;
     /* rows are independent; the parallel loop only splits the copying */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(| : bad) if (n > 65536)
+#pragma omp parallel for schedule(static) reduction(| : bad) if (n > PS_PARALLEL_ROWS)
 #endif
     for (int64_t r = 0; r < n; r++) {
         const int32_t i = index[r];

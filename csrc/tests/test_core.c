@@ -43,6 +43,20 @@ static void dense(const ps_operator *K, double *A)
     }
 }
 
+/* One Chebyshev degree with the dense K (n x n, signals n x d):
+ * out = 2 (I - a K) t1 - t0. */
+static void dense_chebyshev_step(const double *A, int n, int d, double a, const double *t1,
+                                 const double *t0, double *out)
+{
+    for (int i = 0; i < n; i++)
+        for (int c = 0; c < d; c++) {
+            double kx = 0;
+            for (int j = 0; j < n; j++)
+                kx += A[i * n + j] * t1[j * d + c];
+            out[i * d + c] = 2.0 * (t1[i * d + c] - a * kx) - t0[i * d + c];
+        }
+}
+
 /* tetrahedron: every vertex has three neighbours, no boundary */
 static const int64_t tet_fs[] = {0, 3, 6, 9, 12};
 static const int32_t tet_fv[] = {0, 1, 2, 0, 3, 1, 1, 3, 2, 2, 3, 0};
@@ -276,13 +290,7 @@ static void test_kernels(check_state *st)
     for (int k = 0; k < 8; k++)
         ref[k] += c[1] * T1[k];
     for (int deg = 2; deg <= 4; deg++) {
-        for (int i = 0; i < n; i++)
-            for (int cc = 0; cc < d; cc++) {
-                double kx = 0;
-                for (int j = 0; j < n; j++)
-                    kx += A[i * n + j] * T1[j * d + cc];
-                T2[i * d + cc] = 2.0 * (T1[i * d + cc] - alpha * kx) - T0[i * d + cc];
-            }
+        dense_chebyshev_step(A, n, d, alpha, T1, T0, T2);
         for (int k = 0; k < 8; k++)
             ref[k] += c[deg] * T2[k];
         memcpy(T0, T1, sizeof T0);
@@ -331,13 +339,7 @@ static void test_moment_step(check_state *st)
         t1[k] = sin(0.3 + 1.7 * k);
         t0[k] = cos(0.9 * k);
     }
-    for (int i = 0; i < n; i++)
-        for (int c = 0; c < d; c++) {
-            double kx = 0;
-            for (int j = 0; j < n; j++)
-                kx += A[i * n + j] * t1[j * d + c];
-            ref[i * d + c] = 2.0 * (t1[i * d + c] - a * kx) - t0[i * d + c];
-        }
+    dense_chebyshev_step(A, n, d, a, t1, t0, ref);
     CHECK(st, ps_moment_work_size(n, d) == 2 * d);
     double t1copy[n * d];
     memcpy(t1copy, t1, sizeof t1);
