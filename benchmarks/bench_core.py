@@ -14,7 +14,8 @@ import time
 import numpy as np
 
 import pysmooth
-from pysmooth.meshes import bbox_diagonal, sample_mesh_path
+from pysmooth.analysis import bbox_diagonal
+from pysmooth.files import sample_mesh_path
 
 
 def median_time(fn, repeats):

@@ -23,7 +23,7 @@ import tempfile
 
 import numpy as np
 
-from pysmooth.gridmesh import grid_faces
+from pysmooth.grids.gridmesh import grid_faces
 
 BOUND = 8.0  # stated bound: peak extra memory <= BOUND x the mesh's own arrays
 

@@ -13,7 +13,7 @@ import scipy.fft
 from scipy import ndimage
 from scipy.interpolate import make_interp_spline
 
-from pysmooth import fft as pf, spline
+from pysmooth.grids import fft as pf, spline
 
 
 def best(f, repeat):

@@ -24,8 +24,9 @@ import pymeshlab
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 import pysmooth  # noqa: E402
-from pysmooth.denoise import denoise  # noqa: E402
-from pysmooth.meshes import bbox_diagonal, sample_mesh_path  # noqa: E402
+from pysmooth.analysis.denoising import denoise  # noqa: E402
+from pysmooth.analysis import bbox_diagonal
+from pysmooth.files import sample_mesh_path  # noqa: E402
 
 MESHES = ["bone.ply", "cow.obj", "bunny10k_textured.obj", "airplane.obj", "bunny.obj"]
 LEVELS = [0.001, 0.003, 0.01]

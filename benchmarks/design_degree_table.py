@@ -13,7 +13,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 from pysmooth import design as D  # noqa: E402
-from pysmooth.lowpass import lowpass, meets  # noqa: E402
+from pysmooth.design.minimax import lowpass, meets  # noqa: E402
 
 # the paper's filters: k_pb = 0.1; the pass band kept within ripple, the stop
 # band from k_stop on attenuated (kmax = 2, a stochastic W)
@@ -129,7 +129,7 @@ def main():
                          f"{spec['attenuation']:g} | {cell(tb[0] if tb else None)} | "
                          + " | ".join(cell(w) for w in wins) + f" | {lsq} | {mm} |")
             print(lines[-1], flush=True)
-    lines += ["", "kmax = 1.5 is about what the Lanczos bound (`pysmooth.spectrum.estimate_kmax`)",
+    lines += ["", "kmax = 1.5 is about what the Lanczos bound (`pysmooth.estimate_kmax`)",
               "gives for uniform Laplacians of triangle meshes (top eigenvalue ~1.49); designing on",
               "it instead of Gershgorin's 2 lowers every Chebyshev degree.", ""]
     out = os.path.join(os.path.dirname(__file__), "..", "docs", "filter_degrees.md")

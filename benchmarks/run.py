@@ -28,7 +28,8 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.dirname(HERE))  # run from a checkout without installing
 
 import pysmooth  # noqa: E402
-from pysmooth.meshes import bbox_diagonal, sample_mesh_path  # noqa: E402
+from pysmooth.analysis import bbox_diagonal
+from pysmooth.files import sample_mesh_path  # noqa: E402
 
 import _peers  # noqa: E402
 from _peers import NOT_INSTALLED, optional, version  # noqa: E402
@@ -431,13 +432,13 @@ def section_analysis(ctx):
         t, _ = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, **kw), ctx.repeats)
         res[label] = t
         tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
-    from pysmooth import denoise, spectrum
+    from pysmooth import denoise, estimate_kmax, spectrum
 
     L = pysmooth.Laplacian.from_mesh(V, F)
     noisy = V + np.random.default_rng(0).normal(scale=1e-3 * bbox_diagonal(V), size=V.shape)
-    for label, call in (("spectrum.spectrum(L, V) (defaults)", lambda: spectrum.spectrum(L, V)),
-                        ("spectrum.estimate_kmax(L)", lambda: spectrum.estimate_kmax(L)),
-                        ("denoise.denoise(L, V + noise)", lambda: denoise.denoise(L, noisy))):
+    for label, call in (("spectrum(L, V) (defaults)", lambda: spectrum(L, V)),
+                        ("estimate_kmax(L)", lambda: estimate_kmax(L)),
+                        ("denoise(L, V + noise)", lambda: denoise(L, noisy))):
         log(f"analysis: {label}")
         try:
             t, _ = timed(call, R, warmup=0 if n > 100_000 else 1)
@@ -453,7 +454,7 @@ def section_analysis(ctx):
 
 def section_fft(ctx):
     """FFT against numpy.fft, scipy.fft, pyfftw; B-spline prefilter against ndimage."""
-    from pysmooth import fft as pf, spline
+    from pysmooth.grids import fft as pf, spline
 
     rng = np.random.default_rng(0)
     if ctx.quick:

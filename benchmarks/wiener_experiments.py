@@ -10,8 +10,8 @@ import sys
 
 import numpy as np
 
-from pysmooth import metrics, spline, wiener as W
-from pysmooth.cli_spline import preset_grid, warp_image
+from pysmooth.grids import metrics, wiener as W
+from pysmooth.cli.warp import preset_grid, warp_image
 
 
 def terrain(n=100, seed=1, fc=0.06):
@@ -65,10 +65,10 @@ def main(outdir):
     for k, level in enumerate([0.11, 0.25, 0.5, 1.0]):
         rng = np.random.default_rng(int(level * 1000))
         noisy = clean + level * rng.standard_normal(clean.shape)
-        fit = W.wiener(noisy, degree=3)
-        raw = W.wiener(noisy, degree=3, smoothing="none")
+        fit = W.fit(noisy, degree=3)
+        raw = W.fit(noisy, degree=3, smoothing="none")
         cuts = np.linspace(0.05, 0.6, 56)
-        lps = [W.lowpass(noisy, cutoff=c, fitted=True)[1] for c in cuts]
+        lps = [W.ideal_lowpass(noisy, cutoff=c, fitted=True)[1] for c in cuts]
         best = int(np.argmax([metrics.snr_db(v, clean) for v in lps]))
         print(f"-- {level}   (estimated noise {fit.noise:.3f})")
         print(row("  noisy", noisy, clean))
@@ -89,7 +89,7 @@ def main(outdir):
     fig = plt.figure(figsize=(12, 8))
     for k, bits in enumerate([10, 7, 5]):
         q = quantise(g, bits)
-        fit = W.wiener(q, degree=3, axes=(0, 1), boundary=("periodic", "mirror"))
+        fit = W.fit(q, degree=3, axes=(0, 1), boundary=("periodic", "mirror"))
         print(f"-- {bits} bits   (estimated noise {np.round(fit.noise, 5)})")
         print(row("  quantised", q, g))
         print(row("  Wiener", fit.fitted, g))

@@ -4,8 +4,8 @@
 
 NAME is one of the presets below (``python meshlab_scripts/compare.py --list``).
 Without MESH the Stanford bunny shipped with pymeshlab is used.  The MeshLab
-filters run through pymeshlab with the parameters of the .mlx scripts in this
-folder; see docs/meshlab.md for how parameters are mapped.
+filters run through pymeshlab with the parameters of the .mlx scripts in
+pysmooth/meshlab/scripts/ (installed with the package); see docs/meshlab.md for how parameters are mapped.
 """
 import argparse
 import sys

@@ -1,7 +1,7 @@
 """The apply layer: ``y = f(K) x`` with the C kernels.
 
-A design's stages run one after the other: a :class:`ProductDesign` as
-``prod_j (I - s_j K)`` (Fig. 3), a :class:`ChebyshevDesign` as its Chebyshev
+A design's stages run one after the other: a ``ProductDesign`` as
+``prod_j (I - s_j K)`` (Fig. 3), a ``ChebyshevDesign`` as its Chebyshev
 series with the three-term recurrence (Fig. 9), one fused pass over memory
 per degree, ``power`` times.
 """
@@ -9,11 +9,10 @@ import warnings
 
 import numpy as np
 
-from . import _validate as check
-from ._lib import ProgressHook, lib, ptr
-from ._lib import check as check_code
+from ._core import ProgressHook, lib, ptr
+from ._core import validate as check
 from .design import ChebyshevDesign, Design, ProductDesign, UnstableDesignWarning
-from .laplacian import Laplacian
+from .operator import Laplacian
 
 _KERNELS = {
     np.dtype(np.float64): (lib.ps_filter_product, lib.ps_filter_chebyshev),
@@ -38,10 +37,10 @@ def _check_interval(L, design):
 def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=None):
     """Apply ``design`` to the per-vertex signal X: ``y = f(K) X``.
 
-    L : :class:`pysmooth.Laplacian`.
+    L : pysmooth.Laplacian.
     X : (n,) or (n, d) array -- coordinates, colours, scalars, anything per
         vertex.  It is never modified.
-    design : a :class:`pysmooth.design.Design` (taubin, window, ...).
+    design : a pysmooth design (``taubin``, ``window``, ...).
     out : optional C-contiguous array of X's shape and ``dtype`` to write to.
     progress : optional ``progress(done, total)`` callable, called between
         chunks of mat-vecs (return False to cancel: raises CancelledError).
@@ -60,8 +59,8 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     dtype = np.dtype(dtype)
     if dtype not in _KERNELS:
         raise ValueError(f"dtype must be float64 or float32, got {dtype}")
-    x, was_1d = check.signal(X, L.n, dtype=dtype, name="X",
-                             reorder=L._internal if L.reordered else None)
+    kernel = L.kernel
+    x, was_1d = check.signal(X, L.n, dtype=dtype, name="X", reorder=kernel.reorder_hook())
     n, d = x.shape
     if out is not None:
         if not isinstance(out, np.ndarray) or out.dtype != dtype or not out.flags.c_contiguous \
@@ -84,23 +83,23 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     # Vertices with empty rows (fixed, unreferenced) get f(0) x.  The
     # Chebyshev recurrence forms that as a running sum of c_j x, which can
     # miss x by an ulp even when f(0) = 1; such rows are written back exactly.
-    empty = L._empty_rows
+    empty = kernel.empty_rows
     f0 = float(design.response(0.0))
     exact_rows = x[empty].copy() if empty.size and abs(f0 - 1.0) < 1e-12 else None
     y = x  # every kernel accepts y == x, so the stages run in place on our copy
     for stage in design.stages():
         if isinstance(stage, ProductDesign):
             s = np.ascontiguousarray(stage.factors.astype(L.factor_dtype).astype(np.float64))
-            code = product(L._op, d, s.size, ptr(s), ptr(y), ptr(y), ptr(work),
+            code = product(kernel.op, d, s.size, ptr(s), ptr(y), ptr(y), ptr(work),
                            hook.fn, hook.handle, chunk)
-            _finish(code, hook, "product filter")
+            hook.finish(code, "product filter")
             done[0] += s.size
         elif isinstance(stage, ChebyshevDesign):
             c = np.ascontiguousarray(stage.coeffs)
             for _ in range(stage.power):
-                code = chebyshev(L._op, d, c.size - 1, ptr(c), stage.alpha, ptr(y), ptr(y),
+                code = chebyshev(kernel.op, d, c.size - 1, ptr(c), stage.alpha, ptr(y), ptr(y),
                                  ptr(work), hook.fn, hook.handle, chunk)
-                _finish(code, hook, "Chebyshev filter")
+                hook.finish(code, "Chebyshev filter")
                 done[0] += c.size - 1
         else:  # pragma: no cover - every design reduces to the two forms
             raise TypeError(f"cannot apply design stage {stage!r}")
@@ -112,14 +111,9 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
             f"stable design (eq. 4.1) or fewer steps")
     if exact_rows is not None:
         y[empty] = exact_rows
-    y = L._external(y)
+    y = kernel.to_external(y)
     result = y.reshape(n) if was_1d else y
     if out is not None:
         out.reshape(result.shape)[...] = result
         return out
     return result
-
-
-def _finish(code, hook, what):
-    hook.reraise()
-    check_code(code, what)

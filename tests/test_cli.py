@@ -1,16 +1,13 @@
 """The real command line, run as ``python -m pysmooth`` in a temp dir."""
 import json
-import os
 import subprocess
 import sys
-import textwrap
 
 import numpy as np
 import pymeshlab
 import pytest
 
 import pysmooth
-from pysmooth import cli
 from conftest import sample_path
 
 
@@ -167,26 +164,21 @@ def test_demo_still_works(tmp_path):
     assert "MeshLab Taubin" in r.stdout and "pysmooth vs MeshLab Taubin" in r.stdout
 
 
-def test_plugin_commands_are_registered_when_present(tmp_path, monkeypatch):
-    """cli_spline / cli_spectrum are picked up when they exist, skipped when
-    they do not, and a broken import inside them is not hidden."""
-    pkg = tmp_path / "fakeplug.py"
-    pkg.write_text(textwrap.dedent("""
-        def register(sub):
-            p = sub.add_parser("hello", help="a plugin command")
-            p.add_argument("--name", default="world")
-            p.set_defaults(func=lambda a: print("hello", a.name) or 0)
-    """))
-    (tmp_path / "brokenplug.py").write_text("import no_such_module_xyz\n")
-    monkeypatch.syspath_prepend(str(tmp_path))
-    monkeypatch.setattr(cli, "PLUGINS", ("pysmooth.cli_no_such_plugin", "fakeplug"))
-    parser = cli.build_parser()
-    args = parser.parse_args(["hello", "--name", "mesh"])
-    assert args.func(args) == 0
-    assert cli.main(["hello"]) == 0
-    monkeypatch.setattr(cli, "PLUGINS", ("brokenplug",))
-    with pytest.raises(ImportError):
-        cli.build_parser()
+def test_every_command_module_is_registered():
+    """One module per sub-command in pysmooth/cli: each one with a
+    register() is wired into the parser, under its own name."""
+    import pkgutil
+
+    import pysmooth.cli as cli_pkg
+    from pysmooth.cli import app as cli_main
+
+    modules = {m.name for m in pkgutil.iter_modules(cli_pkg.__path__)}
+    with_register = {name for name in modules
+                     if hasattr(__import__(f"pysmooth.cli.{name}", fromlist=["x"]), "register")}
+    assert with_register == set(cli_main.COMMANDS)
+    parser = cli_main.build_parser()
+    sub = next(a for a in parser._actions if a.dest == "command")
+    assert set(sub.choices) == {name.replace("_", "-") for name in cli_main.COMMANDS}
 
 
 def test_no_command_prints_help(tmp_path):

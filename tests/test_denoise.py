@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import pysmooth
-from pysmooth.denoise import denoise, wiener_gain
+from pysmooth.analysis.denoising import denoise, wiener_gain
 from conftest import created
 from test_spectrum import exact_bands, mesh, operator
 
@@ -129,7 +129,7 @@ def test_pymeshlab_filter_adds_a_layer():
 
 def test_cli(tmp_path):
     import pymeshlab
-    from pysmooth.cli_spectrum import main
+    from pysmooth.cli import main
 
     V, F = smooth_sphere()
     X, sigma = noisy(V, 0.01, seed=5)

@@ -4,7 +4,6 @@ import warnings
 import numpy as np
 import pytest
 
-import pysmooth
 from pysmooth import design as D
 
 
@@ -132,7 +131,8 @@ def test_composition():
     assert c.degree == a.degree + b.degree
     k = np.linspace(0, 2, 33)
     assert np.allclose(c.response(k), a.response(k) * b.response(k))
-    assert [type(s) for s in c.stages()] == [D.ChebyshevDesign, D.ProductDesign]
+    first, second = c.stages()  # b runs first; the stages keep their own (sub)classes
+    assert isinstance(first, D.ChebyshevDesign) and isinstance(second, D.ProductDesign)
     assert len((c * c).stages()) == 4
 
 

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from pysmooth import fft as pf
+from pysmooth.grids import fft as pf
 
 LENGTHS = [1, 2, 3, 1000, 1024, 4099, 2 ** 16]
 

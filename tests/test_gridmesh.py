@@ -6,7 +6,7 @@ import pytest
 
 pymeshlab = pytest.importorskip("pymeshlab")
 
-from pysmooth import gridmesh, metrics, wiener  # noqa: E402
+from pysmooth.grids import gridmesh, metrics, wiener  # noqa: E402
 
 FACE = os.path.join(os.path.dirname(pymeshlab.__file__), "tests", "sample_meshes",
                     "rangemaps", "face000.ply")
@@ -79,7 +79,7 @@ def test_wiener_fit_of_noisy_scan(face):
         noisy = clean.copy()
         noisy[..., 2][g.mask] += sigma * rng.standard_normal(int(g.mask.sum()))
         noisy = gridmesh.fill_missing(noisy, g.mask)
-        fit = wiener.wiener(noisy, axes=(0, 1))
+        fit = wiener.fit(noisy, axes=(0, 1))
         before = metrics.l2_error(noisy[g.mask], clean[g.mask])
         after = metrics.l2_error(fit.fitted[g.mask], clean[g.mask])
         assert after < 0.7 * before
@@ -128,11 +128,9 @@ def test_not_a_grid_is_rejected():
 
 
 def test_cli_spline_fit_accepts_a_range_map(tmp_path, face):
-    import argparse
-    from pysmooth import cli_spline
+    from pysmooth.cli import build_parser
     g, m = face
-    parser = argparse.ArgumentParser(prog="pysmooth")
-    cli_spline.register(parser.add_subparsers(dest="command", required=True))
+    parser = build_parser()
     out = tmp_path / "fit.ply"
     args = parser.parse_args(["spline-fit", FACE, str(out)])
     assert args.func(args) == 0
@@ -141,22 +139,23 @@ def test_cli_spline_fit_accepts_a_range_map(tmp_path, face):
     fitted = ms.current_mesh().vertex_matrix()
     assert ms.current_mesh().face_number() == m.face_number()
     assert fitted.shape == m.vertex_matrix().shape
-    expect = wiener.wiener(g.xyz, axes=(0, 1), boundary="mirror").fitted[g.mask]
+    expect = wiener.fit(g.xyz, axes=(0, 1), boundary="mirror").fitted[g.mask]
     np.testing.assert_allclose(fitted[g.index[g.mask]], expect, atol=1e-4)
     args = parser.parse_args(["spline-fit", FACE, str(tmp_path / "c.npy"), "--mode",
                               "interpolate"])
     assert args.func(args) == 0
     assert np.load(tmp_path / "c.npy").shape == g.xyz.shape
     np.save(tmp_path / "grid.npy", np.zeros((8, 8)))
-    args = parser.parse_args(["spline-fit", str(tmp_path / "grid.npy"), str(out)])
-    assert args.func(args) == 2
+    # a grid cannot become a mesh: the documented one-line error, exit 1
+    from pysmooth.cli import main
+    assert main(["spline-fit", str(tmp_path / "grid.npy"), str(out)]) == 1
 
 
 def test_grid_faces_wrap_both_axes_is_closed():
     """wrap_u and wrap_v together give a torus: every edge in two faces, no
     boundary, each vertex of degree 6 (the regular triangulated grid)."""
     import pysmooth
-    from pysmooth.gridmesh import grid_faces
+    from pysmooth.grids.gridmesh import grid_faces
     n, m = 7, 5
     F = grid_faces(n, m, wrap_u=True, wrap_v=True)
     assert F.shape == (2 * n * m, 3)

@@ -112,7 +112,7 @@ def test_installed_layout_and_version(installed):
     minor = re.search(r"#define PS_VERSION_MINOR (\d+)", header).group(1)
     # the shared library carries the ABI (major) version in its soname
     assert (prefix / "lib" / f"libpysmooth.so.{major}").exists()
-    assert pysmooth._lib.lib.ps_version() == int(major) * 1000 + int(minor)
+    assert pysmooth._core.lib.ps_version() == int(major) * 1000 + int(minor)
     assert pkg_config(prefix, "--modversion") == [f"{major}.{minor}"]
     # the installed header is the source header
     assert (prefix / "include" / "pysmooth.h").read_text() == header

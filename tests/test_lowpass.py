@@ -7,9 +7,9 @@ import pytest
 from scipy.optimize import linprog
 
 import pysmooth
-from pysmooth import lowpass as LPM
+from pysmooth.design import minimax as LPM
 from pysmooth.design import ChebyshevDesign
-from pysmooth.lowpass import SpecificationError, lowpass, meets
+from pysmooth.design.minimax import SpecificationError, lowpass, meets
 from test_spectrum import mesh, operator
 
 SPECS = [dict(k_pb=0.1, k_stop=0.3, ripple=0.01, attenuation=0.01),
@@ -97,8 +97,8 @@ def test_meets_spec_on_exact_eigenvalues():
 
 def test_lanczos_interval_needs_lower_degree():
     L, spec_ = operator("bone", "uniform")
-    kl = pysmooth.spectrum.estimate_kmax(L) if hasattr(pysmooth, "spectrum") else None
-    from pysmooth.spectrum import estimate_kmax
+    kl = pysmooth.estimate_kmax(L)
+    from pysmooth import estimate_kmax
     kl = estimate_kmax(L)
     spec = SPECS[0]
     d2 = lowpass(kmax=2.0, **spec)

@@ -8,7 +8,8 @@ import numpy as np
 import pymeshlab
 import pytest
 
-from pysmooth.report import MESHLAB_FILTERS, MLX_PARAM_NAMES, SCRIPTS_DIR
+from pysmooth.meshlab import SCRIPTS_DIR
+from pysmooth.report import MESHLAB_FILTERS, MLX_PARAM_NAMES
 
 
 def noisy_cap():

@@ -1,7 +1,6 @@
 """The internal breadth-first renumbering is invisible: bitwise equal
 results, every array in vertex order."""
 import numpy as np
-import pymeshlab
 import pytest
 
 import pysmooth
@@ -42,7 +41,7 @@ def test_auto_keeps_a_well_ordered_mesh(shuffled_bunny):
     """A grid-ordered torus (40000 vertices) stays as it is; pymeshlab's
     bunny, whose vertex order joins a fifth of its neighbours across far
     parts of memory, is renumbered; reorder=True and False force it."""
-    from pysmooth.gridmesh import grid_faces
+    from pysmooth.grids.gridmesh import grid_faces
     u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 200, endpoint=False),
                        np.linspace(0, 2 * np.pi, 200, endpoint=False), indexing="ij")
     T = np.column_stack([((2 + np.cos(v)) * np.cos(u)).ravel(), ((2 + np.cos(v)) * np.sin(u)).ravel(),

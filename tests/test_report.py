@@ -13,6 +13,7 @@ import pytest
 
 import pysmooth
 from pysmooth import report
+from pysmooth.report import comparison as report_compare
 from conftest import sample_path
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -103,9 +104,9 @@ def test_mapping_is_as_stated():
     taubin = mapping["designs"]["taubin"]
     eq = mapping["designs"]["window_eq"]
     # the "same attenuation" window reaches Taubin's stop-band level, one degree less does not
-    assert report.stopband_max(eq) <= mapping["taubin_stopband"]
+    assert report_compare.stopband_max(eq) <= mapping["taubin_stopband"]
     less = pysmooth.window(k_pb=taubin.k_pb, degree=eq.degree - 1, sigma="auto")
-    assert report.stopband_max(less) > mapping["taubin_stopband"]
+    assert report_compare.stopband_max(less) > mapping["taubin_stopband"]
     assert eq.degree < taubin.degree  # pysmooth needs fewer mat-vecs for the same attenuation
     # the analytic Taubin curve is the design's
     k = np.linspace(0, 2, 11)
@@ -144,7 +145,8 @@ def test_compare_errors_leave_no_report(tmp_path, case):
 
 
 def test_named_comparison_script(tmp_path):
-    script = os.path.join(report.SCRIPTS_DIR, "compare.py")
+    script = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+                          "meshlab_scripts", "compare.py")
     r = subprocess.run([sys.executable, script, "--list"], capture_output=True, text=True)
     assert r.returncode == 0 and "denoise" in r.stdout
     r = subprocess.run([sys.executable, script, "defaults", sample_path("bone.ply"), "--out",

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import pysmooth
-from pysmooth import spectrum as S
+import pysmooth.analysis as S
+from pysmooth.report import plot_spectrum
 from _oracle import DenseSpectrum
 from conftest import created, load_sample
 
@@ -196,7 +197,7 @@ def test_plot(tmp_path):
     L, _ = operator("sphere", "cotangent")
     edges, e = S.spectrum(L, mesh("sphere")[0], bands=16)
     path = tmp_path / "spec.png"
-    S.plot_spectrum(edges, e, path=str(path), title="sphere")
+    plot_spectrum(edges, e, path=str(path), title="sphere")
     assert path.stat().st_size > 1000
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 

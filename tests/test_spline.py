@@ -8,7 +8,7 @@ import pytest
 from scipy import ndimage
 from scipy.interpolate import make_interp_spline
 
-from pysmooth import spline as sp
+from pysmooth.grids import spline as sp
 
 # Table 1 of the paper, as printed
 TABLE1 = {2: "2.0", 3: "3.0", 4: "4.8", 5: "7.5", 6: "11.803", 7: "18.530", 8: "29.112",
@@ -213,38 +213,36 @@ def test_bad_input():
 # ------------------------------------------------------------ command line
 
 def _cli(argv):
-    import argparse
-    from pysmooth import cli_spline
-    parser = argparse.ArgumentParser(prog="pysmooth")
-    cli_spline.register(parser.add_subparsers(dest="command", required=True))
-    args = parser.parse_args(argv)
-    return args.func(args)
+    from pysmooth.cli import main
+    return main(argv)
 
 
 def test_cli_spline_fit_and_warp(tmp_path):
-    from pysmooth import cli_spline, wiener
+    from pysmooth.cli import warp
+    from pysmooth.grids import wiener
     rng = np.random.default_rng(0)
     grid = np.add.outer(np.sin(np.linspace(0, 3, 40)), np.cos(np.linspace(0, 2, 30)))
     noisy = grid + 0.05 * rng.standard_normal(grid.shape)
     np.save(tmp_path / "in.npy", noisy)
     assert _cli(["spline-fit", str(tmp_path / "in.npy"), str(tmp_path / "c.npy")]) == 0
-    np.testing.assert_allclose(np.load(tmp_path / "c.npy"), wiener.wiener(noisy).coeffs)
+    np.testing.assert_allclose(np.load(tmp_path / "c.npy"), wiener.fit(noisy).coeffs)
     assert _cli(["spline-fit", str(tmp_path / "in.npy"), str(tmp_path / "i.npy"),
                  "--mode", "interpolate", "--boundary", "periodic", "--degree", "5"]) == 0
     np.testing.assert_allclose(np.load(tmp_path / "i.npy"),
                                sp.interpolate(noisy, degree=5), atol=1e-12)
+    # a bad value is the documented one-line error: "pysmooth: error: ...", exit 1
     assert _cli(["spline-fit", str(tmp_path / "in.npy"), str(tmp_path / "x.npy"),
-                 "--degree", "0"]) == 2
+                 "--degree", "0"]) == 1
     # image warp: the identity grid leaves the image (nearly) unchanged
     img = np.clip(np.add.outer(np.linspace(0, 1, 48), np.linspace(0, 0.5, 64)), 0, 1)
     rgb = np.dstack([img, 1 - img, img ** 2])
     import matplotlib.image as mpimg
     mpimg.imsave(tmp_path / "img.png", rgb)
-    ident = cli_spline.warp_image(rgb, cli_spline.preset_grid("identity", 6, 6, 48, 64))
+    ident = warp.warp_image(rgb, warp.preset_grid("identity", 6, 6, 48, 64))
     assert np.abs(ident - rgb).max() < 1e-12
     assert _cli(["warp", str(tmp_path / "img.png"), str(tmp_path / "w.png"),
                  "--grid", "twist"]) == 0
     out = mpimg.imread(tmp_path / "w.png")
     assert out.shape[:2] == (48, 64)
     assert _cli(["warp", str(tmp_path / "img.png"), str(tmp_path / "w2.png"),
-                 "--grid", "nonsense"]) == 2
+                 "--grid", "nonsense"]) == 1

@@ -21,7 +21,7 @@ import pytest
 
 import pysmooth
 from pysmooth import design as D
-from pysmooth.gridmesh import grid_faces
+from pysmooth.grids.gridmesh import grid_faces
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 NTHREADS = 8

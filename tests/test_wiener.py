@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from pysmooth import metrics, spline, wiener as W
+from pysmooth.grids import metrics, spline, wiener as W
 
 LEVELS = [0.11, 0.25, 0.5, 1.0]
 
@@ -26,7 +26,7 @@ def clean():
 
 
 def best_lowpass_db(noisy, clean):
-    return max(metrics.snr_db(W.lowpass(noisy, cutoff=c, fitted=True)[1], clean)
+    return max(metrics.snr_db(W.ideal_lowpass(noisy, cutoff=c, fitted=True)[1], clean)
                for c in np.linspace(0.05, 0.6, 23))
 
 
@@ -34,7 +34,7 @@ def best_lowpass_db(noisy, clean):
 def test_wiener_beats_noise_and_matches_best_lowpass(clean, level):
     rng = np.random.default_rng(int(level * 1000))
     noisy = clean + level * rng.standard_normal(clean.shape)
-    fit = W.wiener(noisy, degree=3)
+    fit = W.fit(noisy, degree=3)
     assert metrics.l2_error(fit.fitted, clean) < metrics.l2_error(noisy, clean)
     assert metrics.snr_db(fit.fitted, clean) > metrics.snr_db(noisy, clean)
     assert metrics.snr_db(fit.fitted, clean) >= best_lowpass_db(noisy, clean) - 1.0
@@ -48,8 +48,8 @@ def test_wiener_beats_noise_and_matches_best_lowpass(clean, level):
 def test_raw_bin_gain_falls_short(clean):
     rng = np.random.default_rng(99)
     noisy = clean + 1.0 * rng.standard_normal(clean.shape)
-    smooth = metrics.snr_db(W.wiener(noisy).fitted, clean)
-    raw = metrics.snr_db(W.wiener(noisy, smoothing="none").fitted, clean)
+    smooth = metrics.snr_db(W.fit(noisy).fitted, clean)
+    raw = metrics.snr_db(W.fit(noisy, smoothing="none").fitted, clean)
     assert raw < smooth - 3.0
 
 
@@ -57,8 +57,8 @@ def test_mirror_extension_beats_periodic_on_open_data(clean):
     rng = np.random.default_rng(5)
     ramp = clean + np.linspace(0, 30, 100)[:, None]   # strongly non-periodic
     noisy = ramp + 0.5 * rng.standard_normal(ramp.shape)
-    m = W.wiener(noisy, boundary="mirror")
-    p = W.wiener(noisy, boundary="periodic")
+    m = W.fit(noisy, boundary="mirror")
+    p = W.fit(noisy, boundary="periodic")
     assert metrics.snr_db(m.fitted, ramp) > metrics.snr_db(p.fitted, ramp) + 1.0
     assert abs(m.noise - 0.5) < abs(p.noise - 0.5)
 
@@ -70,7 +70,7 @@ def test_zero_crossing_noise_estimate_for_oversampled_periodic_splines():
     clean = spline.resample(c, (knots * r, knots * r), degree=3)   # 4 samples per knot
     sigma = 0.05
     noisy = clean + sigma * rng.standard_normal(clean.shape)
-    fit = W.wiener(noisy, noise="zeros", knot_spacing=r, boundary="periodic")
+    fit = W.fit(noisy, noise="zeros", knot_spacing=r, boundary="periodic")
     assert fit.noise == pytest.approx(sigma, rel=0.1)
     assert metrics.l2_error(fit.fitted, clean) < 0.7 * sigma
     # exactly zero spectrum there without noise
@@ -83,20 +83,20 @@ def test_curve_channels_and_known_noise():
     t = np.arange(400) / 400
     curve = np.column_stack([np.cos(2 * np.pi * t), np.sin(4 * np.pi * t)])
     noisy = curve + 0.05 * rng.standard_normal(curve.shape)
-    fit = W.wiener(noisy, axes=0, boundary="periodic")
+    fit = W.fit(noisy, axes=0, boundary="periodic")
     assert fit.noise.shape == (2,)
     np.testing.assert_allclose(fit.noise, 0.05, rtol=0.25)
     assert metrics.l2_error(fit.fitted, curve) < 0.4 * metrics.l2_error(noisy, curve)
-    known = W.wiener(noisy, axes=0, boundary="periodic", noise=0.05)
+    known = W.fit(noisy, axes=0, boundary="periodic", noise=0.05)
     assert metrics.l2_error(known.fitted, curve) < 0.4 * metrics.l2_error(noisy, curve)
 
 
 def test_lowpass_limits():
     rng = np.random.default_rng(3)
     x = rng.standard_normal((20, 30))
-    c = W.lowpass(x, cutoff=1.0)   # keeps every frequency: interpolation
+    c = W.ideal_lowpass(x, cutoff=1.0)   # keeps every frequency: interpolation
     np.testing.assert_allclose(c, spline.interpolate(x, boundary="mirror"), atol=1e-10)
-    c, v = W.lowpass(x, cutoff=1e-6, fitted=True)   # only the mean survives,
+    c, v = W.ideal_lowpass(x, cutoff=1e-6, fitted=True)   # only the mean survives,
     w0 = np.r_[0.5, np.ones(18), 0.5]                  # of the mirrored data
     w1 = np.r_[0.5, np.ones(28), 0.5]
     np.testing.assert_allclose(v, w0 @ x @ w1 / (w0.sum() * w1.sum()), atol=1e-12)
@@ -116,16 +116,16 @@ def test_metrics():
 def test_bad_input():
     x = np.zeros((10, 10))
     with pytest.raises(ValueError, match="noise"):
-        W.wiener(x, noise="magic")
+        W.fit(x, noise="magic")
     with pytest.raises(ValueError, match="knot_spacing"):
-        W.wiener(x, noise="zeros", boundary="periodic")
+        W.fit(x, noise="zeros", boundary="periodic")
     with pytest.raises(ValueError, match="periodic"):
-        W.wiener(x, noise="zeros", knot_spacing=2)
+        W.fit(x, noise="zeros", knot_spacing=2)
     with pytest.raises(ValueError, match="NaN"):
-        W.wiener(np.full((5, 5), np.nan))
+        W.fit(np.full((5, 5), np.nan))
     with pytest.raises(ValueError, match="smoothing"):
-        W.wiener(x, smoothing="gaussian")
+        W.fit(x, smoothing="gaussian")
     with pytest.raises(ValueError, match="cutoff"):
-        W.lowpass(x, cutoff=0)
+        W.ideal_lowpass(x, cutoff=0)
     with pytest.raises(ValueError, match="boundary"):
-        W.lowpass(x, cutoff=0.2, boundary="wrap")
+        W.ideal_lowpass(x, cutoff=0.2, boundary="wrap")

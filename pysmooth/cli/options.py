@@ -1,0 +1,114 @@
+"""What the sub-commands share: the parser class with one-line errors, the
+filter-design options and the design they describe, progress bars and
+messages on stderr."""
+
+import argparse
+import sys
+
+
+FILTERS = ("taubin", "schedule", "window")
+
+
+class UsageError(Exception):
+    """A bad command line (exit status 2)."""
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (no usage dump), exit status 2."""
+
+    def error(self, message):
+        raise UsageError(f"{message} (see {self.prog} --help)")
+
+
+# ------------------------------------------------------------------ helpers
+def number_list(text):
+    try:
+        return [float(t) for t in text.split(",") if t.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}")
+
+
+def sigma_arg(text):
+    if text == "auto":
+        return "auto"
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number or 'auto', got {text!r}")
+
+
+def progress_bar(args, desc):
+    """A progress(done, total) callable drawing a tqdm bar on stderr, or None
+    (with --quiet, or when stderr is not a terminal)."""
+    if getattr(args, "quiet", False) or not sys.stderr.isatty():
+        return None, lambda: None
+    from tqdm import tqdm
+
+    bar = tqdm(total=None, desc=desc, unit="matvec", leave=False, file=sys.stderr)
+
+    def progress(done, total):
+        if bar.total != total:
+            bar.total = total
+        bar.n = done
+        bar.refresh()
+        return True
+
+    return progress, bar.close
+
+
+def say(args, text):
+    """Print a message on stderr unless ``--quiet``."""
+    if not getattr(args, "quiet", False):
+        print(text, file=sys.stderr)
+
+
+def add_design_options(p, *, default_filter="taubin"):
+    g = p.add_argument_group("filter design")
+    g.add_argument("--filter", choices=FILTERS, default=default_filter,
+                   help="taubin: lambda|mu pairs; schedule: staged lambda|mu at one k_pb "
+                        "(--lams); window: windowed Chebyshev design (default: %(default)s)")
+    g.add_argument("--lam", type=float, default=None, help="lambda > 0 (taubin; default 0.5)")
+    g.add_argument("--mu", type=float, default=None, help="mu < 0 (taubin; default -0.53 unless --k-pb)")
+    g.add_argument("--k-pb", type=float, default=None,
+                   help="pass-band frequency (window: default 0.1; taubin: with --lam sets mu)")
+    g.add_argument("--steps", type=int, default=10, help="lambda|mu pairs per stage (default 10)")
+    g.add_argument("--lams", type=number_list, default=None,
+                   help="schedule: comma-separated increasing lambdas, e.g. 0.5,0.6,0.66")
+    g.add_argument("--degree", type=int, default=20, help="window: Chebyshev order N (default 20)")
+    g.add_argument("--window", default="hamming",
+                   choices=("rectangular", "hanning", "hamming", "blackman"),
+                   help="window: taper (default hamming)")
+    g.add_argument("--sigma", type=sigma_arg, default="auto",
+                   help="window: cut-off shift in radians or 'auto' (f(k_pb) = 1; default)")
+    g.add_argument("--power", type=int, default=1, help="window: apply the design M times")
+    g.add_argument("--interval", choices=("spectrum", "paper"), default="spectrum",
+                   help="window: [0, kmax] (default) or the paper's T_n(1 - k/2)")
+
+
+def lam_mu_args(args):
+    """Resolve --lam / --mu / --k-pb for the taubin filter."""
+    lam, mu, k_pb = args.lam, args.mu, args.k_pb
+    if k_pb is None:
+        lam = 0.5 if lam is None else lam
+        mu = -0.53 if mu is None else mu
+    elif lam is None and mu is None:
+        lam = 0.5
+    from ..design import lam_mu as resolve
+
+    return resolve(lam=lam, mu=mu, k_pb=k_pb)
+
+
+def make_design(args, kmax=2.0):
+    from .. import design
+
+    if args.filter == "taubin":
+        lam, mu, _ = lam_mu_args(args)
+        return design.taubin(lam=lam, mu=mu, steps=args.steps, kmax=kmax)
+    if args.filter == "schedule":
+        if not args.lams:
+            raise ValueError("--filter schedule needs --lams, e.g. --lams 0.5,0.6,0.66")
+        return design.taubin_schedule(k_pb=0.1 if args.k_pb is None else args.k_pb, lams=args.lams,
+                                      steps=args.steps, kmax=kmax)
+    return design.window(k_pb=0.1 if args.k_pb is None else args.k_pb, degree=args.degree,
+                         window=args.window, sigma=args.sigma, power=args.power,
+                         interval=args.interval, kmax=kmax)

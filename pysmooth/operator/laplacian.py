@@ -1,0 +1,323 @@
+"""The operator: the Laplacian K = diag(s) - W of a mesh, a graph or a
+user weight matrix (paper section 2, eq. 2.2), built once in C as CSR.
+
+``(K x)_i = sum_{j in i*} w_ij (x_i - x_j)``; a vertex with an empty
+neighbourhood has a zero row (it is a fixed point).  With row-normalised
+weights ``W = M^-1 A`` (A symmetric) K is self-adjoint in ``<x, y> = x^T M y``;
+``Laplacian.mass`` is that diagonal M (docs/design.md, "the inner product").
+"""
+
+import numpy as np
+
+from .._core import check, ffi, lib, ptr, ptr_or_null
+from .._core import validate as valid
+from . import build
+from .reorder import bfs_renumber, gather_rows, poor_locality
+
+
+class OperatorKernel:
+    """What the apply and analysis layers need to run C kernels on an
+    operator, and nothing more: the C handle ``op`` (a ``ps_operator *``
+    over arrays in the internal row order), the rows in that order that are
+    empty, and the maps between vertex order and internal order.
+
+    Obtained as :attr:`Laplacian.kernel`; it stays valid while the
+    Laplacian lives (it holds a reference to it)."""
+
+    __slots__ = ("_owner", "op", "n", "order", "inverse", "empty_rows")
+
+    def __init__(self, owner, op, order, inverse, empty_rows):
+        self._owner = owner  # keeps the arrays behind op alive
+        self.op = op
+        self.n = owner.n
+        self.order = order  # internal row r is vertex order[r] (None: same)
+        self.inverse = inverse
+        self.empty_rows = empty_rows  # in internal order
+
+    @property
+    def reordered(self):
+        return self.order is not None
+
+    def to_internal(self, x):
+        """(n, ...) C-contiguous rows in vertex order -> internal order (a
+        new array if permuted)."""
+        return x if self.order is None else gather_rows(x, self.order)
+
+    def to_external(self, y):
+        """(n, ...) C-contiguous rows in internal order -> vertex order."""
+        return y if self.inverse is None else gather_rows(y, self.inverse)
+
+    def reorder_hook(self):
+        """The ``reorder=`` argument of :func:`pysmooth._core.validate.signal`."""
+        return self.to_internal if self.reordered else None
+
+
+class Laplacian:
+    """The operator K of a mesh or graph, stored as CSR.
+
+    Build it with :meth:`from_mesh`, :meth:`from_edges` or
+    :meth:`from_matrix`.  Attributes:
+
+    n : int
+        number of vertices (rows).
+    kmax : float
+        an upper bound of the spectrum of K (Gershgorin: the largest
+        ``s_i + sum_j |w_ij|``; 2 or less whenever the weights are
+        non-negative).  Chebyshev designs use an interval ``[0, kmax]``.
+    mass : ndarray or None
+        the diagonal M in which K is self-adjoint (vertex degree for uniform
+        weights, row sums of the cotangent or inverse-length weights), or
+        None when no such M exists: the MeshLab rule on a mesh with a
+        boundary, and any operator with fixed vertices.  Vertices with no
+        neighbours get mass 1.
+    boundary_vertices : ndarray of bool
+        vertices on a boundary edge (an edge used by exactly one face; for
+        graphs: vertices of degree one).
+    fixed_vertices : ndarray of bool
+        vertices whose row is empty (fixed, boundary-fixed or unreferenced).
+    weights, boundary : str
+        how the operator was built.
+    factor_dtype : numpy dtype
+        the precision lambda-mu factors are rounded to before they are
+        applied: float32 for ``boundary="meshlab"`` (pymeshlab passes lambda
+        and mu as C floats), float64 otherwise.
+    kernel : OperatorKernel
+        the C handle and the internal numbering, for the kernels' wrappers.
+
+    Examples
+    --------
+    >>> import numpy as np, pysmooth
+    >>> L = pysmooth.Laplacian.from_edges(3, [[0, 1], [1, 2]])
+    >>> L.n, L.nnz
+    (3, 4)
+    >>> L.matvec(np.array([0.0, 1.0, 0.0]))
+    array([-1.,  1., -1.])
+    """
+
+    def __init__(self, n, rowptr, col, val, rowscale, diag, *, mass=None,
+                 boundary_vertices=None, weights="custom", boundary="graph", _trusted=False):
+        # _trusted: the arrays come from pysmooth's own C builders, which
+        # already guarantee what the checks below would verify again
+        self.n = int(n)
+        if not 0 <= self.n <= valid.INT32_MAX:
+            raise ValueError(f"n must be in 0 .. {valid.INT32_MAX}, got {self.n}")
+        col = np.asarray(col)
+        if not _trusted and col.size and (col.min() < 0 or col.max() >= self.n):
+            # before the conversion to int32 wraps it
+            raise ValueError(f"col holds a column index outside 0 .. {self.n - 1}")
+        self._rowptr = np.ascontiguousarray(rowptr, dtype=np.int64)
+        self._col = np.ascontiguousarray(col, dtype=np.int32)
+        self._val = None if val is None else np.ascontiguousarray(val, dtype=np.float64)
+        self._rowscale = np.ascontiguousarray(rowscale, dtype=np.float64)
+        self._diag = np.ascontiguousarray(diag, dtype=np.float64)
+        self.mass = None if mass is None else np.ascontiguousarray(mass, dtype=np.float64)
+        # the C check reads these arrays at the sizes n implies: check them first
+        sizes = {"rowptr": (self._rowptr, self.n + 1), "rowscale": (self._rowscale, self.n),
+                 "diag": (self._diag, self.n)}
+        for name, (arr, size) in sizes.items():
+            if arr.shape != (size,):
+                raise ValueError(f"{name} must have shape ({size},), got {arr.shape}")
+        degree = np.diff(self._rowptr)
+        if self._rowptr[0] != 0 or (not _trusted and np.any(degree < 0)):
+            raise ValueError("invalid operator: rowptr must start at 0 and be non-decreasing")
+        nnz = int(self._rowptr[-1])
+        for name, arr in (("col", self._col), ("val", self._val)):
+            if arr is not None and arr.shape != (nnz,):
+                raise ValueError(f"{name} must have shape (rowptr[-1],) = ({nnz},), got {arr.shape}")
+        if self.mass is not None and self.mass.shape != (self.n,):
+            raise ValueError(f"mass must have shape ({self.n},), got {self.mass.shape}")
+        if boundary_vertices is None:
+            boundary_vertices = np.zeros(self.n, dtype=bool)
+        self.boundary_vertices = np.asarray(boundary_vertices, dtype=bool)
+        self.fixed_vertices = degree == 0
+        self.weights = weights
+        self.boundary = boundary
+        self.factor_dtype = np.dtype(np.float32 if boundary == "meshlab" else np.float64)
+        self.kmax = self._gershgorin(degree)
+        self._order = None  # internal row r is vertex _order[r] (None: same numbering)
+        self._inverse = None
+        self._scipy = None
+        self._make_kernel()
+        if not _trusted:
+            check(lib.ps_operator_check(self.kernel.op), "invalid operator")
+
+    @classmethod
+    def _from_arrays(cls, a, reorder):
+        L = cls(a.n, a.rowptr, a.col, a.val, a.rowscale, a.diag, mass=a.mass,
+                boundary_vertices=a.boundary_vertices, weights=a.weights,
+                boundary=a.boundary, _trusted=a.trusted)
+        L._reorder(reorder)
+        return L
+
+    def _make_kernel(self):
+        op = ffi.new("ps_operator *")
+        op.n = self.n
+        op.rowptr = ptr(self._rowptr)
+        op.col = ptr_or_null(self._col)
+        op.val = ptr(self._val)
+        op.rowscale = ptr(self._rowscale)
+        op.diag = ptr(self._diag)
+        empty = np.flatnonzero(np.diff(self._rowptr) == 0)  # internal order
+        self.kernel = OperatorKernel(self, op, self._order, self._inverse, empty)
+
+    # ------------------------------------------------------------ pickling
+    def __getstate__(self):
+        state = self.__dict__.copy()
+        del state["kernel"]  # C pointers: rebuilt from the arrays
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._make_kernel()
+
+    # ------------------------------------------------------------ numbering
+    def _reorder(self, mode):
+        """Renumber the internal CSR in breadth-first order when that helps
+        locality (mode "auto"), always (True) or never (False).  Results are
+        bitwise the same either way: only the memory layout changes."""
+        if mode not in ("auto", True, False):
+            raise ValueError(f"reorder must be 'auto', True or False; got {mode!r}")
+        if mode is False or self.n < 2:
+            return
+        if mode == "auto" and not poor_locality(self._rowptr, self._col, self.n):
+            return
+        (self._order, self._inverse, self._rowptr, self._col, self._val, self._rowscale,
+         self._diag) = bfs_renumber(self.kernel.op, self._rowptr, self._col, self._val,
+                                    self._rowscale, self._diag)
+        self._make_kernel()
+
+    @property
+    def reordered(self):
+        """Whether the internal numbering differs from the vertices'."""
+        return self._order is not None
+
+    # ------------------------------------------------------------ builders
+    @classmethod
+    def from_mesh(cls, vertices, faces, *, weights="uniform", boundary="graph", fixed=None,
+                  reorder="auto"):
+        """The Laplacian of a polygon mesh.
+
+        Parameters
+        ----------
+        vertices : (n, 3) array of coordinates (finite).
+        faces : (m, k) integer array (k = 3 for triangles) or a list of
+            index lists (polygons; edges join consecutive vertices).
+        weights : "uniform" (1/|i*|), "cotangent" (row-normalised
+            ``(cot a + cot b) / 2``; triangles only) or "inverse_length"
+            (Fujiwara, ``1/|x_i - x_j|`` normalised).  Cotangent weights of
+            edges facing obtuse angles are negative and are kept as they
+            are: K stays self-adjoint in ``mass`` and positive
+            semi-definite, but its spectrum can exceed 2 (``kmax`` says how
+            far).  A row whose weights sum to 0 or less, or cancel to 1e-6
+            of their absolute sum or less (a sliver triangle on a boundary,
+            whose normalised weights would be huge), raises ValueError.
+            Degenerate (zero-area) triangles add no cotangent weight.
+        boundary : "graph" (plain first-order neighbourhoods), "fixed"
+            (vertices on a boundary edge do not move) or "meshlab" (VCG's
+            rule: interior edges counted once per incident face; a vertex on
+            a boundary edge averages itself and its boundary neighbours).
+        fixed : boolean mask (n,) or index array of vertices that must not
+            move (their neighbourhood is emptied).
+        reorder : "auto" (default), True or False: store the operator in a
+            breadth-first vertex order when the mesh's own order has poor
+            locality (e.g. after subdivision), which makes each mat-vec
+            faster.  Invisible from outside: results are bitwise the same
+            and every array in and out is in the mesh's vertex order.
+
+        Notes
+        -----
+        Repeated vertices in a face (self-edges) are ignored; duplicate
+        faces count as separate faces (they make their edges look interior
+        to the boundary rules); edges of three or more faces are interior;
+        vertices no face uses get empty rows and never move.
+
+        Examples
+        --------
+        >>> import numpy as np, pysmooth
+        >>> V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]], float)
+        >>> L = pysmooth.Laplacian.from_mesh(V, [[0, 1, 2], [1, 3, 2]])
+        >>> int(L.boundary_vertices.sum()), L.mass.tolist()
+        (4, [2.0, 3.0, 3.0, 2.0])
+        """
+        arrays = build.faces_operator(vertices, faces, weights=weights, boundary=boundary,
+                                      fixed=fixed)
+        return cls._from_arrays(arrays, reorder)
+
+    @classmethod
+    def from_edges(cls, n, edges, *, weights="uniform", vertices=None, boundary="graph", fixed=None,
+                   reorder="auto"):
+        """The Laplacian of a graph or curve with n vertices and (m, 2) edges.
+
+        weights : "uniform" or "inverse_length" (needs ``vertices`` (n, 3)).
+        boundary : "graph" or "fixed" (vertices of degree one, e.g. the two
+            ends of an open polyline, do not move).
+        Duplicate edges and self-edges are ignored.  reorder: as in
+        :meth:`from_mesh`.
+        """
+        arrays = build.edges_operator(n, edges, weights=weights, vertices=vertices,
+                                      boundary=boundary, fixed=fixed)
+        return cls._from_arrays(arrays, reorder)
+
+    @classmethod
+    def from_matrix(cls, W, *, mass=None, reorder="auto"):
+        """The Laplacian ``K = diag(s) - W`` of any weight matrix W
+        (scipy.sparse or dense, square, finite), with ``s_i = sum_j w_ij``
+        over the off-diagonal entries (the diagonal of W is ignored: it does
+        not enter ``sum_j w_ij (x_i - x_j)``).  ``mass`` may give the
+        diagonal in which K is self-adjoint; it is not checked.  reorder:
+        as in :meth:`from_mesh`."""
+        return cls._from_arrays(build.matrix_operator(W, mass=mass), reorder)
+
+    # ------------------------------------------------------------ queries
+    def _gershgorin(self, degree):
+        if self._val is None:
+            rowsum = np.abs(self._rowscale) * degree
+        else:
+            rows = np.repeat(np.arange(self.n), degree)
+            rowsum = np.bincount(rows, weights=np.abs(self._val), minlength=self.n)
+        bound = float(np.max(np.abs(self._diag) + rowsum)) if self.n else 0.0
+        return bound if bound > 0 else 2.0
+
+    @property
+    def nnz(self):
+        """Number of off-diagonal entries."""
+        return int(self._rowptr[-1])
+
+    def weight_values(self):
+        """The off-diagonal weights w_ij, one per entry of the internal CSR
+        (use :meth:`to_scipy` for the matrix in vertex order)."""
+        if self._val is not None:
+            return self._val
+        return np.repeat(self._rowscale, np.diff(self._rowptr))
+
+    def to_scipy(self, *, copy=True):
+        """K = diag(s) - W as a scipy.sparse CSR matrix in vertex order.
+
+        The matrix is built once and kept (the operator never changes);
+        ``copy=False`` returns the kept matrix itself, which must then not
+        be modified."""
+        if self._scipy is None:
+            import scipy.sparse as sp
+
+            W = sp.csr_matrix((self.weight_values(), self._col, self._rowptr),
+                              shape=(self.n, self.n))
+            K = (sp.diags(self._diag) - W).tocsr()
+            if self._inverse is not None:
+                K = K[self._inverse][:, self._inverse]
+            K.sort_indices()
+            self._scipy = K
+        return self._scipy.copy() if copy else self._scipy
+
+    def matvec(self, X):
+        """K X for a signal X of shape (n,) or (n, d); returns the same shape."""
+        k = self.kernel
+        x, was_1d = valid.signal(X, self.n, reorder=k.reorder_hook())
+        y = np.empty_like(x)
+        check(lib.ps_matvec(k.op, x.shape[1], ptr(x), ptr(y)), "matvec")
+        y = k.to_external(y)
+        return y.ravel() if was_1d else y
+
+    def __repr__(self):
+        return (f"Laplacian(n={self.n}, nnz={self.nnz}, weights={self.weights!r}, "
+                f"boundary={self.boundary!r}, kmax={self.kmax:.4g}, "
+                f"self_adjoint={self.mass is not None})")

@@ -1,0 +1,68 @@
+"""The operator's memory order: when to renumber its rows breadth-first,
+the renumbering itself, and row gathers between the two numberings.
+
+Renumbering changes only the memory layout: results are bitwise the same,
+since each row keeps its neighbours in the same order (docs/core.md).
+"""
+
+import numpy as np
+
+from .._core import bytes_ptr, check, lib, ptr, ptr_or_null
+
+
+def poor_locality(rowptr, col, n, samples=4096):
+    """True for large operators where more than 5 % of the entries of
+    sampled rows join vertices more than 8 sqrt(n) apart in memory (a
+    well ordered surface mesh has a front of about sqrt(n) vertices; a
+    grid-ordered one has next to no such entries, a subdivided one
+    where new vertices were appended has many).  Measured: 88 % on the
+    1M-vertex subdivided bunny, 21 % on pymeshlab's bunny (a pass 1.4-1.8x
+    faster after renumbering), 2-4 % on create_sphere (1.1-1.2x, less
+    than the renumbering costs one filter), 0.1 % on a grid torus."""
+    if n < 20000 or rowptr[-1] == 0:
+        return False
+    rows = np.unique(np.linspace(0, n - 1, samples).astype(np.int64))
+    start, count = rowptr[rows], np.diff(rowptr)[rows]
+    if count.sum() == 0:
+        return False
+    entry = np.repeat(start - np.cumsum(count) + count, count) + np.arange(count.sum())
+    gap = np.abs(col[entry].astype(np.int64) - np.repeat(rows, count))
+    return float(np.mean(gap > 8.0 * np.sqrt(n))) > 0.05
+
+
+def bfs_renumber(op, rowptr, col, val, rowscale, diag):
+    """The operator ``op`` (over the given arrays) renumbered in breadth-first
+    order: returns ``(order, inverse, rowptr, col, val, rowscale, diag)``,
+    internal row r being vertex ``order[r]``."""
+    n = len(diag)
+    order = np.empty(n, dtype=np.int32)
+    inverse = np.empty(n, dtype=np.int32)
+    new_rowptr = np.empty_like(rowptr)
+    new_col = np.empty_like(col)
+    new_val = None if val is None else np.empty_like(val)
+    new_rowscale = np.empty_like(rowscale)
+    new_diag = np.empty_like(diag)
+    check(
+        lib.ps_operator_bfs_renumber(
+            op, ptr(order), ptr(inverse), ptr(new_rowptr), ptr_or_null(new_col),
+            ptr(new_val), ptr(new_rowscale), ptr(new_diag),
+        ),
+        "reorder",
+    )  # fmt: skip
+    return order, inverse, new_rowptr, new_col, new_val, new_rowscale, new_diag
+
+
+def gather_rows(x, index):
+    """``y[r] = x[index[r]]`` in C (ps_gather_rows, threaded), for any
+    C-contiguous array whose first axis has ``len(index)`` rows."""
+    x = np.ascontiguousarray(x)
+    y = np.empty_like(x)
+    row_bytes = x.strides[0] if x.ndim > 1 else x.itemsize
+    check(
+        lib.ps_gather_rows(len(index), row_bytes, ptr(index), bytes_ptr(x), bytes_ptr(y)),
+        "gather rows",
+    )
+    return y
+
+
+__all__ = ["bfs_renumber", "gather_rows", "poor_locality"]

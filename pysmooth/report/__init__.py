@@ -1,0 +1,27 @@
+"""Comparison reports against MeshLab's own smoothing filters, and the
+plots and renders they are made of (pymeshlab and matplotlib are needed:
+the ``meshlab`` and ``plot`` extras).
+
+- ``comparison``: run MeshLab's filters and pysmooth's designs on the same
+  meshes and measure them (``compare``, ``compare_mesh``, ``methods``);
+- ``html``: the report page, the CSV and the text table;
+- ``plots``: transfer functions and spectra (``plot_spectrum``);
+- ``render``: pictures of meshes coloured by displacement.
+"""
+
+from .comparison import MESHLAB_FILTERS, MLX_PARAM_NAMES, compare, compare_mesh, methods
+from .html import text_table, write_csv, write_html
+from .plots import plot_spectrum, plot_transfer_functions
+
+__all__ = [
+    "MESHLAB_FILTERS",
+    "MLX_PARAM_NAMES",
+    "compare",
+    "compare_mesh",
+    "methods",
+    "plot_spectrum",
+    "plot_transfer_functions",
+    "text_table",
+    "write_csv",
+    "write_html",
+]
