@@ -64,7 +64,7 @@ typedef int (*ps_progress_fn)(void *ctx, int64_t done, int64_t total);
 
 /*
  * The Laplacian operator K = diag(s) - W, stored as CSR of the off-diagonal
- * weights W plus the diagonal s (DESIGN.md section 3: s_i is the sum of the
+ * weights W plus the diagonal s (docs/core.md: s_i is the sum of the
  * weights of row i, 0 for an empty neighbourhood).
  *   (K x)_i = s_i x_i - sum_j w_ij x_j
  * If val is NULL every entry of row i has the weight rowscale[i] (uniform

@@ -7,7 +7,7 @@
  * algorithm: the length-n DFT becomes a circular convolution of length
  * m >= 2n - 1, m 5-smooth, done with an inner mixed-radix plan.  Nothing is
  * zero-padded in a way that changes the period: the result is the exact
- * length-n DFT (DESIGN.md section 3).
+ * length-n DFT (docs/splines.md).
  *
  * Conventions: complex arrays are interleaved (re, im) doubles;
  * sign = -1 is the forward transform X_k = sum_j x_j exp(-2 pi i jk/n),
