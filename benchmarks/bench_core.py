@@ -1,4 +1,4 @@
-"""Core speed benchmark (issue 2): lambda|mu smoothing of a ~1M-vertex mesh
+"""Core speed benchmark: lambda|mu smoothing of a ~1M-vertex mesh
 against pymeshlab, and one fused Chebyshev degree against the
 memory-bandwidth bound, side by side in one run.
 

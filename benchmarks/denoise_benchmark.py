@@ -1,4 +1,4 @@
-"""Denoising benchmark (issue 4): pymeshlab's sample meshes with seeded
+"""Denoising benchmark: pymeshlab's sample meshes with seeded
 Gaussian noise of 0.1 %, 0.3 % and 1 % of the bounding-box diagonal (per
 coordinate); vertex RMS error and Hausdorff RMS (vertices of the result to
 the clean surface, both directions averaged) against the clean mesh for

@@ -1,5 +1,5 @@
 """The degree (mat-vecs) each design method needs for the same low-pass
-specification (issue 4): lambda|mu (Taubin), windowed Fourier series (each
+specification: lambda|mu (Taubin), windowed Fourier series (each
 window, sigma auto), least squares and minimax (Remez).  Writes
 docs/filter_degrees.md and prints it.
 

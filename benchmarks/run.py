@@ -1,4 +1,4 @@
-"""pysmooth against its peers, in one run (issue 7's "one benchmark command").
+"""pysmooth against its peers, in one run (the one benchmark command).
 
     python benchmarks/run.py                 # full run (~1M and ~4M vertices)
     python benchmarks/run.py --quick         # bunny only, tiny FFTs: a CI smoke test

@@ -1,5 +1,5 @@
 """Independent oracle: f(K) x from a dense eigendecomposition of
-L.to_scipy(), without the C kernels (DESIGN.md section 4)."""
+L.to_scipy(), without the C kernels (docs/design.md, "oracles for tests")."""
 import numpy as np
 
 

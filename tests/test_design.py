@@ -95,7 +95,7 @@ def test_window_design_properties():
 
 
 def test_spectrum_interval_is_sharper_than_the_papers():
-    """DESIGN.md 3: mapping [0, 2] instead of [0, 4] gives a sharper filter
+    """docs/design.md, "the paper's Chebyshev variable": mapping [0, 2] instead of [0, 4] gives a sharper filter
     for the same degree: the stop band (|f| < 1 %) starts at a lower k."""
     k = np.linspace(0.0, 2.0, 20001)
 

@@ -1,4 +1,4 @@
-"""The input validation matrix of the Python layer (issue 6): every bad input
+"""The input validation matrix of the Python layer: every bad input
 gives a clear ValueError / TypeError -- or a documented correct result --
 never a crash, and never changes the caller's arrays."""
 import warnings

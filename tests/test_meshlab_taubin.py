@@ -1,6 +1,6 @@
 """boundary="meshlab" + taubin(lam, mu, steps) reproduces pymeshlab's
 apply_coord_taubin_smoothing on real meshes, to 1e-9 of the bounding-box
-diagonal (DESIGN.md section 3)."""
+diagonal (docs/design.md, "MeshLab's Taubin")."""
 import numpy as np
 import pytest
 

@@ -1,6 +1,6 @@
 """Power spectrum estimates against a dense eigendecomposition: band
 energies (moments and filter bank), Parseval, the Lanczos bound and the
-pass-band choice (issue 4, paper sections 7-8)."""
+pass-band choice (paper sections 7-8)."""
 import functools
 
 import numpy as np

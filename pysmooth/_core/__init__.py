@@ -1,13 +1,13 @@
 """The glue between Python and the C library; the only importer of the
 compiled extension.
 
-- :mod:`.kernels`: ``ffi`` and ``lib`` of the cffi extension;
-- :mod:`.errors`: the exceptions and the one C-code-to-exception mapping;
-- :mod:`.pointers`: numpy arrays as C pointers;
-- :mod:`.progress`: progress callbacks and exceptions raised in them;
-- :mod:`.validate`: argument checks at the Python boundary;
-- :mod:`.threads`: the kernels' thread count;
-- :mod:`.deprecation`: old import paths kept for one release.
+- ``.kernels``: ``ffi`` and ``lib`` of the cffi extension;
+- ``.errors``: the exceptions and the one C-code-to-exception mapping;
+- ``.pointers``: numpy arrays as C pointers;
+- ``.progress``: progress callbacks and exceptions raised in them;
+- ``.validate``: argument checks at the Python boundary;
+- ``.threads``: the kernels' thread count;
+- ``.deprecation``: old import paths kept for one release.
 
 Nothing here knows meshes, designs or grids: the layers above call these
 helpers and never ``pysmooth._kernels`` directly.

@@ -22,14 +22,14 @@ class MovedModule(types.ModuleType):
 
     def __init__(self, name, targets, renamed=None):
         super().__init__(name, f"Deprecated: moved to {', '.join(targets)}.")
-        self.__dict__["_targets"] = tuple(targets)
-        self.__dict__["_renamed"] = dict(renamed or {})
+        self.__dict__["targets"] = tuple(targets)
+        self.__dict__["renamed"] = dict(renamed or {})
 
     def __getattr__(self, attr):
         if attr.startswith("__"):
             raise AttributeError(attr)
-        module_name, new_attr = self._renamed.get(attr, (None, attr))
-        places = (module_name,) if module_name else self._targets
+        module_name, new_attr = self.renamed.get(attr, (None, attr))
+        places = (module_name,) if module_name else self.targets
         for place in places:
             module = importlib.import_module(place)
             if hasattr(module, new_attr):
@@ -44,9 +44,9 @@ class MovedModule(types.ModuleType):
 
     def __dir__(self):
         names = set()
-        for place in self._targets:
+        for place in self.targets:
             names.update(n for n in dir(importlib.import_module(place)) if not n.startswith("_"))
-        return sorted(names | set(self._renamed))
+        return sorted(names | set(self.renamed))
 
 
 def install(package, moved):
@@ -66,7 +66,7 @@ def moved_attribute(package_name, modules, name):
     if name in modules:
         module = modules[name]
         warnings.warn(
-            f"{package_name}.{name} is deprecated; use {', '.join(module._targets)} "
+            f"{package_name}.{name} is deprecated; use {', '.join(module.targets)} "
             "(the old path goes away in the next release)",
             DeprecationWarning,
             stacklevel=3,

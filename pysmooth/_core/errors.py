@@ -1,15 +1,15 @@
 """The exceptions of pysmooth and the one mapping from C error codes to them.
 
 Every wrapper of a C function, on the mesh side and the grid side alike,
-passes the returned code to :func:`check`:
+passes the returned code to ``check``:
 
 - bad arguments (``PS_EINVAL``, ``PS_EINDEX``, ``PS_ENONFINITE``,
   ``PS_ENOTTRI``, ``PS_EDEGENERATE``) raise ``ValueError``;
 - ``PS_ECANCELLED`` (a progress callback asked to stop) raises
-  :class:`CancelledError`;
+  ``CancelledError``;
 - ``PS_ENOMEM`` raises ``MemoryError``;
 - anything else (``PS_ENULL``, ``PS_ECAPACITY``: a broken contract between
-  Python and C) raises :class:`PysmoothError`.
+  Python and C) raises ``PysmoothError``.
 """
 
 from .kernels import ffi, lib

@@ -27,7 +27,7 @@ def ptr(array):
 
 
 def ptr_or_null(array):
-    """:func:`ptr`, but NULL for an empty array (C reads no element of it)."""
+    """``ptr``, but NULL for an empty array (C reads no element of it)."""
     return ffi.NULL if array is None or array.size == 0 else ptr(array)
 
 

@@ -1,7 +1,7 @@
 """Progress callbacks from the C kernels to Python.
 
 C calls one trampoline with an opaque handle (``ctx``) that leads back to the
-:class:`ProgressHook` of the call in progress, so concurrent calls from
+``ProgressHook`` of the call in progress, so concurrent calls from
 several threads do not interfere.  An exception cannot cross C: the
 trampoline stores it, asks the kernel to stop, and the wrapper re-raises it.
 """
@@ -47,6 +47,6 @@ class ProgressHook:
 
     def finish(self, code, what):
         """After a kernel returned ``code``: re-raise the callback's own
-        exception first, then map the code (:func:`check`)."""
+        exception first, then map the code (``check``)."""
         self.reraise()
         check(code, what)

@@ -7,7 +7,7 @@ serially, which also keeps them fast when the cores are busy).  Each row is
 computed by one thread in the serial order, so results are bitwise identical
 for every thread count.  The default is OMP_NUM_THREADS,
 else the number of cores.  The setting is per calling thread (OpenMP's
-rule): each Python thread that calls :func:`set_num_threads` changes only
+rule): each Python thread that calls ``set_num_threads`` changes only
 its own later calls.
 
 OpenMP's threads wait for the next pass by spinning for a while before they

@@ -20,7 +20,7 @@ from .kmax import estimate_kmax
 
 def chebyshev_interval(L, kmax):
     """The right end of the Chebyshev interval: ``L.kmax`` (Gershgorin) for
-    None or "gershgorin", :func:`estimate_kmax` for "lanczos", else the
+    None or "gershgorin", ``estimate_kmax`` for "lanczos", else the
     number given."""
     as_laplacian(L)
     if kmax is None:

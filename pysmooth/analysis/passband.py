@@ -30,7 +30,7 @@ def choose_passband(L, X, *, eps=1e-3, bands=None, degree=400, kmax=None, mass=N
         strong low-frequency energy over about ``pi / (2 degree)`` in that
         angle, so the answer errs towards a slightly larger k_pb (more energy
         kept; a few per cent at the default degree).
-        A count or an array of edges, as for :func:`spectrum`: the paper's
+        A count or an array of edges, as for ``spectrum``: the paper's
         rough estimate -- the upper edge of the first band at which the
         cumulative band energy reaches ``1 - eps``.
     """

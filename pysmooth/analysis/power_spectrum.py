@@ -115,7 +115,7 @@ def spectrum(L, X, *, bands=16, degree=None, method="moments", per_column=False,
              kmax=None, mass=None, window="complementary"):
     """Energy of X per band of eigenvalues of K (sections 7-8).
 
-    L : :class:`pysmooth.Laplacian`.
+    L : ``pysmooth.Laplacian``.
     X : (n,) or (n, d) signal.
     bands : number of bands (a uniform partition of ``[0, kmax]``) or an
         increasing array of band edges.
@@ -125,7 +125,7 @@ def spectrum(L, X, *, bands=16, degree=None, method="moments", per_column=False,
     method : "moments" (default) or "bank" (see the module docstring).
     per_column : energies per column, shape (bands, d), instead of summed.
     kmax : the Chebyshev interval ``[0, kmax]``: default ``L.kmax`` (the
-        Gershgorin bound); a number, or "lanczos" for :func:`estimate_kmax`.
+        Gershgorin bound); a number, or "lanczos" for ``estimate_kmax``.
         It must bound the spectrum.
     mass : the inner product when ``L.mass`` is None (default: Euclidean).
     window : the bank's filters.  The bank measures ``||f_j(K) x||^2``, so
@@ -135,7 +135,7 @@ def spectrum(L, X, *, bands=16, degree=None, method="moments", per_column=False,
         of low-pass designs) that is 1/2 at a band edge, and a white signal
         loses 2-3 % of its energy per band at degree 10 x bands (Hanning /
         Hamming; rectangular: about 1 %).  The default "complementary" bank
-        has ``f_j^2 + f_{j+1}^2 = 1`` (see :func:`bank_coefficients`), so the
+        has ``f_j^2 + f_{j+1}^2 = 1`` (see ``bank_coefficients``), so the
         bank's energies add up to the total, and stays within 1 % of the
         exact band energies at degree 10 x bands.
 

@@ -1,15 +1,15 @@
 """Filter designs: transfer functions f(k) of one variable, no mesh in sight.
 
-A design is applied as ``y = f(K) x`` by :func:`pysmooth.filter`.  Every
+A design is applied as ``y = f(K) x`` by ``pysmooth.filter``.  Every
 design reports ``.response(k)`` (what filter applies, exactly), ``.degree``
 (the number of mat-vecs it costs) and its coefficients; ``a * b`` applies
 ``b`` then ``a`` (the responses multiply).
 
 Two primitive forms, matching the two C kernels:
 
-- :class:`ProductDesign`: ``f(k) = prod_j (1 - s_j k)`` -- the lambda-mu
+- ``ProductDesign``: ``f(k) = prod_j (1 - s_j k)`` -- the lambda-mu
   algorithm (paper section 4, Fig. 3).
-- :class:`ChebyshevDesign`: ``f(k) = (sum_j c_j T_j(1 - 2 k / kmax))^power``
+- ``ChebyshevDesign``: ``f(k) = (sum_j c_j T_j(1 - 2 k / kmax))^power``
   -- a Chebyshev series on the interval ``[0, kmax]`` evaluated with the
   three-term recurrence (section 6, Fig. 9).  ``kmax = 4`` is the paper's
   own variable ``T_j(1 - k/2)``; the default ``kmax = 2`` (the spectrum bound

@@ -11,7 +11,7 @@ from .base import ProductDesign, UnstableDesignWarning
 
 
 class TaubinDesign(ProductDesign):
-    """``((1 - lam k)(1 - mu k))^steps``: a :class:`ProductDesign` that keeps
+    """``((1 - lam k)(1 - mu k))^steps``: a ``ProductDesign`` that keeps
     its parameters (``lam``, ``mu``, ``steps``, ``k_pb = 1/lam + 1/mu``)."""
 
     def __init__(self, lam, mu, steps, *, kmax=2.0, k_pb=None):
@@ -81,7 +81,7 @@ def taubin(*, lam=None, mu=None, k_pb=None, steps=10, kmax=2.0):
     ``steps`` counts lambda|mu pairs, as MeshLab's ``stepsmoothnum`` does, so
     ``degree == 2 * steps``.  A choice with ``|f| > 1`` somewhere in
     ``[k_pb, kmax]`` (lambda beyond eq. 4.1) issues an
-    :class:`UnstableDesignWarning`; k_pb outside ``(0, kmax]`` is a
+    ``UnstableDesignWarning``; k_pb outside ``(0, kmax]`` is a
     ValueError.
     """
     lam, mu, k_pb = lam_mu(lam=lam, mu=mu, k_pb=k_pb)

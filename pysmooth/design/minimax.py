@@ -31,7 +31,7 @@ class SpecificationError(ValueError):
 
 
 class LowpassDesign(ChebyshevDesign):
-    """A specification-driven low-pass: a :class:`ChebyshevDesign` that
+    """A specification-driven low-pass: a ``ChebyshevDesign`` that
     keeps its specification ``spec`` (dict of k_pb, k_stop, ripple,
     attenuation, kmax), the ``method`` that met it and its
     ``weighted_error`` (<= 1 when met)."""
@@ -184,11 +184,11 @@ def lowpass(*, k_pb, k_stop, ripple=0.01, attenuation=0.01, method="minimax", km
     method : "minimax" (Remez exchange, the lowest degree), "lsq" or
         "window" (see the module docstring).
     kmax : the design interval; it must bound the operator's spectrum
-        (``L.kmax``, or :func:`pysmooth.spectrum.estimate_kmax`).
+        (``L.kmax``, or ``pysmooth.spectrum.estimate_kmax``).
     window : the window of method "window".
     max_degree : give up (SpecificationError) beyond this degree.
 
-    Returns a :class:`LowpassDesign` with ``f(0) = 1``
+    Returns a ``LowpassDesign`` with ``f(0) = 1``
     exactly and attributes ``spec`` (the dict of the specification),
     ``method`` and ``weighted_error`` (<= 1: the spec is met, checked on a
     grid of 20001 points uniform in the Chebyshev angle).

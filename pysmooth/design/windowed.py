@@ -9,7 +9,7 @@ from .base import ChebyshevDesign, chebyshev_values
 
 
 class WindowDesign(ChebyshevDesign):
-    """A windowed low-pass design: a :class:`ChebyshevDesign` that keeps the
+    """A windowed low-pass design: a ``ChebyshevDesign`` that keeps the
     ``window`` it was made with and the cut-off shift ``sigma`` of eq. (5.4)
     (solved, when ``sigma="auto"`` was asked for)."""
 

@@ -1,7 +1,7 @@
 """Exact discrete Fourier transforms of any length, from the C kernels.
 
 ``fft``, ``ifft``, ``rfft``, ``irfft`` (and the n-D ``fftn``, ``ifftn``,
-``rfftn``, ``irfftn``) follow the conventions of :mod:`numpy.fft`: the forward
+``rfftn``, ``irfftn``) follow the conventions of ``numpy.fft``: the forward
 transform is ``X_k = sum_j x_j exp(-2 pi i j k / n)``, the inverse carries the
 ``1/n`` (``norm="backward"``; ``"ortho"`` and ``"forward"`` are accepted too).
 Any length works: mixed radix 2/3/4/5/odd, and Bluestein's chirp-z for large
@@ -97,18 +97,18 @@ def _c2c(x, axis, sign, norm):
 
 
 def fft(x, axis=-1, norm="backward"):
-    """Forward DFT of ``x`` along ``axis`` (as :func:`numpy.fft.fft`)."""
+    """Forward DFT of ``x`` along ``axis`` (as ``numpy.fft.fft``)."""
     return _c2c(x, axis, -1, norm)
 
 
 def ifft(x, axis=-1, norm="backward"):
-    """Inverse DFT of ``x`` along ``axis`` (as :func:`numpy.fft.ifft`)."""
+    """Inverse DFT of ``x`` along ``axis`` (as ``numpy.fft.ifft``)."""
     return _c2c(x, axis, +1, norm)
 
 
 def rfft(x, axis=-1, norm="backward"):
     """DFT of real ``x`` along ``axis``: the ``n//2 + 1`` non-negative
-    frequencies (as :func:`numpy.fft.rfft`).  Complex input is rejected."""
+    frequencies (as ``numpy.fft.rfft``).  Complex input is rejected."""
     if np.iscomplexobj(x):
         raise TypeError("rfft needs real input; use fft for complex arrays")
     a = np.ascontiguousarray(x, dtype=np.float64)
@@ -132,8 +132,8 @@ def rfft(x, axis=-1, norm="backward"):
 
 
 def irfft(x, n=None, axis=-1, norm="backward"):
-    """Inverse of :func:`rfft`: ``n`` real values (default ``2 (m - 1)`` for
-    ``m`` input coefficients) along ``axis`` (as :func:`numpy.fft.irfft`).
+    """Inverse of ``rfft``: ``n`` real values (default ``2 (m - 1)`` for
+    ``m`` input coefficients) along ``axis`` (as ``numpy.fft.irfft``).
     Only the first ``n//2 + 1`` coefficients are used; the imaginary parts of
     the zero (and Nyquist) coefficient are ignored."""
     a = np.ascontiguousarray(x, dtype=np.complex128)
@@ -190,8 +190,8 @@ def ifftn(x, axes=None, norm="backward"):
 
 
 def rfftn(x, axes=None, norm="backward"):
-    """n-D DFT of real input: :func:`rfft` along the last of ``axes``, then
-    complex passes along the others (as :func:`numpy.fft.rfftn`)."""
+    """n-D DFT of real input: ``rfft`` along the last of ``axes``, then
+    complex passes along the others (as ``numpy.fft.rfftn``)."""
     axes = _axes(x, axes)
     if not axes:
         raise ValueError("rfftn needs at least one axis")
@@ -202,7 +202,7 @@ def rfftn(x, axes=None, norm="backward"):
 
 
 def irfftn(x, s=None, axes=None, norm="backward"):
-    """Inverse of :func:`rfftn`; ``s`` gives the output lengths along
+    """Inverse of ``rfftn``; ``s`` gives the output lengths along
     ``axes`` (default: as the input, with ``2 (m - 1)`` on the last axis)."""
     a = np.asarray(x)
     axes = _axes(a, axes)

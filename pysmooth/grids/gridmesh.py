@@ -83,7 +83,7 @@ _PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short":
 
 
 def read_ply_camera(path):
-    """The :class:`RangeCamera` of a PLY file, or None if it has none (or it
+    """The ``RangeCamera`` of a PLY file, or None if it has none (or it
     follows an element with list properties in a binary file)."""
     with open(path, "rb") as fh:
         if fh.readline().strip() != b"ply":
@@ -239,10 +239,10 @@ def fill_missing(values, mask):
 
 
 class RangeGrid:
-    """A range map as a regular grid: see :func:`rangemap_grid`.
+    """A range map as a regular grid: see ``rangemap_grid``.
 
     xyz      (rows, cols, 3) positions of the samples, missing ones filled by
-             :func:`fill_missing` (the fill rule); give it to
+             ``fill_missing`` (the fill rule); give it to
              ``spline.interpolate`` / ``wiener.wiener`` with ``axes=(0, 1)``.
     mask     (rows, cols) True where the scan has a sample.
     index    (rows, cols) vertex index of each sample in the source mesh, -1
@@ -250,7 +250,7 @@ class RangeGrid:
     origin   lattice (row, col) of cell (0, 0): relative to the image centre
              with a camera, (y, x) / spacing without.
     residual largest distance (in pixels) of a vertex from its lattice point.
-    camera   the :class:`RangeCamera`, or None (orthographic grid from x, y).
+    camera   the ``RangeCamera``, or None (orthographic grid from x, y).
     source_faces  (m, 3) faces of the source mesh, or None.
     """
 
@@ -282,7 +282,7 @@ class RangeGrid:
 
     def faces(self):
         """Two triangles per grid cell whose corners are all valid, indexed
-        like :meth:`vertices` and oriented as :func:`grid_faces`."""
+        like ``vertices`` and oriented as ``grid_faces``."""
         rows, cols = self.shape
         f = grid_faces(rows, cols)
         ok = self.mask.ravel()[f].all(axis=1)
@@ -292,7 +292,7 @@ class RangeGrid:
         """A pymeshlab.Mesh of the valid samples at positions ``xyz`` (a
         (rows, cols, 3) grid such as a spline fit; default the scan's own),
         vertices in the source order.  ``faces="source"`` keeps the source
-        mesh's triangles (when known), ``"grid"`` uses :meth:`faces`."""
+        mesh's triangles (when known), ``"grid"`` uses ``faces``."""
         import pymeshlab
         if faces not in ("source", "grid"):
             raise ValueError(f"faces must be 'source' or 'grid', got {faces!r}")
@@ -307,15 +307,15 @@ def rangemap_grid(mesh, *, camera=None, fill=True, tol=0.3):
     mesh : a pymeshlab.Mesh, an (n, 3) vertex array, or a path to a mesh file
         (for a PLY its `camera` element is read).  The vertices must be grid
         samples, in scan-line order or not.
-    camera : a :class:`RangeCamera` to project with; default the file's, or
+    camera : a ``RangeCamera`` to project with; default the file's, or
         none: then the grid is taken orthographic in x, y (as written by
-        :func:`heightfield_to_mesh`).
-    fill : fill the missing samples (:func:`fill_missing`); else they are NaN.
+        ``heightfield_to_mesh``).
+    fill : fill the missing samples (``fill_missing``); else they are NaN.
     tol : largest accepted distance of a vertex from its lattice point, in
         grid spacings; beyond it (or if two vertices share a cell) the
         points are not a grid and ValueError is raised.
 
-    Returns a :class:`RangeGrid` cropped to the bounding box of the samples;
+    Returns a ``RangeGrid`` cropped to the bounding box of the samples;
     rows follow the vertex order (the first vertex is in the first row that
     has one), columns increase with x.
     """
@@ -357,7 +357,7 @@ def rangemap_grid(mesh, *, camera=None, fill=True, tol=0.3):
 
 
 def load_rangemap(path, *, camera=None, fill=True, tol=0.3):
-    """:func:`rangemap_grid` of a mesh file (the PLY camera is used if the
+    """``rangemap_grid`` of a mesh file (the PLY camera is used if the
     file has one and ``camera`` is not given)."""
     import pymeshlab
     path = str(path)

@@ -3,7 +3,7 @@
 
 A spline of degree ``n`` on unit-spaced knots is
 ``s(u) = sum_i c_i beta^n(u - i)`` with the centred B-spline ``beta^n``;
-knot ``i`` sits at parameter ``u = i``.  :func:`interpolate` turns samples
+knot ``i`` sits at parameter ``u = i``.  ``interpolate`` turns samples
 ``f_i`` into coefficients ``c_i`` with ``s(i) = f_i`` by inverting the
 B-spline filter, either in Fourier space (``method="fft"``, eqs. 19-24, any
 length, no zero padding) or by the O(N) recursive causal / anti-causal
@@ -21,7 +21,7 @@ Boundaries (per axis, or one for all axes):
                 2 or 3 damps the end oscillations (Figs. 5, 6).  The
                 coefficient array is ``2 (end_multiplicity - 1)`` longer than
                 the data along such an axis; pass the same
-                ``end_multiplicity`` to :func:`evaluate` / :func:`resample`.
+                ``end_multiplicity`` to ``evaluate`` / ``resample``.
 
 Spline axes are the first ``len(axes)`` axes for evaluation; trailing axes
 are channels (coordinates, colours).
@@ -192,7 +192,7 @@ def _eval_rules(coeffs_shape, ndim, degree, boundary, end_multiplicity):
 def evaluate(coeffs, params, *, degree=3, boundary="periodic", end_multiplicity=1):
     """The spline at scattered parameters.
 
-    coeffs : (N_0, .., N_{d-1}, *channels) coefficients from :func:`interpolate`
+    coeffs : (N_0, .., N_{d-1}, *channels) coefficients from ``interpolate``
         (spline axes first).
     params : (npts, d) parameters (knot i at u = i), or (npts,) for d = 1.
     Returns (npts, *channels).  Parameters outside the knot range follow the
@@ -276,7 +276,7 @@ def resample(coeffs, shape, *, degree=3, boundary="periodic", end_multiplicity=1
 
 def knot_values(coeffs, *, degree=3, boundary="periodic", end_multiplicity=1, ndim=None):
     """The spline at its data knots ``0 .. N-1`` along the first ``ndim``
-    axes (default: all): the inverse of :func:`interpolate`."""
+    axes (default: all): the inverse of ``interpolate``."""
     c = np.asarray(coeffs)
     ndim = c.ndim if ndim is None else int(ndim)
     rules = boundary_rules(boundary, ndim)

@@ -28,7 +28,7 @@ from .spline import symbol
 __all__ = ["WienerFit", "fit", "ideal_lowpass", "noise_spectrum"]
 
 WienerFit = namedtuple("WienerFit", "coeffs fitted noise gain boundary")
-WienerFit.__doc__ = """Result of :func:`wiener`.
+WienerFit.__doc__ = """Result of ``wiener``.
 
 coeffs    control points (shape of the data); evaluate with ``boundary``.
 fitted    the fitted spline at the data knots (shape of the data).
@@ -172,14 +172,14 @@ def fit(data, *, degree=3, noise="regression", boundary="mirror", axes=None,
         all), other axes are channels filtered separately (as the paper does
         for x, y, z).
     noise : "regression", "zeros" or a known standard deviation; see
-        :func:`noise_spectrum`.
+        ``noise_spectrum``.
     boundary : "mirror" (or "open", the same here) extends the data
         symmetrically before the FFT; "periodic" uses it as it is.  One rule
         or one per axis.  The coefficients follow this rule.
     smoothing : how the power spectrum is averaged before the gain is formed:
         "radial" (default for 2+ axes), "box" of ``2 width + 1`` bins per axis
         (default for 1 axis) or "none" (the paper's bin-by-bin gain).
-    Returns a :class:`WienerFit`.
+    Returns a ``WienerFit``.
     """
     degree = spline_degree(degree)
     if smoothing not in SMOOTHING:

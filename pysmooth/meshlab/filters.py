@@ -31,12 +31,12 @@ Conventions, the same for every filter here:
 - Errors are ``ValueError`` / ``TypeError`` raised *before* any layer is
   added or changed.
 - Each filter returns a dict: ``layer_id`` (the layer written), ``design``
-  (the :mod:`pysmooth.design` object applied: ``.response(k)``,
+  (the ``pysmooth.design`` object applied: ``.response(k)``,
   ``.degree``, ``.k_pb``), ``degree`` and ``k_pb``.
 
 New values reach MeshLab exactly (see ``pysmooth.meshlab.layers``).
 
-:func:`filter_list` and :func:`filter_parameter_values` work like
+``filter_list`` and ``filter_parameter_values`` work like
 pymeshlab's ``filter_list`` / ``MeshSet.filter_parameter_values``.
 """
 import inspect
@@ -262,7 +262,7 @@ def apply_color_lambda_mu_smoothing_per_vertex(ms, lam=0.5, mu=-0.53, stepsmooth
                                                fixed=None, inplace=False, progress=None):
     """Lambda|mu smoothing of the per-vertex colour (RGBA, all four channels).
 
-    The same filter as :func:`apply_coord_lambda_mu_smoothing` applied to
+    The same filter as ``apply_coord_lambda_mu_smoothing`` applied to
     ``vertex_color_matrix()`` (values in [0, 1]); results are clipped to
     [0, 1] and stored in MeshLab's 8 bits per channel.  Coordinates are not
     changed.
@@ -325,11 +325,11 @@ def apply_scalar_chebyshev_smoothing_per_vertex(ms, k_pb=0.1, degree=20, window=
 
 def apply_design(ms, design, signal="coord", *, boundary="graph", weights="uniform", selected=False,
                  fixed=None, inplace=False, progress=None, label=None):
-    """Apply any :mod:`pysmooth.design` object (``taubin_schedule``,
+    """Apply any ``pysmooth.design`` object (``taubin_schedule``,
     ``bandpass``, products ``a * b``, ...) to the current mesh's
     ``signal`` ("coord", "color" or "scalar"), with the conventions of the
     other filters (new layer unless ``inplace``, ``selected``, ``fixed``).
-    Not listed by :func:`filter_list` (it takes a design object, not
+    Not listed by ``filter_list`` (it takes a design object, not
     plain parameters)."""
     if not isinstance(design, _design.Design):
         raise TypeError(f"design must be a pysmooth design (taubin, window, ...), got {type(design).__name__}")

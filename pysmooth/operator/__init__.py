@@ -1,9 +1,9 @@
 """The operator layer: the Laplacian ``K = diag(s) - W`` of a mesh, a graph
 or a weight matrix, built once in C as CSR.
 
-- :mod:`.laplacian`: :class:`Laplacian` (the operator) and its kernel handle;
-- :mod:`.build`: validation and the C builders (faces, edges, matrices);
-- :mod:`.reorder`: the breadth-first memory order and row gathers.
+- ``.laplacian``: ``Laplacian`` (the operator) and its kernel handle;
+- ``.build``: validation and the C builders (faces, edges, matrices);
+- ``.reorder``: the breadth-first memory order and row gathers.
 """
 
 from .build import BOUNDARIES, WEIGHTS

@@ -2,7 +2,7 @@
 matrix in, the CSR arrays of ``K = diag(s) - W`` out (no operator object).
 
 Every input is validated here, at the boundary, before C sees it; the C
-builders then guarantee what :class:`~pysmooth.operator.Laplacian` would
+builders then guarantee what ``Laplacian`` would
 otherwise check again (distinct columns, finite weights, row sums).
 """
 
@@ -49,7 +49,7 @@ class CSRArrays:
 
 def faces_operator(vertices, faces, *, weights, boundary, fixed):
     """The CSR arrays of the Laplacian of a polygon mesh (the arguments of
-    :meth:`pysmooth.Laplacian.from_mesh`)."""
+    ``pysmooth.Laplacian.from_mesh``)."""
     # uniform weights need only the vertex count: no contiguous copy
     v = valid.vertices(vertices, convert=weights != "uniform")
     n = v.shape[0]
@@ -88,7 +88,7 @@ def faces_operator(vertices, faces, *, weights, boundary, fixed):
 
 def edges_operator(n, edges, *, weights, vertices, boundary, fixed):
     """The CSR arrays of the Laplacian of a graph (the arguments of
-    :meth:`pysmooth.Laplacian.from_edges`)."""
+    ``pysmooth.Laplacian.from_edges``)."""
     n = valid.count(n, "n", minimum=1)
     if n > valid.INT32_MAX:
         raise ValueError(f"n = {n}: at most {valid.INT32_MAX} vertices are supported")
@@ -171,7 +171,7 @@ def _build(cfunc, n, topology, cap, v, w, b, flags, weights, boundary):
 
 def matrix_operator(W, *, mass):
     """The CSR arrays of ``K = diag(s) - W`` for a weight matrix (the
-    arguments of :meth:`pysmooth.Laplacian.from_matrix`)."""
+    arguments of ``pysmooth.Laplacian.from_matrix``)."""
     import scipy.sparse as sp
 
     if not sp.issparse(W):

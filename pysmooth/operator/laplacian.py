@@ -21,7 +21,7 @@ class OperatorKernel:
     over arrays in the internal row order), the rows in that order that are
     empty, and the maps between vertex order and internal order.
 
-    Obtained as :attr:`Laplacian.kernel`; it stays valid while the
+    Obtained as ``Laplacian.kernel``; it stays valid while the
     Laplacian lives (it holds a reference to it)."""
 
     __slots__ = ("_owner", "op", "n", "order", "inverse", "empty_rows")
@@ -48,15 +48,15 @@ class OperatorKernel:
         return y if self.inverse is None else gather_rows(y, self.inverse)
 
     def reorder_hook(self):
-        """The ``reorder=`` argument of :func:`pysmooth._core.validate.signal`."""
+        """The ``reorder=`` argument of ``pysmooth._core.validate.signal``."""
         return self.to_internal if self.reordered else None
 
 
 class Laplacian:
     """The operator K of a mesh or graph, stored as CSR.
 
-    Build it with :meth:`from_mesh`, :meth:`from_edges` or
-    :meth:`from_matrix`.  Attributes:
+    Build it with ``from_mesh``, ``from_edges`` or
+    ``from_matrix``.  Attributes:
 
     n : int
         number of vertices (rows).
@@ -146,7 +146,7 @@ class Laplacian:
         L = cls(a.n, a.rowptr, a.col, a.val, a.rowscale, a.diag, mass=a.mass,
                 boundary_vertices=a.boundary_vertices, weights=a.weights,
                 boundary=a.boundary, _trusted=a.trusted)
-        L._reorder(reorder)
+        cls._reorder(L, reorder)  # the class's own method, on the new instance
         return L
 
     def _make_kernel(self):
@@ -252,7 +252,7 @@ class Laplacian:
         boundary : "graph" or "fixed" (vertices of degree one, e.g. the two
             ends of an open polyline, do not move).
         Duplicate edges and self-edges are ignored.  reorder: as in
-        :meth:`from_mesh`.
+        ``from_mesh``.
         """
         arrays = build.edges_operator(n, edges, weights=weights, vertices=vertices,
                                       boundary=boundary, fixed=fixed)
@@ -265,7 +265,7 @@ class Laplacian:
         over the off-diagonal entries (the diagonal of W is ignored: it does
         not enter ``sum_j w_ij (x_i - x_j)``).  ``mass`` may give the
         diagonal in which K is self-adjoint; it is not checked.  reorder:
-        as in :meth:`from_mesh`."""
+        as in ``from_mesh``."""
         return cls._from_arrays(build.matrix_operator(W, mass=mass), reorder)
 
     # ------------------------------------------------------------ queries
@@ -285,7 +285,7 @@ class Laplacian:
 
     def weight_values(self):
         """The off-diagonal weights w_ij, one per entry of the internal CSR
-        (use :meth:`to_scipy` for the matrix in vertex order)."""
+        (use ``to_scipy`` for the matrix in vertex order)."""
         if self._val is not None:
             return self._val
         return np.repeat(self._rowscale, np.diff(self._rowptr))

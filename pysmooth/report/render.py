@@ -1,7 +1,7 @@
 """Headless pictures of meshes with matplotlib (Agg, no display needed): a
 painter's-algorithm rasteriser of flat-shaded triangles coloured by a
 per-vertex scalar (e.g. displacement).  Large meshes are decimated for the
-picture only (:func:`picture_topology`)."""
+picture only (``picture_topology``)."""
 import numpy as np
 
 
