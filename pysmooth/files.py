@@ -15,16 +15,9 @@ def sample_mesh_path(name="bunny.obj"):
 
 
 def load_mesh(path):
-    """(MeshSet, vertices (n, 3), faces (m, 3)) of a mesh file pymeshlab reads."""
-    import pymeshlab
-
-    if not os.path.isfile(path):
-        raise FileNotFoundError(f"no such mesh file: {path}")
-    ms = pymeshlab.MeshSet()
-    try:
-        ms.load_new_mesh(path)
-    except pymeshlab.PyMeshLabException as exc:
-        raise ValueError(f"cannot read mesh {path}: {exc}") from exc
+    """(MeshSet, vertices (n, 3), faces (m, 3)) of a mesh file pymeshlab reads
+    (errors as ``load_meshset``)."""
+    ms = load_meshset(path)
     m = ms.current_mesh()
     return ms, m.vertex_matrix().copy(), m.face_matrix().copy()
 
@@ -157,9 +150,9 @@ def load_meshset(path):
 
 
 def save_mesh_like(ms, V, out, *, force=False, source=None):
-    """Write the current mesh of ``ms`` with vertices V to ``out`` through a
-    temporary file in the target directory and ``os.replace``; refuses to
-    overwrite ``source`` (the input) unless ``force``."""
+    """Write the faces of the current mesh of ``ms`` with vertices V to
+    ``out``, atomically (``save_mesh_atomic``); refuses to overwrite
+    ``source`` (the input) unless ``force``."""
     import numpy as np
     import pymeshlab
 
@@ -170,16 +163,4 @@ def save_mesh_like(ms, V, out, *, force=False, source=None):
                          face_matrix=m.face_matrix())
     ms2 = pymeshlab.MeshSet()
     ms2.add_mesh(new)
-    d = os.path.dirname(os.path.abspath(out))
-    ext = os.path.splitext(out)[1] or ".ply"
-    import tempfile
-
-    fd, tmp = tempfile.mkstemp(suffix=ext, dir=d, prefix=".pysmooth-")
-    os.close(fd)
-    try:
-        ms2.save_current_mesh(tmp)
-        os.replace(tmp, out)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    save_mesh_atomic(ms2, out)

@@ -12,6 +12,7 @@ import itertools
 
 import numpy as np
 
+from .._core import validate as valid
 from ..operator import Laplacian
 
 SIGNALS = ("coord", "color", "scalar")
@@ -95,17 +96,7 @@ def fixed_mask(mesh, n, selected, fixed):
     mask = np.zeros(n, dtype=bool)
     if selected:
         mask |= ~mesh.vertex_selection_array().astype(bool)
-    if fixed is not None:
-        arr = np.asarray(fixed)
-        if arr.dtype == bool:
-            if arr.shape != (n,):
-                raise ValueError(f"fixed as a boolean mask must have shape ({n},), got {arr.shape}")
-            mask |= arr
-        else:
-            if arr.size and not np.issubdtype(arr.dtype, np.integer):
-                raise TypeError(f"fixed must be a boolean mask or vertex indices, got dtype {arr.dtype}")
-            idx = arr.reshape(-1).astype(np.int64)
-            if idx.size and (idx.min() < 0 or idx.max() >= n):
-                raise ValueError(f"fixed holds a vertex index outside [0, {n})")
-            mask[idx] = True
+    flags = valid.mask(fixed, n)
+    if flags is not None:
+        mask |= flags.astype(bool)
     return mask
