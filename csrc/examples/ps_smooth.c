@@ -1,6 +1,7 @@
 /*
- * ps_smooth.c -- smooths an OFF or ASCII PLY mesh with a Chebyshev design
- * given on the command line, using only the public API of libpysmooth.
+ * ps_smooth.c -- smooths an OFF or ASCII PLY mesh with a Chebyshev or
+ * lambda-mu design given on the command line, using only the public API of
+ * libpysmooth.
  *
  *   ps_smooth [options] INPUT OUTPUT
  *
@@ -8,11 +9,16 @@
  *   --coeffs c0,c1,...,cN   Chebyshev coefficients of f(k) = sum c_j T_j(1 - 2k/kmax)
  *   --k-pb K --degree N     a windowed Fourier low-pass (Taubin, Zhang, Golub,
  *                           eqs. 5.2-5.3, sigma = 0) computed here, scaled so
- *                           that f(0) = 1 exactly (the centroid is kept)
+ *                           that f(0) = 1 (the centroid is kept)
+ *   --taubin LAM,MU         the lambda-mu filter ((1 - LAM k)(1 - MU k))^steps
+ *                           (section 4), applied in product form; with
+ *                           --boundary meshlab LAM and MU are rounded to float
+ *                           first, as MeshLab's Taubin filter takes them
  * Other options:
  *   --window NAME    rectangular | hanning | hamming (default) | blackman
  *   --kmax X|auto    design interval [0, X] (default 2; auto: the operator's
  *                    Gershgorin bound)
+ *   --steps S        lambda|mu pairs of --taubin (default 10)
  *   --power M        apply the filter M times (default 1)
  *   --weights W      uniform (default) | cotangent | inverse_length
  *   --boundary B     graph (default) | fixed | meshlab
@@ -27,7 +33,11 @@
  *
  * Matches the Python layer: the result equals
  *   pysmooth.filter(L, V, pysmooth.window(k_pb=K, degree=N, window=W, kmax=X, power=M))
+ * (to rounding: the coefficients are computed here), and bit for bit
+ *   pysmooth.filter(L, V, pysmooth.chebyshev([c0, ..., cN], kmax=X, power=M))
+ *   pysmooth.filter(L, V, pysmooth.taubin(lam=LAM, mu=MU, steps=S * M))
  * with L = pysmooth.Laplacian.from_mesh(V, F, weights=..., boundary=...).
+ * Vertices no face uses keep their coordinates exactly.
  */
 #if defined(__unix__) || defined(__APPLE__)
 #define _POSIX_C_SOURCE 200809L
@@ -65,11 +75,12 @@ static int fail(const char *fmt, ...)
 static void usage(void)
 {
     fprintf(stderr,
-            "usage: %s [--coeffs c0,c1,... | --k-pb K --degree N [--window NAME]]\n"
+            "usage: %s [--coeffs c0,c1,... | --k-pb K --degree N [--window NAME] |\n"
+            "           --taubin LAM,MU [--steps S]]\n"
             "          [--kmax X|auto] [--power M] [--weights uniform|cotangent|inverse_length]\n"
             "          [--boundary graph|fixed|meshlab] [--force] INPUT OUTPUT\n"
             "Reads an OFF or ASCII PLY mesh, smooths its vertex coordinates with a\n"
-            "Chebyshev filter and writes the mesh in the same format.\n",
+            "Chebyshev or lambda-mu filter and writes the mesh in the same format.\n",
             prog);
 }
 
@@ -590,7 +601,8 @@ static int lowpass_design(double k_pb, int64_t degree, const char *window,
     return 0;
 }
 
-static int parse_coeffs(const char *s, double **c, int64_t *count)
+/* A comma-separated list of finite numbers (the value of option `what`). */
+static int parse_coeffs(const char *s, const char *what, double **c, int64_t *count)
 {
     int64_t n = 1;
     for (const char *p = s; *p; p++)
@@ -604,7 +616,7 @@ static int parse_coeffs(const char *s, double **c, int64_t *count)
         errno = 0;
         (*c)[k] = strtod(p, &end);
         if (end == p || (*end != ',' && *end != '\0') || !isfinite((*c)[k]))
-            return fail("--coeffs: coefficient %lld is not a finite number", (long long)k);
+            return fail("%s: value %lld is not a finite number", what, (long long)k);
         p = end + 1;
     }
     *count = n;
@@ -614,10 +626,10 @@ static int parse_coeffs(const char *s, double **c, int64_t *count)
 /* ------------------------------------------------------------ main */
 
 typedef struct options {
-    const char *coeffs, *window, *weights, *boundary, *input, *output;
+    const char *coeffs, *taubin, *window, *weights, *boundary, *input, *output;
     double k_pb, kmax;
     int kmax_auto, force;
-    long long degree, power;
+    long long degree, power, steps;
 } options;
 
 static int parse_args(int argc, char **argv, options *o)
@@ -629,6 +641,7 @@ static int parse_args(int argc, char **argv, options *o)
     o->kmax = 2.0;
     o->degree = -1;
     o->power = 1;
+    o->steps = -1;
     o->k_pb = -1.0;
     int npos = 0;
     for (int i = 1; i < argc; i++) {
@@ -650,6 +663,8 @@ static int parse_args(int argc, char **argv, options *o)
             long long iv;
             if (strcmp(a, "--coeffs") == 0)
                 o->coeffs = v;
+            else if (strcmp(a, "--taubin") == 0)
+                o->taubin = v;
             else if (strcmp(a, "--window") == 0)
                 o->window = v;
             else if (strcmp(a, "--weights") == 0)
@@ -668,13 +683,14 @@ static int parse_args(int argc, char **argv, options *o)
                     fail("--kmax must be a positive number or 'auto', got '%s'", v);
                     return 2;
                 }
-            } else if (strcmp(a, "--degree") == 0 || strcmp(a, "--power") == 0) {
-                int deg = strcmp(a, "--degree") == 0;
-                if (!parse_int(v, &iv) || iv < (deg ? 0 : 1) || iv > 100000000) {
-                    fail("%s must be an integer >= %d, got '%s'", a, deg ? 0 : 1, v);
+            } else if (strcmp(a, "--degree") == 0 || strcmp(a, "--power") == 0 ||
+                       strcmp(a, "--steps") == 0) {
+                const int least = strcmp(a, "--power") == 0 ? 1 : 0;
+                if (!parse_int(v, &iv) || iv < least || iv > 100000000) {
+                    fail("%s must be an integer >= %d, got '%s'", a, least, v);
                     return 2;
                 }
-                *(deg ? &o->degree : &o->power) = iv;
+                *(a[2] == 'd' ? &o->degree : a[2] == 'p' ? &o->power : &o->steps) = iv;
             } else {
                 fail("unknown option %s", a);
                 return 2;
@@ -691,14 +707,21 @@ static int parse_args(int argc, char **argv, options *o)
         usage();
         return 2;
     }
-    if ((o->coeffs != NULL) == (o->k_pb > 0 || o->degree >= 0)) {
-        fail("give either --coeffs or --k-pb with --degree");
+    const int lowpass = o->k_pb > 0 || o->degree >= 0;
+    if ((o->coeffs != NULL) + lowpass + (o->taubin != NULL) != 1) {
+        fail("give one of --coeffs, --k-pb with --degree, or --taubin");
         return 2;
     }
-    if (o->coeffs == NULL && (o->k_pb <= 0 || o->degree < 0)) {
+    if (lowpass && (o->k_pb <= 0 || o->degree < 0)) {
         fail("--k-pb and --degree go together");
         return 2;
     }
+    if (o->steps >= 0 && o->taubin == NULL) {
+        fail("--steps goes with --taubin");
+        return 2;
+    }
+    if (o->steps < 0)
+        o->steps = 10;
     return 0;
 }
 
@@ -793,8 +816,32 @@ static int run(const options *o)
             kmax = 2.0;
     }
     int64_t ncoef = 0;
-    if (o->coeffs != NULL) {
-        if (parse_coeffs(o->coeffs, &c, &ncoef))
+    if (o->taubin != NULL) {
+        /* lambda, mu: [lam, mu] * steps factors, rounded to float for
+         * MeshLab's rule (pymeshlab passes them as C floats) */
+        double lm[2];
+        if (parse_coeffs(o->taubin, "--taubin", &c, &ncoef))
+            goto done;
+        if (ncoef != 2) {
+            fail("--taubin takes two numbers LAM,MU, got %lld", (long long)ncoef);
+            goto done;
+        }
+        memcpy(lm, c, sizeof lm);
+        if (boundary == PS_BOUNDARY_MESHLAB && (err = ps_round_to_float(2, lm, lm)) != PS_OK) {
+            fail("--taubin: %s (lambda and mu must fit a float)", ps_strerror(err));
+            goto done;
+        }
+        free(c);
+        ncoef = 2 * o->steps;
+        c = malloc((size_t)(ncoef + 1) * sizeof(double));
+        if (c == NULL) {
+            fail("out of memory");
+            goto done;
+        }
+        for (int64_t j = 0; j < ncoef; j++)
+            c[j] = lm[j % 2];
+    } else if (o->coeffs != NULL) {
+        if (parse_coeffs(o->coeffs, "--coeffs", &c, &ncoef))
             goto done;
     } else {
         if (o->k_pb > kmax) {
@@ -816,8 +863,11 @@ static int run(const options *o)
         goto done;
     }
     for (long long p = 0; p < o->power; p++) {
-        err = ps_filter_chebyshev(&K, 3, ncoef - 1, c, 2.0 / kmax, m.v, m.v, work, NULL,
-                                  NULL, 0);
+        if (o->taubin != NULL)
+            err = ps_filter_product(&K, 3, ncoef, c, m.v, m.v, work, NULL, NULL, 0);
+        else
+            err = ps_filter_chebyshev(&K, 3, ncoef - 1, c, 2.0 / kmax, m.v, m.v, work, NULL,
+                                      NULL, 0);
         if (err != PS_OK) {
             fail("filter: %s", ps_strerror(err));
             goto done;

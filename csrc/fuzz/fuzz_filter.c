@@ -1,9 +1,12 @@
 /* fuzz_filter.c -- libFuzzer target: ps_matvec, ps_filter_product and
  * ps_filter_chebyshev (double and float) with arbitrary coefficients (any
- * bit pattern: NaN, inf, huge), scales, degrees, signal widths, progress
- * cancellation, on an operator built from fuzzed edges.  Checks: documented
- * error codes only; x is never written; in-place and out-of-place runs give
- * the same bits; a non-finite coefficient is always reported. */
+ * bit pattern: NaN, inf, huge; now and then scaled to sum to 1, or rounded
+ * to float by ps_round_to_float), scales, degrees, signal widths, progress
+ * cancellation, on an operator built from fuzzed edges with fixed vertices.
+ * Checks: documented error codes only; x is never written; in-place and
+ * out-of-place runs give the same bits; a non-finite coefficient is always
+ * reported; rows without neighbours keep the bits of x whenever f(0) = 1
+ * (the product form, a series summing to 1); rounded factors are floats. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -36,10 +39,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static int64_t rowptr[MAXN + 1];
     static int32_t col[2 * MAXE + 1];
     static double val[2 * MAXE + 1], rowscale[MAXN], diag[MAXN];
-    static unsigned char work_b[MAXN * 8 + (2 * MAXE + 1) * 4];
+    static unsigned char work_b[8 * MAXN * 12 + MAXN * 8];
+    static unsigned char fixed[MAXN];
+    const uint8_t extra = take_u8(&in);
+    for (int64_t i = 0; i < n; i++)
+        fixed[i] = (extra & 1) && (take_u8(&in) & 7) == 0;
     int uniform;
     const int weights = (mode & 1) ? PS_WEIGHTS_INVERSE_LENGTH : PS_WEIGHTS_UNIFORM;
-    int err = ps_laplacian_from_edges(n, ne, e, v, weights, (mode >> 1) & 1, NULL, 2 * ne,
+    FUZZ_ASSERT(ps_laplacian_work_size(n, 2 * ne) <= sizeof work_b);
+    int err = ps_laplacian_from_edges(n, ne, e, v, weights, (mode >> 1) & 1, fixed, 2 * ne,
                                       work_b, sizeof work_b, rowptr, col, val, rowscale,
                                       diag, NULL, NULL, &uniform);
     if (err != PS_OK) /* coincident vertices with inverse lengths */
@@ -55,6 +63,41 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         c[j] = (mode & 8) ? take_raw_double(&in) : take_double(&in);
         if (!isfinite(c[j]) && j <= count) /* Chebyshev reads c[0..count] */
             nonfinite |= j < count ? 3 : 2; /* products read s[0..count-1] */
+    }
+    /* f(0) = 1 now and then: the coefficients read scaled to sum to 1 */
+    if ((extra & 6) == 2 && count >= 0 && !nonfinite) {
+        double sum = 0.0;
+        for (int64_t j = 0; j <= count; j++)
+            sum += c[j];
+        if (isfinite(sum) && fabs(sum) > 1e-3)
+            for (int64_t j = 0; j <= count; j++)
+                c[j] /= sum;
+        for (int64_t j = 0; j <= count; j++)
+            if (!isfinite(c[j]))
+                nonfinite |= j < count ? 3 : 2;
+    }
+    /* or the factors rounded to float (MeshLab's lambda and mu) */
+    if ((extra & 6) == 4 && count > 0) {
+        static double r[MAXDEG + 1];
+        int bad = 0;
+        for (int64_t j = 0; j < count; j++)
+            bad |= !(fabs(c[j]) < 0x1.ffffffp127);
+        err = ps_round_to_float(count, c, r);
+        FUZZ_ASSERT(err == (bad ? PS_ENONFINITE : PS_OK));
+        if (err == PS_OK) {
+            for (int64_t j = 0; j < count; j++) {
+                FUZZ_ASSERT((double)(float)r[j] == r[j]); /* a float */
+                FUZZ_ASSERT(signbit(r[j]) == signbit(c[j]));
+                /* within half a float ulp (2^-24 relative; 2^-150 below)
+                 * and the nearest one: no float lies strictly closer */
+                const double dist = fabs(r[j] - c[j]);
+                FUZZ_ASSERT(dist <= fmax(fabs(c[j]) * 0x1p-24, 0x1p-150));
+                const float up = nextafterf((float)r[j], INFINITY);
+                const float dn = nextafterf((float)r[j], -INFINITY);
+                FUZZ_ASSERT(!(fabs((double)up - c[j]) < dist) && !(fabs((double)dn - c[j]) < dist));
+            }
+            memcpy(c, r, sizeof(double) * (size_t)count);
+        }
     }
     const double alpha = (mode & 16) ? take_raw_double(&in) : take_double(&in);
     static double x[MAXN * MAXD], x0[MAXN * MAXD], y[MAXN * MAXD], y2[MAXN * MAXD];
@@ -129,6 +172,21 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
             FUZZ_ASSERT(memcmp(y, y2, sizeof(double) * (size_t)(n * d)) == 0);
         else
             FUZZ_ASSERT(memcmp(yf, yf2, sizeof(float) * (size_t)(n * d)) == 0);
+        /* empty rows keep x when f(0) = 1 */
+        int keep = kind % 2 == 0;
+        if (kind % 2 == 1) {
+            double f0 = 0.0;
+            for (int64_t j = 0; j <= count; j++)
+                f0 += c[j];
+            keep = fabs(f0 - 1.0) < 1e-12;
+        }
+        for (int64_t i = 0; i < n && keep; i++) /* y2 / yf2: ps_matvec wrote y */
+            if (rowptr[i] == rowptr[i + 1]) {
+                if (kind < 2)
+                    FUZZ_ASSERT(memcmp(y2 + i * d, x + i * d, sizeof(double) * (size_t)d) == 0);
+                else
+                    FUZZ_ASSERT(memcmp(yf2 + i * d, xf + i * d, sizeof(float) * (size_t)d) == 0);
+            }
     }
     return 0;
 }

@@ -140,7 +140,8 @@ size_t ps_laplacian_work_size(int64_t n, int64_t cap);
  *            face, except that a vertex on a boundary edge averages itself
  *            and its neighbours across boundary edges only:
  *            (Kx)_i = x_i - (x_i + sum_b x_b) / (1 + nb).  Only UNIFORM
- *            weights are accepted with MESHLAB.
+ *            weights are accepted with MESHLAB.  MeshLab's Taubin filter
+ *            also rounds lambda and mu to float: see ps_round_to_float.
  *  fixed     n flags or NULL; a non-zero flag empties row i (vertex fixed).
  *  cap       capacity of col / val (use ps_faces_entry_bound).
  * val may be NULL with UNIFORM weights, which saves its memory: rows then
@@ -240,6 +241,15 @@ int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
  * written unless it is also y.  On an argument error (PS_ENULL, PS_EINVAL,
  * PS_ENONFINITE for a coefficient or alpha) nothing is written; the signal
  * values themselves are not checked (NaN in, NaN out).
+ *
+ * Empty rows: a row with no entries and diag 0 (a fixed vertex, a vertex
+ * no face uses) is an eigenvector of K for k = 0, so the filters give it
+ * f(0) x_i.  When f(0) = 1, which the product form always has and a
+ * Chebyshev series has when |c[0] + ... + c[degree] - 1| < 1e-12 (summed in
+ * that order), such rows of y are the bits of x exactly, whatever rounding
+ * the recurrence would add (for a normalised low-pass the running sum of
+ * c_j x_i can miss x_i by an ulp).  Otherwise they get the computed f(0)
+ * x_i.  Either way the other rows are unaffected.
  */
 
 /* y = K x for (n, d) signals.  x and y must not overlap. */
@@ -249,8 +259,8 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y);
  * Product form (the lambda-mu algorithm, Fig. 3 of the paper):
  *   y = prod_{j=0}^{nsteps-1} (I - s[j] K) x
  * x (n, d) is read, y (n, d) receives the result, work is n * d scratch.
- * x may equal y.  progress may be NULL; it is called about every
- * `chunk` factors (chunk <= 0: never).
+ * x may equal y.  Empty rows come out as they went in.  progress may be
+ * NULL; it is called about every `chunk` factors (chunk <= 0: never).
  */
 int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
                       const double *s, const double *x, double *y,
@@ -318,6 +328,19 @@ int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
                             const double *c, double alpha, const float *x,
                             float *y, float *work, ps_progress_fn progress,
                             void *ctx, int64_t chunk);
+
+/*
+ * y[j] = x[j] rounded to the nearest float (ties to even) and widened back
+ * to double, j = 0 .. count-1; x may equal y.  MeshLab's Taubin filter takes
+ * lambda and mu as C floats (pymeshlab passes them so), so its results need
+ * the factors of ps_filter_product rounded this way first.  With the
+ * PS_BOUNDARY_MESHLAB operator that is the MeshLab rule of pysmooth's
+ * Python layer bit for bit, and MeshLab itself to about 1e-15 of the
+ * bounding box (docs/core.md).
+ * Errors: PS_EINVAL (count < 0), PS_ENULL, PS_ENONFINITE (a value is NaN or
+ * infinite or rounds to a float infinity; nothing is written then).
+ */
+int ps_round_to_float(int64_t count, const double *x, double *y);
 
 /* ---- fft ---- */
 

@@ -5,6 +5,7 @@
  */
 #include "pysmooth.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 #ifdef _OPENMP
@@ -25,6 +26,18 @@
 /* Signals wider than 3 are gathered PS_COLUMN_BLOCK columns at a time: one
  * sweep over a row's neighbours per block (probes of 16 columns: one). */
 #define PS_COLUMN_BLOCK 32
+
+/* A Chebyshev series whose coefficients sum to 1 within this is taken to
+ * have f(0) = 1: empty rows then keep the input's bits (the header's
+ * "Empty rows" paragraph; the Python layer used the same tolerance). */
+#define PS_UNIT_GAIN_TOL 1e-12
+
+/* Row i of K has no entries and a zero diagonal: (K x)_i = 0 for every x,
+ * so f(K) x is f(0) x_i there. */
+static inline int empty_row(const ps_operator *K, int64_t i)
+{
+    return K->rowptr[i] == K->rowptr[i + 1] && K->diag[i] == 0.0;
+}
 
 #define REAL double
 #define SUFFIX _f64
@@ -137,14 +150,24 @@ int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
     return err ? err : filter_product_f64(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
 }
 
+/* Whether empty rows keep x exactly: f(0) = sum_j c_j T_j(1) = sum_j c_j
+ * is 1 to within PS_UNIT_GAIN_TOL. */
+static int unit_gain(int64_t degree, const double *c)
+{
+    double f0 = 0.0;
+    for (int64_t j = 0; j <= degree; j++)
+        f0 += c[j];
+    return fabs(f0 - 1.0) < PS_UNIT_GAIN_TOL;
+}
+
 int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
                         const double *c, double alpha, const double *x,
                         double *y, double *work, ps_progress_fn progress,
                         void *ctx, int64_t chunk)
 {
     int err = check_chebyshev(K, d, degree, c, alpha, x, y, work);
-    return err ? err : filter_chebyshev_f64(K, d, degree, c, alpha, x, y, work, progress,
-                                            ctx, chunk);
+    return err ? err : filter_chebyshev_f64(K, d, degree, c, alpha, unit_gain(degree, c), x,
+                                            y, work, progress, ctx, chunk);
 }
 
 int ps_filter_product_f32(const ps_operator *K, int64_t d, int64_t nsteps,
@@ -162,8 +185,8 @@ int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
                             void *ctx, int64_t chunk)
 {
     int err = check_chebyshev(K, d, degree, c, alpha, x, y, work);
-    return err ? err : filter_chebyshev_f32(K, d, degree, c, alpha, x, y, work, progress,
-                                            ctx, chunk);
+    return err ? err : filter_chebyshev_f32(K, d, degree, c, alpha, unit_gain(degree, c), x,
+                                            y, work, progress, ctx, chunk);
 }
 
 size_t ps_moment_work_size(int64_t n, int64_t d)
@@ -223,6 +246,29 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
     for (int64_t b = 0; b < nb; b++) /* the blocks in order: any thread count */
         for (int64_t c = 0; c < 2 * d; c++)
             dots[c] += work[b * 2 * d + c];
+    return PS_OK;
+}
+
+/* The largest double that rounds to a finite float: FLT_MAX plus just
+ * under half its ulp (2^103); from FLT_MAX + 2^103 on, rounding to nearest
+ * (ties to even) gives infinity. */
+#define PS_FLOAT_ROUNDS_FINITE 0x1.ffffffp127
+
+int ps_round_to_float(int64_t count, const double *x, double *y)
+{
+    if (count < 0)
+        return PS_EINVAL;
+    if (count > 0 && (x == NULL || y == NULL))
+        return PS_ENULL;
+    for (int64_t j = 0; j < count; j++)
+        if (!(fabs(x[j]) < PS_FLOAT_ROUNDS_FINITE))
+            return PS_ENONFINITE; /* NaN, infinite, or rounds to infinity */
+    for (int64_t j = 0; j < count; j++) {
+        /* a double beyond FLT_MAX is outside float's range (undefined in
+         * C), though it rounds to FLT_MAX */
+        const double a = fabs(x[j]) > FLT_MAX ? copysign((double)FLT_MAX, x[j]) : x[j];
+        y[j] = (double)(float)a;
+    }
     return PS_OK;
 }
 

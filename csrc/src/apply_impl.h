@@ -6,6 +6,12 @@
  * Every kernel is one pass over the rows: for row i it gathers the
  * neighbour values, forms (K x)_i and writes its outputs for row i only, so
  * each degree of a filter costs one sweep over the operator and the signal.
+ *
+ * Empty rows (empty_row in apply.c) are copied instead of computed when the
+ * filter's f(0) is 1 (`keep`; always for the product form): their values in
+ * every term of the recurrence, and in the result, are then the bits of x.
+ * Their neighbours see the same sums either way (x - s (+-0) is x but for
+ * the sign of a zero, which no sum starting from +0 can tell).
  */
 #define PS_CAT2(a, b) a##b
 #define PS_CAT(a, b) PS_CAT2(a, b)
@@ -78,13 +84,24 @@ static inline void FN(gather3)(const ps_operator *K, int64_t i, const REAL *x,
 }
 
 
-/* One lambda-mu factor: y = x - s K x. */
+/* Row i of y is row i of x (d values). */
+static inline void FN(copy_row)(int64_t d, int64_t i, const REAL *x, REAL *y)
+{
+    for (int64_t c = 0; c < d; c++)
+        y[i * d + c] = x[i * d + c];
+}
+
+/* One lambda-mu factor: y = x - s K x; empty rows are copied. */
 static void FN(product_step)(const ps_operator *K, int64_t d, double s,
                              const REAL *x, REAL *y)
 {
     if (d == 3) {
         PS_PARALLEL_FOR(K->n)
         for (int64_t i = 0; i < K->n; i++) {
+            if (empty_row(K, i)) {
+                FN(copy_row)(3, i, x, y);
+                continue;
+            }
             const double di = K->diag[i];
             double g[3];
             FN(gather3)(K, i, x, &g[0], &g[1], &g[2]);
@@ -97,6 +114,10 @@ static void FN(product_step)(const ps_operator *K, int64_t d, double s,
     }
     PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
+        if (empty_row(K, i)) {
+            FN(copy_row)(d, i, x, y);
+            continue;
+        }
         const double di = K->diag[i];
         double sum[PS_COLUMN_BLOCK];
         for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
@@ -113,13 +134,18 @@ static void FN(product_step)(const ps_operator *K, int64_t d, double s,
 }
 
 /* One Chebyshev degree, fused: with S = I - alpha K,
- *   t_new = 2 S t1 - t0   (written over t0),   acc += c t_new. */
+ *   t_new = 2 S t1 - t0   (written over t0),   acc += c t_new.
+ * keep: empty rows take t_new = t1 and leave acc as it is. */
 static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
-                               double c, const REAL *t1, REAL *t0, REAL *acc)
+                               double c, int keep, const REAL *t1, REAL *t0, REAL *acc)
 {
     if (d == 3) {
         PS_PARALLEL_FOR(K->n)
         for (int64_t i = 0; i < K->n; i++) {
+            if (keep && empty_row(K, i)) {
+                FN(copy_row)(3, i, t1, t0);
+                continue;
+            }
             const double di = K->diag[i];
             double g[3];
             FN(gather3)(K, i, t1, &g[0], &g[1], &g[2]);
@@ -136,6 +162,10 @@ static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
     }
     PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
+        if (keep && empty_row(K, i)) {
+            FN(copy_row)(d, i, t1, t0);
+            continue;
+        }
         const double di = K->diag[i];
         double sum[PS_COLUMN_BLOCK];
         for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
@@ -154,13 +184,19 @@ static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
     }
 }
 
-/* First Chebyshev degree: t1 = S t0, acc = c0 t0 + c1 t1. */
+/* First Chebyshev degree: t1 = S t0, acc = c0 t0 + c1 t1.
+ * keep: empty rows take t1 = t0 and acc = t0. */
 static void FN(chebyshev_first)(const ps_operator *K, int64_t d, double alpha,
-                                double cz, double c1, const REAL *t0,
+                                double cz, double c1, int keep, const REAL *t0,
                                 REAL *t1, REAL *acc)
 {
     PS_PARALLEL_FOR(K->n)
     for (int64_t i = 0; i < K->n; i++) {
+        if (keep && empty_row(K, i)) {
+            FN(copy_row)(d, i, t0, t1);
+            FN(copy_row)(d, i, t0, acc);
+            continue;
+        }
         const double di = K->diag[i];
         double sum[PS_COLUMN_BLOCK];
         for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
@@ -214,24 +250,31 @@ static int FN(filter_product)(const ps_operator *K, int64_t d, int64_t nsteps,
     return PS_OK;
 }
 
+/* keep: f(0) = 1, empty rows of y are those of x (see the top). */
 static int FN(filter_chebyshev)(const ps_operator *K, int64_t d,
                                 int64_t degree, const double *c, double alpha,
-                                const REAL *x, REAL *y, REAL *work,
+                                int keep, const REAL *x, REAL *y, REAL *work,
                                 ps_progress_fn progress, void *ctx,
                                 int64_t chunk)
 {
     const int64_t nd = K->n * d;
     REAL *t0 = work, *t1 = work + nd;
     if (degree == 0) {
-        PS_PARALLEL_FOR(nd / 4)
-        for (int64_t k = 0; k < nd; k++)
-            y[k] = (REAL)(c[0] * x[k]);
+        PS_PARALLEL_FOR(K->n)
+        for (int64_t i = 0; i < K->n; i++) {
+            if (keep && empty_row(K, i)) {
+                FN(copy_row)(d, i, x, y); /* a no-op in place */
+                continue;
+            }
+            for (int64_t k = i * d; k < (i + 1) * d; k++)
+                y[k] = (REAL)(c[0] * x[k]);
+        }
         return PS_OK;
     }
     memcpy(t0, x, (size_t)nd * sizeof(REAL)); /* y may alias x */
-    FN(chebyshev_first)(K, d, alpha, c[0], c[1], t0, t1, y);
+    FN(chebyshev_first)(K, d, alpha, c[0], c[1], keep, t0, t1, y);
     for (int64_t j = 2; j <= degree; j++) {
-        FN(chebyshev_step)(K, d, alpha, c[j], t1, t0, y);
+        FN(chebyshev_step)(K, d, alpha, c[j], keep, t1, t0, y);
         REAL *t = t0; t0 = t1; t1 = t; /* newest term becomes t1 */
         if (progress != NULL && chunk > 0 && (j % chunk == 0 || j == degree))
             if (progress(ctx, j, degree))

@@ -688,6 +688,208 @@ static void test_filters(check_state *st)
     CHECK(st, ps_matvec(&E, 3, x, y) == PS_OK);
 }
 
+
+/* A windowed (Hamming) Fourier low-pass of the given degree, scaled to
+ * f(0) = sum c = 1 as ps_smooth scales it: the sum is 1 only to rounding. */
+static void lowpass(int64_t degree, double *c)
+{
+    const double pi = 3.14159265358979323846, theta = acos(1.0 - 2.0 * 0.1 / 2.0);
+    double dc = 0.0;
+    for (int64_t j = 0; j <= degree; j++) {
+        const double w = 0.54 + 0.46 * cos((double)j * pi / (double)(degree + 1));
+        c[j] = w * (j == 0 ? theta / pi : 2.0 * sin((double)j * theta) / ((double)j * pi));
+        dc += c[j];
+    }
+    for (int64_t j = 0; j <= degree; j++)
+        c[j] /= dc;
+}
+
+/* What the Chebyshev recurrence gives an empty row without the exact
+ * rule: T_j(1) x = x, summed as c_0 x + c_1 x + ... (double and float). */
+static double running_sum(int64_t degree, const double *c, double x)
+{
+    if (degree == 0)
+        return c[0] * x;
+    double acc = c[0] * x + c[1] * x;
+    for (int64_t j = 2; j <= degree; j++)
+        acc = acc + c[j] * x;
+    return acc;
+}
+
+static float running_sum_f(int64_t degree, const double *c, float x)
+{
+    if (degree == 0)
+        return (float)(c[0] * x);
+    float acc = (float)(c[0] * x + c[1] * (double)x);
+    for (int64_t j = 2; j <= degree; j++)
+        acc = (float)(acc + c[j] * (double)x);
+    return acc;
+}
+
+/*
+ * Rows with no neighbours -- vertex 4, which no face uses, vertex 1, fixed,
+ * and with the FIXED rule every vertex of the square -- keep the bits of the
+ * input through the product filter and through a Chebyshev filter with
+ * f(0) = 1, in double and float, for every signal width (the kernels' d = 3
+ * and column-block paths), in place and out of place, -0.0 included.  A
+ * series with f(0) != 1 gives them the computed f(0) x_i.  The test first
+ * shows that the plain recurrence would not have been exact here.
+ */
+static void test_empty_rows_exact(check_state *st)
+{
+    enum { DEG = 20, MAXD = 33, N = 5 };
+    static const double special[] = {0.1, -0.0, 0.7, 1e-300, -2.5e7, 0.3, 123.456, -1.0 / 3.0};
+    const int ns = (int)(sizeof special / sizeof special[0]);
+    double c[DEG + 1], c_off[DEG + 1];
+    lowpass(DEG, c);
+    for (int j = 0; j <= DEG; j++)
+        c_off[j] = c[j] * (1.0 + 1e-9); /* f(0) = 1 + 1e-9: not kept */
+    int naive_moves = 0, naive_moves_f = 0;
+    for (int k = 0; k < ns; k++) {
+        naive_moves |= memcmp(&(double){running_sum(DEG, c, special[k])}, &special[k],
+                              sizeof(double)) != 0;
+        const float xf = (float)special[k];
+        naive_moves_f |= memcmp(&(float){running_sum_f(DEG, c, xf)}, &xf, sizeof(float)) != 0;
+    }
+    CHECK(st, naive_moves && naive_moves_f); /* the plain sums miss x by an ulp */
+
+    const double s[8] = {0.5, -0.53, 0.5, -0.53, 0.5, -0.53, 0.5, -0.53};
+    const int64_t degrees[] = {0, 1, 2, DEG}, steps[] = {0, 1, 7, 8};
+    const int64_t widths[] = {1, 2, 3, 4, 5, 11, 33};
+    unsigned char fixed[N] = {0, 1, 0, 0, 0};
+    for (int rule = 0; rule < 3; rule++) {
+        op o;
+        const int weights = rule == 1 ? PS_WEIGHTS_COTANGENT : PS_WEIGHTS_UNIFORM;
+        const int boundary = rule == 2 ? PS_BOUNDARY_FIXED : PS_BOUNDARY_GRAPH;
+        CHECK(st, build_sq(&o, weights, boundary, rule == 2 ? NULL : fixed) == PS_OK);
+        if (rule == 0)
+            o.K.val = NULL; /* uniform: rowscale only */
+        int empty[N];
+        for (int i = 0; i < N; i++)
+            empty[i] = o.rowptr[i] == o.rowptr[i + 1];
+        CHECK(st, empty[1] && empty[4] && !empty[0] == (rule != 2));
+        for (size_t wi = 0; wi < sizeof widths / sizeof widths[0]; wi++) {
+            const int64_t d = widths[wi], nd = N * d;
+            double x[N * MAXD], y[N * MAXD], z[N * MAXD], w[2 * N * MAXD];
+            float xf[N * MAXD], yf[N * MAXD], zf[N * MAXD], wf[2 * N * MAXD];
+            fill(x, nd, 0.1 * (double)d);
+            for (int64_t k = 0; k < nd; k++)
+                if (empty[k / d])
+                    x[k] = special[k % ns];
+            for (int64_t k = 0; k < nd; k++)
+                xf[k] = (float)x[k];
+            for (int t = 0; t < 4; t++) {
+                /* product: nsteps factors; Chebyshev: degree with f(0) = 1 */
+                int ok = 1, okf = 1, same = 1, samef = 1;
+                for (int kind = 0; kind < 2; kind++) {
+                    if (kind == 0) {
+                        ok &= ps_filter_product(&o.K, d, steps[t], s, x, y, w, NULL, NULL, 0) == 0;
+                        memcpy(z, x, (size_t)nd * sizeof(double));
+                        ok &= ps_filter_product(&o.K, d, steps[t], s, z, z, w, NULL, NULL, 0) == 0;
+                        okf &= ps_filter_product_f32(&o.K, d, steps[t], s, xf, yf, wf, NULL, NULL,
+                                                     0) == 0;
+                        memcpy(zf, xf, (size_t)nd * sizeof(float));
+                        okf &= ps_filter_product_f32(&o.K, d, steps[t], s, zf, zf, wf, NULL, NULL,
+                                                     0) == 0;
+                    } else {
+                        double cd[DEG + 1];
+                        memcpy(cd, c, sizeof cd);
+                        if (degrees[t] < DEG) { /* a shorter series, renormalised */
+                            double sum = 0.0;
+                            for (int64_t j = 0; j <= degrees[t]; j++)
+                                sum += cd[j];
+                            for (int64_t j = 0; j <= degrees[t]; j++)
+                                cd[j] /= sum;
+                        }
+                        ok &= ps_filter_chebyshev(&o.K, d, degrees[t], cd, 0.9, x, y, w, NULL,
+                                                  NULL, 0) == 0;
+                        memcpy(z, x, (size_t)nd * sizeof(double));
+                        ok &= ps_filter_chebyshev(&o.K, d, degrees[t], cd, 0.9, z, z, w, NULL,
+                                                  NULL, 0) == 0;
+                        okf &= ps_filter_chebyshev_f32(&o.K, d, degrees[t], cd, 0.9, xf, yf, wf,
+                                                       NULL, NULL, 0) == 0;
+                        memcpy(zf, xf, (size_t)nd * sizeof(float));
+                        okf &= ps_filter_chebyshev_f32(&o.K, d, degrees[t], cd, 0.9, zf, zf, wf,
+                                                       NULL, NULL, 0) == 0;
+                    }
+                    CHECK(st, ok && okf);
+                    same &= memcmp(y, z, (size_t)nd * sizeof(double)) == 0;
+                    samef &= memcmp(yf, zf, (size_t)nd * sizeof(float)) == 0;
+                    int exact = 1, exactf = 1, moved = 0;
+                    for (int i = 0; i < N; i++) {
+                        if (empty[i]) {
+                            exact &= memcmp(y + i * d, x + i * d, (size_t)d * sizeof(double)) == 0;
+                            exactf &= memcmp(yf + i * d, xf + i * d, (size_t)d * sizeof(float)) == 0;
+                        } else {
+                            for (int64_t k = 0; k < d; k++)
+                                moved |= y[i * d + k] != x[i * d + k];
+                        }
+                    }
+                    CHECK(st, exact && exactf);
+                    /* the other rows were smoothed (one factor or degree at least) */
+                    CHECK(st, moved || rule == 2 || (kind == 0 ? steps[t] : degrees[t]) == 0);
+                }
+                CHECK(st, same && samef);
+            }
+            /* f(0) = 1 + 1e-9: the empty rows get the computed f(0) x_i */
+            CHECK(st, ps_filter_chebyshev(&o.K, d, DEG, c_off, 0.9, x, y, w, NULL, NULL, 0) == 0);
+            CHECK(st, ps_filter_chebyshev_f32(&o.K, d, DEG, c_off, 0.9, xf, yf, wf, NULL, NULL,
+                                              0) == 0);
+            int computed = 1, computedf = 1;
+            for (int64_t k = 0; k < nd; k++)
+                if (empty[k / d] && x[k] != 0.0) { /* the sign of a zero is not kept */
+                    const double r = running_sum(DEG, c_off, x[k]);
+                    const float rf = running_sum_f(DEG, c_off, xf[k]);
+                    computed &= memcmp(&y[k], &r, sizeof r) == 0;
+                    computedf &= memcmp(&yf[k], &rf, sizeof rf) == 0;
+                }
+            CHECK(st, computed && computedf);
+            /* degree 0: c_0 = 1 + 1e-13 counts as 1, c_0 = 0.5 does not */
+            const double one[1] = {1.0 + 1e-13}, half[1] = {0.5};
+            CHECK(st, ps_filter_chebyshev(&o.K, d, 0, one, 0.9, x, y, NULL, NULL, NULL, 0) == 0);
+            int kept = 1, scaled = 1;
+            for (int64_t k = 0; k < nd; k++)
+                kept &= empty[k / d] ? memcmp(&y[k], &x[k], sizeof(double)) == 0
+                                     : y[k] == one[0] * x[k];
+            CHECK(st, ps_filter_chebyshev(&o.K, d, 0, half, 0.9, x, y, NULL, NULL, NULL, 0) == 0);
+            for (int64_t k = 0; k < nd; k++)
+                scaled &= y[k] == 0.5 * x[k];
+            CHECK(st, kept && scaled);
+        }
+    }
+}
+
+/* ps_round_to_float: round to nearest float, ties to even, back to double. */
+static void test_round_to_float(check_state *st)
+{
+    const double x[] = {0.5, -0.53, 0.1, -0.0, 1e-50, 1e-40, 1.0 + 0x1p-24, 1.0 + 0x3p-24,
+                        FLT_MAX, -(FLT_MAX + 0x1p102), 0x1.fffffefffffffp127};
+    const double want[] = {0.5, (double)-0.53f, (double)0.1f, -0.0, 0.0, (double)1e-40f, 1.0,
+                           1.0 + 0x1p-22, FLT_MAX, -FLT_MAX, FLT_MAX};
+    enum { K = sizeof x / sizeof x[0] };
+    double y[K];
+    CHECK(st, ps_round_to_float(K, x, y) == PS_OK);
+    for (int k = 0; k < K; k++)
+        CHECK(st, memcmp(&y[k], &want[k], sizeof(double)) == 0);
+    CHECK(st, y[1] != -0.53 && signbit(y[3]));
+    /* in place, and the float rounding of a float is itself */
+    double z[K];
+    memcpy(z, x, sizeof z);
+    CHECK(st, ps_round_to_float(K, z, z) == PS_OK && memcmp(z, y, sizeof z) == 0);
+    CHECK(st, ps_round_to_float(K, y, z) == PS_OK && memcmp(z, y, sizeof z) == 0);
+    /* values that are or become infinite: an error, nothing written */
+    const double bad[] = {NAN, INFINITY, -INFINITY, FLT_MAX + 0x1p103, -0x1p200, DBL_MAX};
+    for (int b = 0; b < 6; b++) {
+        double in[3] = {0.25, bad[b], 0.75}, out[3] = {-7, -7, -7};
+        CHECK(st, ps_round_to_float(3, in, out) == PS_ENONFINITE);
+        CHECK(st, out[0] == -7 && out[1] == -7 && out[2] == -7);
+    }
+    CHECK(st, ps_round_to_float(-1, x, y) == PS_EINVAL);
+    CHECK(st, ps_round_to_float(1, NULL, y) == PS_ENULL);
+    CHECK(st, ps_round_to_float(1, x, NULL) == PS_ENULL);
+    CHECK(st, ps_round_to_float(0, NULL, NULL) == PS_OK);
+}
+
 int main(void)
 {
     check_state st = {0, 0};
@@ -701,5 +903,7 @@ int main(void)
     test_operator_check(&st);
     test_matvec(&st);
     test_filters(&st);
+    test_empty_rows_exact(&st);
+    test_round_to_float(&st);
     return check_summary(&st, "C API tests");
 }

@@ -305,7 +305,7 @@ static void test_kernels(check_state *st)
     CHECK(st, ps_filter_chebyshev_f32(&b.K, d, 4, c, alpha, xf, yf, wf, NULL, NULL, 0) == PS_OK);
     for (int k = 0; k < 8; k++)
         CHECK_CLOSE(st, yf[k], ref[k], 1e-5);
-    /* the fixed vertex keeps c(0)-scaled values: sum c_j T_j(1) = sum c */
+    /* the fixed vertex gets f(0) x = (sum c) x: f(0) = 0.3 is not 1, so not x */
     CHECK_CLOSE(st, y[2 * d], 0.3 * x[2 * d] * (0.3 - 0.2 + 0.15 + 0.1 - 0.05) / 0.3, 1e-14);
     /* errors */
     CHECK(st, ps_filter_chebyshev(&b.K, d, -1, c, alpha, x, y, work, NULL, NULL, 0) == PS_EINVAL);
