@@ -774,33 +774,37 @@ static int run(const options *o)
         fail("faces: %s", ps_strerror(err));
         goto done;
     }
-    size_t wsize = ps_laplacian_work_size(m.nv, cap);
+    size_t wsize = ps_laplacian_work_size(m.nv);
+    const size_t check_size = ps_operator_check_work_size(m.nv);
     rowptr = malloc((size_t)(m.nv + 1) * sizeof(int64_t));
     col = malloc((size_t)(cap + 1) * sizeof(int32_t));
     val = malloc((size_t)(cap + 1) * sizeof(double));
     rowscale = malloc((size_t)m.nv * sizeof(double));
     diag = malloc((size_t)m.nv * sizeof(double));
-    bwork = malloc(wsize + 1);
+    bwork = malloc((wsize > check_size ? wsize : check_size) + 1);
     if (!rowptr || !col || !val || !rowscale || !diag || !bwork) {
         fail("out of memory");
         goto done;
     }
-    int uniform;
-    err = ps_laplacian_from_faces(m.nv, &faces, m.v, weights, boundary, NULL, cap, bwork,
-                                  wsize, rowptr, col, val, rowscale, diag, NULL, NULL,
-                                  &uniform);
+    ps_build_options opt;
+    ps_build_options_init(&opt);
+    opt.weights = weights;
+    opt.boundary = boundary;
+    opt.vertices = m.v;
+    ps_build_output out = {rowptr, col, val, cap, rowscale, diag, NULL, NULL, 0, 0, 0};
+    err = ps_laplacian_from_faces(m.nv, &faces, &opt, bwork, wsize, &out);
     if (err != PS_OK) {
         fail("cannot build the %s Laplacian of %s: %s", o->weights, o->input,
              ps_strerror(err));
         goto done;
     }
-    free(bwork);
-    bwork = NULL;
-    ps_operator K = {m.nv, rowptr, col, uniform ? NULL : val, rowscale, diag};
-    if ((err = ps_operator_check(&K)) != PS_OK) {
+    ps_operator K = {m.nv, rowptr, col, out.uniform ? NULL : val, rowscale, diag};
+    if ((err = ps_operator_check(&K, bwork, check_size)) != PS_OK) {
         fail("invalid operator: %s", ps_strerror(err));
         goto done;
     }
+    free(bwork);
+    bwork = NULL;
 
     double kmax = o->kmax;
     if (o->kmax_auto) { /* Gershgorin: max_i |s_i| + sum_j |w_ij| */

@@ -74,7 +74,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         ps_fft_plan *plan;
         FUZZ_ASSERT(ps_fft_plan_create(n, PS_FFT_REAL, &plan) == PS_OK);
         size_t ws = ps_bspline_prefilter_fft_work_size(plan);
-        double *work = malloc((ws + 1) * sizeof(double));
+        double *work = malloc(ws + sizeof(double)); /* bytes */
         FUZZ_ASSERT(work != NULL);
         memcpy(coef2, dat, sizeof(double) * (size_t)(outer * n * inner));
         err = ps_bspline_prefilter_fft(plan, degree, outer, inner, coef2, work, ws);

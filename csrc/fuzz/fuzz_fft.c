@@ -30,7 +30,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_ASSERT(err == PS_OK && plan != NULL);
     FUZZ_ASSERT(ps_fft_plan_length(plan) == n);
     size_t wsize = ps_fft_work_size(plan);
-    double *work = malloc((wsize + 1) * sizeof(double));
+    double *work = malloc(wsize + sizeof(double)); /* bytes */
     FUZZ_ASSERT(work != NULL);
     const int64_t outer = 1 + take_below(&in, MAXBATCH), inner = 1 + take_below(&in, MAXBATCH);
     const int axis_first = take_u8(&in) & 1; /* layout (outer, n, inner) or (outer, inner, n) */

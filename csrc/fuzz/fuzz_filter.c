@@ -44,16 +44,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const uint8_t extra = take_u8(&in);
     for (int64_t i = 0; i < n; i++)
         fixed[i] = (extra & 1) && (take_u8(&in) & 7) == 0;
-    int uniform;
     const int weights = (mode & 1) ? PS_WEIGHTS_INVERSE_LENGTH : PS_WEIGHTS_UNIFORM;
-    FUZZ_ASSERT(ps_laplacian_work_size(n, 2 * ne) <= sizeof work_b);
-    int err = ps_laplacian_from_edges(n, ne, e, v, weights, (mode >> 1) & 1, fixed, 2 * ne,
-                                      work_b, sizeof work_b, rowptr, col, val, rowscale,
-                                      diag, NULL, NULL, &uniform);
+    ps_build_options opt = {weights, (mode >> 1) & 1, v, fixed, 0};
+    ps_build_output out = {rowptr, col, val, 2 * ne, rowscale, diag, NULL, NULL, 0, 0, 0};
+    FUZZ_ASSERT(ps_laplacian_work_size(n) <= sizeof work_b);
+    int err = ps_laplacian_from_edges(n, ne, e, &opt, work_b, sizeof work_b, &out);
     if (err != PS_OK) /* coincident vertices with inverse lengths */
         return 0;
-    ps_operator K = {n, rowptr, col, (uniform && (mode & 4)) ? NULL : val, rowscale, diag};
-    FUZZ_ASSERT(ps_operator_check(&K) == PS_OK);
+    ps_operator K = {n, rowptr, col, (out.uniform && (mode & 4)) ? NULL : val, rowscale, diag};
+    static int32_t marks[MAXN];
+    FUZZ_ASSERT(ps_operator_check(&K, marks, sizeof marks) == PS_OK);
 
     const int64_t d = 1 + take_below(&in, MAXD);
     int64_t count = (int64_t)(int8_t)take_u8(&in) % (MAXDEG + 1); /* may be negative */

@@ -1,9 +1,12 @@
 /* fuzz_operator.c -- libFuzzer target: ps_laplacian_from_faces and
  * ps_laplacian_from_edges on arbitrary face / edge arrays (indices out of
  * range, negative, repeated; empty, huge and degenerate faces; NaN / inf /
- * coincident vertices; fixed flags; every weight and boundary rule), with
- * arbitrary capacities.  On success the operator must satisfy the documented
- * invariants; on failure the code must be one of the documented ones. */
+ * coincident vertices; fixed flags; every weight and boundary rule; stray
+ * option flags), with arbitrary capacities.  On success the operator must
+ * satisfy the documented invariants and the counts of ps_build_output must
+ * match it; on failure the code must be one of the documented ones and the
+ * counts untouched.  Then ps_operator_check on the operator with one entry
+ * changed must agree with a plain quadratic check. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -12,16 +15,52 @@
 #define MAXN 48
 #define MAXVERT 512
 
+static int32_t marks[MAXN];
+
+/* What ps_operator_check must return, found the slow way: rows first, then
+ * the entries in order, each compared with the earlier ones of its row. */
+static int plain_check(const ps_operator *K)
+{
+    if (K->rowptr[0] != 0)
+        return PS_EINVAL;
+    for (int64_t i = 0; i < K->n; i++) {
+        if (K->rowptr[i + 1] < K->rowptr[i])
+            return PS_EINVAL;
+        if (!isfinite(K->diag[i]))
+            return PS_ENONFINITE;
+        if (K->val == NULL && !isfinite(K->rowscale[i]))
+            return PS_ENONFINITE;
+    }
+    for (int64_t i = 0; i < K->n; i++)
+        for (int64_t k = K->rowptr[i]; k < K->rowptr[i + 1]; k++) {
+            if (K->col[k] < 0 || K->col[k] >= K->n)
+                return PS_EINDEX;
+            if (K->val != NULL && !isfinite(K->val[k]))
+                return PS_ENONFINITE;
+            if (K->col[k] == i)
+                return PS_EINVAL;
+            for (int64_t l = K->rowptr[i]; l < k; l++)
+                if (K->col[l] == K->col[k])
+                    return PS_EINVAL;
+        }
+    return PS_OK;
+}
+
 static void check_operator(int64_t n, const int64_t *rowptr, const int32_t *col,
                            const double *val, const double *rowscale, const double *diag,
-                           const double *mass, const unsigned char *bflag, int uniform,
-                           int64_t cap, int weights, int boundary)
+                           const double *mass, const unsigned char *bflag,
+                           const ps_build_output *out, int weights, int boundary)
 {
-    FUZZ_ASSERT(rowptr[0] == 0 && rowptr[n] <= cap);
+    const int uniform = out->uniform;
+    FUZZ_ASSERT(rowptr[0] == 0 && rowptr[n] <= out->capacity && out->nnz == rowptr[n]);
+    int64_t nempty = 0;
+    for (int64_t i = 0; i < n; i++)
+        nempty += rowptr[i + 1] == rowptr[i];
+    FUZZ_ASSERT(out->nempty == nempty);
     ps_operator K = {n, rowptr, col, uniform ? NULL : val, rowscale, diag};
-    FUZZ_ASSERT(ps_operator_check(&K) == PS_OK);
+    FUZZ_ASSERT(ps_operator_check(&K, marks, sizeof marks) == PS_OK);
     ps_operator Kv = {n, rowptr, col, val, rowscale, diag};
-    FUZZ_ASSERT(ps_operator_check(&Kv) == PS_OK);
+    FUZZ_ASSERT(ps_operator_check(&Kv, marks, sizeof marks) == PS_OK);
     for (int64_t i = 0; i < n; i++) {
         FUZZ_ASSERT(rowptr[i + 1] >= rowptr[i]);
         FUZZ_ASSERT(bflag[i] <= 1);
@@ -75,6 +114,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const int with_fixed = (mode >> 5) & 1, with_outputs = !((mode >> 6) & 1);
     const int same_size = (mode >> 7) & 1; /* every face as large as the first */
     const int64_t n = take_below(&in, MAXN + 1);
+    const unsigned int flags = take_u8(&in) == 0xff ? 1u << take_below(&in, 32) : 0u;
 
     static double v[3 * MAXN];
     for (int64_t k = 0; k < 3 * n; k++)
@@ -134,27 +174,27 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     static unsigned char bflag[MAXN];
     /* the scratch of up to 8 build threads: T n (int64 + int32) + n int64 */
     static unsigned char work[8 * MAXN * 12 + MAXN * 8];
-    size_t wsize = ps_laplacian_work_size(n, cap);
+    size_t wsize = ps_laplacian_work_size(n);
     FUZZ_ASSERT(wsize <= sizeof work);
     if ((squeeze & 15) == 1 && wsize > 0)
         wsize--;
-    int uniform = -1;
+    ps_build_options opt = {weights, boundary, v, with_fixed ? fixed : NULL, flags};
+    ps_build_output out = {rowptr, col, val, cap, rowscale, diag, with_outputs ? mass : NULL,
+                           with_outputs ? bflag : NULL, -1, -1, -1};
     int err;
     if (use_edges)
-        err = ps_laplacian_from_edges(n, nidx / 2, nidx ? idx : NULL, v, weights, boundary,
-                                      with_fixed ? fixed : NULL, cap, work, wsize, rowptr,
-                                      col, val, rowscale, diag, with_outputs ? mass : NULL,
-                                      with_outputs ? bflag : NULL, &uniform);
+        err = ps_laplacian_from_edges(n, nidx / 2, nidx ? idx : NULL, &opt, work, wsize, &out);
     else
-        err = ps_laplacian_from_faces(n, &faces, v, weights, boundary,
-                                      with_fixed ? fixed : NULL, cap, work, wsize, rowptr,
-                                      col, val, rowscale, diag, with_outputs ? mass : NULL,
-                                      with_outputs ? bflag : NULL, &uniform);
+        err = ps_laplacian_from_faces(n, &faces, &opt, work, wsize, &out);
     FUZZ_ASSERT(documented(err));
+    if (flags != 0)
+        FUZZ_ASSERT(err == PS_EINVAL);
+    if (err != PS_OK)
+        FUZZ_ASSERT(out.nnz == -1 && out.nempty == -1 && out.uniform == -1);
     if (err == PS_OK && with_outputs) {
-        FUZZ_ASSERT(uniform == 0 || uniform == 1);
-        check_operator(n, rowptr, col, val, rowscale, diag, mass, bflag, uniform, cap,
-                       weights, boundary);
+        FUZZ_ASSERT(out.uniform == 0 || out.uniform == 1);
+        check_operator(n, rowptr, col, val, rowscale, diag, mass, bflag, &out, weights,
+                       boundary);
         /* deterministic: a second build gives the same bits; faces of one
          * size are given the second time by their arity, without offsets */
         int64_t arity = nfaces > 0 ? fstart[1] : 0;
@@ -166,18 +206,37 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         static int64_t rowptr2[MAXN + 1];
         static int32_t col2[2 * MAXVERT + 1];
         static double val2[2 * MAXVERT + 1], rs2[MAXN], diag2[MAXN];
+        ps_build_output out2 = {rowptr2, col2, val2, cap, rs2, diag2, NULL, NULL, -1, -1, -1};
         int err2 = use_edges
-            ? ps_laplacian_from_edges(n, nidx / 2, nidx ? idx : NULL, v, weights, boundary,
-                                      with_fixed ? fixed : NULL, cap, work, wsize, rowptr2,
-                                      col2, val2, rs2, diag2, NULL, NULL, NULL)
-            : ps_laplacian_from_faces(n, again, v, weights, boundary,
-                                      with_fixed ? fixed : NULL, cap, work, wsize, rowptr2,
-                                      col2, val2, rs2, diag2, NULL, NULL, NULL);
+            ? ps_laplacian_from_edges(n, nidx / 2, nidx ? idx : NULL, &opt, work, wsize, &out2)
+            : ps_laplacian_from_faces(n, again, &opt, work, wsize, &out2);
         FUZZ_ASSERT(err2 == PS_OK);
+        FUZZ_ASSERT(out2.nnz == out.nnz && out2.nempty == out.nempty &&
+                    out2.uniform == out.uniform);
         FUZZ_ASSERT(memcmp(rowptr, rowptr2, (size_t)(n + 1) * sizeof(int64_t)) == 0);
         FUZZ_ASSERT(memcmp(col, col2, (size_t)rowptr[n] * sizeof(int32_t)) == 0);
         FUZZ_ASSERT(memcmp(val, val2, (size_t)rowptr[n] * sizeof(double)) == 0);
         FUZZ_ASSERT(memcmp(diag, diag2, (size_t)n * sizeof(double)) == 0);
+
+        /* one entry changed (a column anywhere in -1 .. n, or a weight
+         * made NaN): ps_operator_check finds what the plain check finds */
+        if (rowptr[n] > 0) {
+            const int64_t k = take_below(&in, rowptr[n]);
+            const uint8_t what = take_u8(&in);
+            const int32_t old_col = col[k];
+            const double old_val = val[k];
+            if (what < 200)
+                col[k] = (int32_t)take_below(&in, n + 2) - 1;
+            else
+                val[k] = NAN;
+            ps_operator M = {n, rowptr, col, val, rowscale, diag};
+            FUZZ_ASSERT(ps_operator_check(&M, marks, sizeof marks) == plain_check(&M));
+            if (n > 0)
+                FUZZ_ASSERT(ps_operator_check(&M, marks, ps_operator_check_work_size(n) - 1)
+                            == PS_ECAPACITY);
+            col[k] = old_col;
+            val[k] = old_val;
+        }
     }
     return 0;
 }

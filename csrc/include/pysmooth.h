@@ -10,8 +10,13 @@
  *  - Every function returns an int error code: PS_OK (0) or one of the
  *    PS_E* codes; ps_strerror() turns a code into a sentence.  Nothing
  *    aborts, nothing prints.
- *  - All buffers are owned by the caller.  Sizes are given in elements.
- *    No function keeps a pointer after it returns.
+ *  - All buffers are owned by the caller.  Array lengths and capacities
+ *    are given in elements.  Scratch buffers are `void *work, size_t
+ *    work_bytes` and every *_work_size function counts bytes; a scratch
+ *    buffer needs no initialisation, only the alignment malloc gives (that
+ *    of double and int64_t).  (The filters' work is not such a scratch but
+ *    a second signal, typed and shaped like x.)  No function keeps a
+ *    pointer after it returns.
  *  - There is no global mutable state: every function is reentrant and
  *    thread-safe as long as two threads do not write the same buffer.
  *  - Signals are row-major (n, d) arrays of doubles: row i holds the d
@@ -118,21 +123,17 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound);
  * Size in bytes of the scratch buffer ps_laplacian_from_faces and
  * ps_laplacian_from_edges want for n vertices, to build with all the
  * threads the calling thread would use (T <= 8, see ps_set_num_threads):
- * T * n * 12 + n * 8 (rows are merged in place, so the capacity cap, which
- * must be >= 0, does not enter).  A smaller buffer makes the build use
- * fewer threads; one thread needs n * 20 (less is PS_ECAPACITY).  The
- * result is bitwise the same for every thread count.
- * 0 for negative arguments; SIZE_MAX when the size does not fit in size_t
- * (no buffer is that large, so the builders then fail with PS_ECAPACITY).
- * The scratch needs no initialisation and no particular alignment beyond
- * that of int64_t.
+ * T * n * 12 + n * 8 (rows are merged in place, so the entry capacity does
+ * not enter).  A smaller buffer makes the build use fewer threads; one
+ * thread needs n * 20 (less is PS_ECAPACITY).  The result is bitwise the
+ * same for every thread count.
+ * 0 for negative n; SIZE_MAX when the size does not fit in size_t (no
+ * buffer is that large, so the builders then fail with PS_ECAPACITY).
  */
-size_t ps_laplacian_work_size(int64_t n, int64_t cap);
+size_t ps_laplacian_work_size(int64_t n);
 
 /*
- * Builds the operator of a polygon mesh with n vertices.
- *  vertices  n x 3 coordinates; needed for COTANGENT and INVERSE_LENGTH,
- *            may be NULL for UNIFORM.
+ * What the builders build: the inputs besides the topology.
  *  weights   PS_WEIGHTS_*; COTANGENT needs triangles (else PS_ENOTTRI).
  *  boundary  PS_BOUNDARY_*.  A boundary edge is an edge in exactly one
  *            face; edges in two or more faces are interior.
@@ -142,19 +143,69 @@ size_t ps_laplacian_work_size(int64_t n, int64_t cap);
  *            (Kx)_i = x_i - (x_i + sum_b x_b) / (1 + nb).  Only UNIFORM
  *            weights are accepted with MESHLAB.  MeshLab's Taubin filter
  *            also rounds lambda and mu to float: see ps_round_to_float.
+ *  vertices  n x 3 coordinates; needed for COTANGENT and INVERSE_LENGTH,
+ *            may be NULL for UNIFORM.
  *  fixed     n flags or NULL; a non-zero flag empties row i (vertex fixed).
- *  cap       capacity of col / val (use ps_faces_entry_bound).
- * val may be NULL with UNIFORM weights, which saves its memory: rows then
- * get only rowscale, and a row whose weights differ (MESHLAB rule with edges
- * in different numbers of faces, i.e. non-manifold edges) makes the call
- * fail with PS_ECAPACITY: call again with val.
- * Writes rowptr (n+1), col and val (rowptr[n] <= cap entries), rowscale (n),
- * diag (n), mass (n, may be NULL: the diagonal M in which K is
- * self-adjoint, the row sums of the symmetric A with W = M^-1 A; for
- * MESHLAB, or with fixed or boundary-fixed rows, M does not exist and mass
- * is filled with the row sums anyway), boundary_flag (n, may be NULL: 1 for
- * vertices on a boundary edge) and *uniform (1 when every row has equal
- * weights, so val may be dropped and rowscale used instead).
+ *  flags     reserved for later options: must be 0 (else PS_EINVAL).
+ * The defaults are all zero: UNIFORM weights, the GRAPH rule, no vertices,
+ * nothing fixed.  So `ps_build_options opt = {0};` and
+ * ps_build_options_init(&opt) give the same options, and a builder given
+ * opt = NULL uses them too.
+ */
+typedef struct ps_build_options {
+    int weights;                 /* PS_WEIGHTS_*, default UNIFORM (0)      */
+    int boundary;                /* PS_BOUNDARY_*, default GRAPH (0)       */
+    const double *vertices;      /* n x 3 coordinates, or NULL             */
+    const unsigned char *fixed;  /* n flags, or NULL                       */
+    unsigned int flags;          /* 0                                      */
+} ps_build_options;
+
+/* Sets *opt to the defaults (all fields zero).  Errors: PS_ENULL. */
+int ps_build_options_init(ps_build_options *opt);
+
+/*
+ * Where the builders write, all buffers owned by the caller.  Filled in by
+ * the caller:
+ *  rowptr         n + 1 offsets (required).
+ *  col, val       capacity entries each (use ps_faces_entry_bound, or
+ *                 2 * ne for edges); col may be NULL when capacity is 0.
+ *                 val may be NULL with UNIFORM weights, which saves its
+ *                 memory: rows then get only rowscale, and a row whose
+ *                 weights differ (MESHLAB rule with edges in different
+ *                 numbers of faces, i.e. non-manifold edges) makes the call
+ *                 fail with PS_ECAPACITY: call again with val.
+ *  capacity       entries col (and val) hold, >= 0.
+ *  rowscale, diag n entries each (required).
+ *  mass           n entries or NULL: the diagonal M in which K is
+ *                 self-adjoint, the row sums of the symmetric A with
+ *                 W = M^-1 A; for MESHLAB, or with fixed or boundary-fixed
+ *                 rows, M does not exist and mass is filled with the row
+ *                 sums anyway.
+ *  boundary_flag  n entries or NULL: 1 for vertices on a boundary edge.
+ * Written by a successful build (left as they were on an error):
+ *  nnz            entries written, rowptr[n] (<= capacity).
+ *  nempty         rows without entries (fixed, boundary-fixed, isolated).
+ *  uniform        1 when every row has equal weights, so val may be
+ *                 dropped and rowscale used instead; else 0.
+ */
+typedef struct ps_build_output {
+    int64_t *rowptr;
+    int32_t *col;
+    double *val;
+    int64_t capacity;
+    double *rowscale;
+    double *diag;
+    double *mass;
+    unsigned char *boundary_flag;
+    int64_t nnz;
+    int64_t nempty;
+    int uniform;
+} ps_build_output;
+
+/*
+ * Builds the operator of a polygon mesh with n vertices (options: see
+ * ps_build_options; NULL for the defaults) into *out, with the scratch
+ * work of work_bytes bytes (ps_laplacian_work_size).
  * Self-edges (repeated vertex in a face) are dropped; repeated faces count
  * as separate faces.  Vertices no face uses get empty rows.
  * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX, PS_ENONFINITE, PS_ENOTTRI,
@@ -163,31 +214,40 @@ size_t ps_laplacian_work_size(int64_t n, int64_t cap);
  * their absolute values).
  */
 int ps_laplacian_from_faces(int64_t n, const ps_faces *faces,
-                            const double *vertices, int weights, int boundary,
-                            const unsigned char *fixed, int64_t cap,
-                            void *work, size_t work_size,
-                            int64_t *rowptr, int32_t *col, double *val,
-                            double *rowscale, double *diag, double *mass,
-                            unsigned char *boundary_flag, int *uniform);
+                            const ps_build_options *opt, void *work,
+                            size_t work_bytes, ps_build_output *out);
 
 /*
  * Builds the operator of a graph with n vertices and ne undirected edges
- * edges[2e], edges[2e+1].  weights: UNIFORM or INVERSE_LENGTH (vertices
- * n x 3 needed).  boundary GRAPH or FIXED (FIXED: vertices of degree one,
- * such as the ends of an open curve, do not move).  Duplicate edges and
- * self-edges are dropped.  cap >= 2 * ne.  Outputs as ps_laplacian_from_faces.
+ * edges[2e], edges[2e+1].  opt->weights: UNIFORM or INVERSE_LENGTH (vertices
+ * n x 3 needed).  opt->boundary GRAPH or FIXED (FIXED: vertices of degree
+ * one, such as the ends of an open curve, do not move).  Duplicate edges and
+ * self-edges are dropped.  out->capacity >= 2 * ne.  Otherwise as
+ * ps_laplacian_from_faces.
  */
 int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
-                            const double *vertices, int weights, int boundary,
-                            const unsigned char *fixed, int64_t cap,
-                            void *work, size_t work_size,
-                            int64_t *rowptr, int32_t *col, double *val,
-                            double *rowscale, double *diag, double *mass,
-                            unsigned char *boundary_flag, int *uniform);
+                            const ps_build_options *opt, void *work,
+                            size_t work_bytes, ps_build_output *out);
 
-/* Checks an operator: sizes, monotone rowptr, indices in range, finite
- * weights.  Returns PS_OK or the first error found. */
-int ps_operator_check(const ps_operator *K);
+/*
+ * Bytes of scratch ps_operator_check needs for n rows: n * 4 (a marker per
+ * column, 40 MB for 10^7 rows).  0 for negative n; SIZE_MAX when it does not
+ * fit in size_t.
+ */
+size_t ps_operator_check_work_size(int64_t n);
+
+/*
+ * Checks everything the operator comment above promises: sizes, rowptr
+ * starting at 0 and monotone, column indices in range, distinct within a
+ * row and different from the row, finite weights and diagonal.  One pass,
+ * O(n + entries) time; work (work_bytes >= ps_operator_check_work_size(n),
+ * may be NULL when that is 0) holds the per-column markers that find
+ * repeated columns without sorting.
+ * Returns PS_OK or the first error found: PS_ENULL, PS_EINVAL (sizes,
+ * rowptr, a repeated column or one equal to its row), PS_EINDEX (a column
+ * out of range), PS_ENONFINITE, PS_ECAPACITY (work too small).
+ */
+int ps_operator_check(const ps_operator *K, void *work, size_t work_bytes);
 
 /*
  * A breadth-first (Cuthill-McKee) vertex order of the graph (rowptr, col)
@@ -258,9 +318,9 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y);
 /*
  * Product form (the lambda-mu algorithm, Fig. 3 of the paper):
  *   y = prod_{j=0}^{nsteps-1} (I - s[j] K) x
- * x (n, d) is read, y (n, d) receives the result, work is n * d scratch.
- * x may equal y.  Empty rows come out as they went in.  progress may be
- * NULL; it is called about every `chunk` factors (chunk <= 0: never).
+ * x (n, d) is read, y (n, d) receives the result, work is a third (n, d)
+ * signal.  x may equal y.  Empty rows come out as they went in.  progress
+ * may be NULL; it is called about every `chunk` factors (chunk <= 0: never).
  */
 int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
                       const double *s, const double *x, double *y,
@@ -273,7 +333,7 @@ int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
  * alpha = 2 / kmax maps k in [0, kmax] onto t = 1 - alpha k in [-1, 1];
  * alpha = 1/2 is the paper's convention T_j(1 - k/2).
  * Each degree is one fused pass over memory.  x is read, y receives the
- * result (x may equal y), work is 2 * n * d scratch.  Progress as above.
+ * result (x may equal y), work holds two (n, d) signals.  Progress as above.
  */
 int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
                         const double *c, double alpha, const double *x,
@@ -288,15 +348,17 @@ int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
  *   dots[d + c] = sum_i mass_i t_new[i, c]^2
  * (mass NULL: all ones).  The sums are taken over blocks of
  * PS_MOMENT_BLOCK rows, then over the blocks in order, so they are bitwise
- * the same for every thread count.  work holds ps_moment_work_size(n, d)
- * doubles.  t1, t0 (n, d each), dots and work must not overlap.
- * Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE (alpha).
+ * the same for every thread count.  work is a scratch of work_bytes >=
+ * ps_moment_work_size(n, d) bytes (2 d doubles per block; 0 for n = 0, when
+ * work may be NULL; SIZE_MAX when it does not fit in size_t).  t1, t0 (n, d
+ * each), dots and work must not overlap.
+ * Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE (alpha), PS_ECAPACITY (work).
  */
 #define PS_MOMENT_BLOCK 2048
 size_t ps_moment_work_size(int64_t n, int64_t d);
 int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
                              const double *t1, double *t0, const double *mass,
-                             double *dots, double *work);
+                             double *dots, void *work, size_t work_bytes);
 
 /*
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
@@ -353,7 +415,7 @@ int ps_round_to_float(int64_t count, const double *x, double *y);
  * one without the 1/n; every transform multiplies its output by `scale`.
  * A plan holds the twiddles, is made once and is read-only afterwards, so
  * one plan may be executed by several threads at once, each with its own
- * work buffer of ps_fft_work_size(plan) doubles.
+ * scratch of ps_fft_work_size(plan) bytes.
  *
  * Batches: the transforms run along one axis of a strided array viewed as
  * (outer, n, inner); element (o, j, i) is at o*s_outer + j*s_axis + i*s_inner
@@ -375,16 +437,16 @@ void ps_fft_plan_destroy(ps_fft_plan *plan);
 /* The length n of a plan (0 for NULL). */
 int64_t ps_fft_plan_length(const ps_fft_plan *plan);
 
-/* Doubles of scratch every transform with this plan needs (0 for NULL). */
+/* Bytes of scratch every transform with this plan needs (0 for NULL). */
 size_t ps_fft_work_size(const ps_fft_plan *plan);
 
 /* In-place complex transform of outer * inner lines of length n (COMPLEX
  * plan).  Errors: PS_ENULL, PS_EINVAL (kind, sign, negative counts),
- * PS_ECAPACITY (work_size too small). */
+ * PS_ECAPACITY (work_bytes too small). */
 int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t s_outer, int64_t s_axis, int64_t s_inner,
-               double *data, int sign, double scale, double *work,
-               size_t work_size);
+               double *data, int sign, double scale, void *work,
+               size_t work_bytes);
 
 /* Out-of-place ps_fft_c2c: transforms the lines of in into out, both laid
  * out with the same strides; in is not modified and must not overlap out.
@@ -392,7 +454,7 @@ int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
 int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                    int64_t s_outer, int64_t s_axis, int64_t s_inner,
                    const double *in, double *out, int sign, double scale,
-                   double *work, size_t work_size);
+                   void *work, size_t work_bytes);
 
 /* Forward transform of real lines of length n (REAL plan) into their first
  * n/2 + 1 complex coefficients (as numpy.fft.rfft).  in and out must not
@@ -400,8 +462,8 @@ int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
 int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t is_outer, int64_t is_axis, int64_t is_inner,
                const double *in, int64_t os_outer, int64_t os_axis,
-               int64_t os_inner, double *out, double scale, double *work,
-               size_t work_size);
+               int64_t os_inner, double *out, double scale, void *work,
+               size_t work_bytes);
 
 /* Backward transform of n/2 + 1 Hermitian coefficients per line into n
  * real values (REAL plan), without 1/n (scale = 1/n gives numpy.fft.irfft).
@@ -410,8 +472,8 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
 int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t is_outer, int64_t is_axis, int64_t is_inner,
                const double *in, int64_t os_outer, int64_t os_axis,
-               int64_t os_inner, double *out, double scale, double *work,
-               size_t work_size);
+               int64_t os_inner, double *out, double scale, void *work,
+               size_t work_bytes);
 
 /* ---- spline ---- */
 
@@ -458,7 +520,8 @@ int ps_bspline_poles(int degree, double *poles, int *npoles);
 int ps_bspline_prefilter(int degree, int boundary, int64_t outer, int64_t n,
                          int64_t inner, double *data);
 
-/* Doubles of scratch ps_bspline_prefilter_fft needs with this plan. */
+/* Bytes of scratch ps_bspline_prefilter_fft needs with this plan (0 for
+ * NULL). */
 size_t ps_bspline_prefilter_fft_work_size(const ps_fft_plan *plan);
 
 /* The same prefilter for PERIODIC data by the Fourier route of section 3.3:
@@ -467,7 +530,7 @@ size_t ps_bspline_prefilter_fft_work_size(const ps_fft_plan *plan);
  * plus PS_ECAPACITY for a short work buffer. */
 int ps_bspline_prefilter_fft(const ps_fft_plan *plan, int degree,
                              int64_t outer, int64_t inner, double *data,
-                             double *work, size_t work_size);
+                             void *work, size_t work_bytes);
 
 /* Evaluates the spline of the coefficients (outer, n, inner) along the
  * middle axis at m parameters u (any real values; knots at 0 .. n-1, the

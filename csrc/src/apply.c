@@ -194,24 +194,27 @@ size_t ps_moment_work_size(int64_t n, int64_t d)
     if (n < 0 || d < 1)
         return 0;
     const uint64_t blocks = ((uint64_t)n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
-    if (blocks > 0 && (uint64_t)d > SIZE_MAX / 2 / blocks)
+    if (blocks > 0 && (uint64_t)d > SIZE_MAX / (2 * sizeof(double)) / blocks)
         return SIZE_MAX;
-    return (size_t)(blocks * 2 * (uint64_t)d);
+    return (size_t)(blocks * 2 * (uint64_t)d) * sizeof(double);
 }
 
 int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
                              const double *t1, double *t0, const double *mass,
-                             double *dots, double *work)
+                             double *dots, void *work_buf, size_t work_bytes)
 {
     int err = check_signal(K, d, t1, t0);
     if (err)
         return err;
-    if (dots == NULL || (K->n > 0 && work == NULL))
+    if (dots == NULL || (K->n > 0 && work_buf == NULL))
         return PS_ENULL;
     if (!isfinite(alpha))
         return PS_ENONFINITE;
     if (t1 == t0 || (K->n > 0 && d > INT64_MAX / 2 / K->n))
         return PS_EINVAL;
+    if (work_bytes < ps_moment_work_size(K->n, d))
+        return PS_ECAPACITY;
+    double *work = (double *)work_buf;
     const int64_t n = K->n, nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
     /* each block of rows sums into its own slot of work, in row order */
     PS_PARALLEL_FOR(n)

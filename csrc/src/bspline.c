@@ -351,21 +351,26 @@ size_t ps_bspline_prefilter_fft_work_size(const ps_fft_plan *plan)
 {
     if (!plan)
         return 0;
-    size_t h = (size_t)(ps_fft_plan_length(plan) / 2 + 1);
-    return ps_fft_work_size(plan) + 3 * h;
+    /* the spectrum (2h doubles) and the divisors (h) before the FFT's own */
+    const size_t h = (size_t)(ps_fft_plan_length(plan) / 2 + 1);
+    const size_t fft = ps_fft_work_size(plan);
+    if (h > (SIZE_MAX - fft) / (3 * sizeof(double)))
+        return SIZE_MAX;
+    return 3 * h * sizeof(double) + fft;
 }
 
 int ps_bspline_prefilter_fft(const ps_fft_plan *plan, int degree,
                              int64_t outer, int64_t inner, double *data,
-                             double *work, size_t work_size)
+                             void *work_buf, size_t work_bytes)
 {
-    if (!plan || !work)
+    if (!plan || !work_buf)
         return PS_ENULL;
     int64_t n = ps_fft_plan_length(plan);
     if (!degree_ok(degree) || outer < 0 || inner < 0 || n < degree + 1)
         return PS_EINVAL;
-    if (work_size < ps_bspline_prefilter_fft_work_size(plan))
+    if (work_bytes < ps_bspline_prefilter_fft_work_size(plan))
         return PS_ECAPACITY;
+    double *work = (double *)work_buf;
     if (outer == 0 || inner == 0)
         return PS_OK;
     if (!data)

@@ -653,9 +653,15 @@ int64_t ps_fft_plan_length(const ps_fft_plan *plan)
     return plan ? plan->n : 0;
 }
 
+/* k doubles in bytes, SIZE_MAX when that does not fit in size_t. */
+static size_t doubles_bytes(size_t k)
+{
+    return k > SIZE_MAX / sizeof(double) ? SIZE_MAX : k * sizeof(double);
+}
+
 size_t ps_fft_work_size(const ps_fft_plan *plan)
 {
-    return plan ? plan->work : 0;
+    return plan ? doubles_bytes(plan->work) : 0;
 }
 
 /* Offsets (in elements) of lines l0 .. l0 + nb - 1 of an (outer, ., inner)
@@ -723,27 +729,28 @@ static void c2c_blocked(const ps_fft_plan *plan, int64_t outer, int64_t inner,
  * plans only. */
 static int check_transform(const ps_fft_plan *plan, int kind, int sign, int64_t outer,
                            int64_t inner, const double *in, const double *out,
-                           const double *work, size_t work_size)
+                           const void *work, size_t work_bytes)
 {
     if (!plan || !in || !out || !work)
         return PS_ENULL;
     if (plan->kind != kind || (kind == PS_FFT_COMPLEX && sign != -1 && sign != 1) ||
         outer < 0 || inner < 0)
         return PS_EINVAL;
-    if (work_size < plan->work)
+    if (work_bytes < doubles_bytes(plan->work))
         return PS_ECAPACITY;
     return PS_OK;
 }
 
 int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t s_outer, int64_t s_axis, int64_t s_inner,
-               double *data, int sign, double scale, double *work,
-               size_t work_size)
+               double *data, int sign, double scale, void *work_buf,
+               size_t work_bytes)
 {
-    int err = check_transform(plan, PS_FFT_COMPLEX, sign, outer, inner, data, data, work,
-                              work_size);
+    int err = check_transform(plan, PS_FFT_COMPLEX, sign, outer, inner, data, data, work_buf,
+                              work_bytes);
     if (err)
         return err;
+    double *work = (double *)work_buf;
     int64_t n = plan->n;
     double sg = sign < 0 ? 1.0 : -1.0;
     if (s_axis != 1 && plan->block > 1 && n > 1) {
@@ -783,12 +790,13 @@ int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
 int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                    int64_t s_outer, int64_t s_axis, int64_t s_inner,
                    const double *in, double *out, int sign, double scale,
-                   double *work, size_t work_size)
+                   void *work_buf, size_t work_bytes)
 {
-    int err = check_transform(plan, PS_FFT_COMPLEX, sign, outer, inner, in, out, work,
-                              work_size);
+    int err = check_transform(plan, PS_FFT_COMPLEX, sign, outer, inner, in, out, work_buf,
+                              work_bytes);
     if (err)
         return err;
+    double *work = (double *)work_buf;
     int64_t n = plan->n;
     if (s_axis == 1 && plan->c->m == 0 && n > 1) {
         /* contiguous lines: the first stage reads in, the last writes out */
@@ -812,7 +820,7 @@ int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                 out[at + 1] = in[at + 1];
             }
     return ps_fft_c2c(plan, outer, inner, s_outer, s_axis, s_inner, out, sign,
-                      scale, work, work_size);
+                      scale, work_buf, work_bytes);
 }
 
 /* Real even-length post-pass: z holds the h-point DFT Z of the packed line
@@ -866,12 +874,14 @@ static void c2r_pre(int64_t h, const double *x, int64_t xs, double *z,
 int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t is_outer, int64_t is_axis, int64_t is_inner,
                const double *in, int64_t os_outer, int64_t os_axis,
-               int64_t os_inner, double *out, double scale, double *work,
-               size_t work_size)
+               int64_t os_inner, double *out, double scale, void *work_buf,
+               size_t work_bytes)
 {
-    int err = check_transform(plan, PS_FFT_REAL, 0, outer, inner, in, out, work, work_size);
+    int err = check_transform(plan, PS_FFT_REAL, 0, outer, inner, in, out, work_buf,
+                              work_bytes);
     if (err)
         return err;
+    double *work = (double *)work_buf;
     int64_t n = plan->n, nout = n / 2 + 1;
     double *line = work, *cw = work + 2 * n + 2;
     if (n % 2 == 0 && plan->c->m == 0 && is_axis != 1 && plan->block > 1) {
@@ -945,12 +955,14 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
 int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t is_outer, int64_t is_axis, int64_t is_inner,
                const double *in, int64_t os_outer, int64_t os_axis,
-               int64_t os_inner, double *out, double scale, double *work,
-               size_t work_size)
+               int64_t os_inner, double *out, double scale, void *work_buf,
+               size_t work_bytes)
 {
-    int err = check_transform(plan, PS_FFT_REAL, 0, outer, inner, in, out, work, work_size);
+    int err = check_transform(plan, PS_FFT_REAL, 0, outer, inner, in, out, work_buf,
+                              work_bytes);
     if (err)
         return err;
+    double *work = (double *)work_buf;
     int64_t n = plan->n;
     double *line = work, *cw = work + 2 * n + 2;
     if (n % 2 == 0 && plan->c->m == 0 && os_axis != 1 && plan->block > 1) {

@@ -48,9 +48,9 @@ static int build_threads_wanted(void)
  * merge's markers and positions) and n int32 multiplicities of the row
  * being merged; n int64 row lengths.  SIZE_MAX when that does not fit in
  * size_t.  The capacity does not enter: rows are merged in place. */
-static size_t work_bytes(int64_t n, int64_t cap, int t)
+static size_t scratch_bytes(int64_t n, int t)
 {
-    if (n < 0 || cap < 0)
+    if (n < 0)
         return 0;
     const uint64_t per_n = (uint64_t)t * (sizeof(int64_t) + sizeof(int32_t)) + sizeof(int64_t);
     if ((uint64_t)n > SIZE_MAX / per_n)
@@ -58,9 +58,21 @@ static size_t work_bytes(int64_t n, int64_t cap, int t)
     return (size_t)n * (size_t)per_n;
 }
 
-size_t ps_laplacian_work_size(int64_t n, int64_t cap)
+size_t ps_laplacian_work_size(int64_t n)
 {
-    return work_bytes(n, cap, build_threads_wanted());
+    return scratch_bytes(n, build_threads_wanted());
+}
+
+int ps_build_options_init(ps_build_options *opt)
+{
+    if (opt == NULL)
+        return PS_ENULL;
+    memset(opt, 0, sizeof *opt);
+    opt->weights = PS_WEIGHTS_UNIFORM;
+    opt->boundary = PS_BOUNDARY_GRAPH;
+    opt->vertices = NULL;
+    opt->fixed = NULL;
+    return PS_OK;
 }
 
 typedef struct build_work {
@@ -73,15 +85,15 @@ typedef struct build_work {
 
 /* Splits the caller's scratch; as many threads as the buffer allows (at
  * least one), one thread for small inputs. */
-static int split_work(int64_t n, int64_t cap, int64_t entries, void *work,
-                      size_t work_size, build_work *w)
+static int split_work(int64_t n, int64_t entries, void *work, size_t work_size,
+                      build_work *w)
 {
     int t = entries < PS_BUILD_SERIAL ? 1 : build_threads_wanted();
-    while (t > 1 && work_bytes(n, cap, t) > work_size)
+    while (t > 1 && scratch_bytes(n, t) > work_size)
         t--;
-    if (work_size < work_bytes(n, cap, 1))
+    if (work_size < scratch_bytes(n, 1))
         return PS_ECAPACITY;
-    if (work == NULL && work_bytes(n, cap, 1) > 0)
+    if (work == NULL && scratch_bytes(n, 1) > 0)
         return PS_ENULL;
     w->threads = t;
     w->cursor = (int64_t *)work;
@@ -319,20 +331,30 @@ static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *c
 
 /* ------------------------------------------------------------ builders */
 
-static int check_common(int64_t n, int weights, int boundary, int64_t cap,
-                        const int64_t *rowptr, const int32_t *col,
-                        const double *val, const double *rowscale,
-                        const double *diag)
+/* The checks both builders share, in the order of the 0.2 argument list
+ * (n, rules, capacity, then the output buffers); *opt receives the options
+ * to use (the defaults for NULL). */
+static int check_common(int64_t n, const ps_build_options *given,
+                        const ps_build_output *out, ps_build_options *opt)
 {
-    if (n < 0 || n > INT32_MAX || cap < 0)
-        return PS_EINVAL;
-    if (weights < PS_WEIGHTS_UNIFORM || weights > PS_WEIGHTS_INVERSE_LENGTH)
-        return PS_EINVAL;
-    if (boundary < PS_BOUNDARY_GRAPH || boundary > PS_BOUNDARY_MESHLAB)
-        return PS_EINVAL;
-    if (rowptr == NULL || rowscale == NULL || diag == NULL)
+    if (given != NULL)
+        *opt = *given;
+    else
+        ps_build_options_init(opt);
+    if (out == NULL)
         return PS_ENULL;
-    if (cap > 0 && (col == NULL || (val == NULL && weights != PS_WEIGHTS_UNIFORM)))
+    if (n < 0 || n > INT32_MAX || out->capacity < 0)
+        return PS_EINVAL;
+    if (opt->weights < PS_WEIGHTS_UNIFORM || opt->weights > PS_WEIGHTS_INVERSE_LENGTH)
+        return PS_EINVAL;
+    if (opt->boundary < PS_BOUNDARY_GRAPH || opt->boundary > PS_BOUNDARY_MESHLAB)
+        return PS_EINVAL;
+    if (opt->flags != 0)
+        return PS_EINVAL;
+    if (out->rowptr == NULL || out->rowscale == NULL || out->diag == NULL)
+        return PS_ENULL;
+    if (out->capacity > 0 &&
+        (out->col == NULL || (out->val == NULL && opt->weights != PS_WEIGHTS_UNIFORM)))
         return PS_ENULL;
     return PS_OK;
 }
@@ -394,18 +416,21 @@ static void scatter_faces(const face_view *v, int64_t f0, int64_t f1, int scatte
 
 /* The builder behind ps_laplacian_from_faces and ps_laplacian_from_edges;
  * arguments are checked by the callers, except the faces themselves. */
-static int build(int64_t n, const face_view *v, int64_t entries, const double *vertices,
-                 int weights, const weight_rule *rule, int64_t cap, void *work,
-                 size_t work_size, int64_t *rowptr, int32_t *col, double *val,
-                 double *rowscale, double *diag, double *mass,
-                 unsigned char *boundary_flag, int *uniform)
+static int build(int64_t n, const face_view *v, int64_t entries, const weight_rule *rule,
+                 void *work, size_t work_size, ps_build_output *out)
 {
     build_work w;
-    int err = split_work(n, cap, entries, work, work_size, &w);
+    int err = split_work(n, entries, work, work_size, &w);
     if (err != PS_OK)
         return err;
     const int T = w.threads;
     const int64_t nf = v->nf;
+    const double *vertices = rule->vertices;
+    const int weights = rule->weights;
+    int64_t *rowptr = out->rowptr;
+    int32_t *col = out->col;
+    double *val = out->val, *rowscale = out->rowscale, *diag = out->diag, *mass = out->mass;
+    unsigned char *boundary_flag = out->boundary_flag;
 
     /* the faces: report the first bad one, as a serial scan would */
     int64_t bad = nf;
@@ -484,80 +509,81 @@ static int build(int64_t n, const face_view *v, int64_t entries, const double *v
 
     /* phase 4: rows moved together, in order (sources never lie before
      * their destinations, so a forward pass is safe) */
-    int64_t out = 0;
+    int64_t at = 0, nempty = 0;
     for (int64_t i = 0; i < n; i++) {
         const int64_t start = rowptr[i], len = w.length[i];
-        if (out != start && len > 0) {
-            memmove(col + out, col + start, (size_t)len * sizeof(int32_t));
+        if (at != start && len > 0) {
+            memmove(col + at, col + start, (size_t)len * sizeof(int32_t));
             if (val != NULL)
-                memmove(val + out, val + start, (size_t)len * sizeof(double));
+                memmove(val + at, val + start, (size_t)len * sizeof(double));
         }
-        rowptr[i] = out;
-        out += len;
+        rowptr[i] = at;
+        at += len;
+        nempty += len == 0;
     }
-    rowptr[n] = out;
-    if (uniform != NULL)
-        *uniform = all_uniform;
+    rowptr[n] = at;
+    out->nnz = at;
+    out->nempty = nempty;
+    out->uniform = all_uniform;
     return PS_OK;
 }
 
 int ps_laplacian_from_faces(int64_t n, const ps_faces *faces,
-                            const double *vertices, int weights, int boundary,
-                            const unsigned char *fixed, int64_t cap,
-                            void *work, size_t work_size,
-                            int64_t *rowptr, int32_t *col, double *val,
-                            double *rowscale, double *diag, double *mass,
-                            unsigned char *boundary_flag, int *uniform)
+                            const ps_build_options *options, void *work,
+                            size_t work_bytes, ps_build_output *out)
 {
-    int err = check_common(n, weights, boundary, cap, rowptr, col, val,
-                           rowscale, diag);
+    ps_build_options opt;
+    int err = check_common(n, options, out, &opt);
     if (err)
         return err;
-    if (boundary == PS_BOUNDARY_MESHLAB && weights != PS_WEIGHTS_UNIFORM)
+    if (opt.boundary == PS_BOUNDARY_MESHLAB && opt.weights != PS_WEIGHTS_UNIFORM)
         return PS_EINVAL;
     int64_t bound;
     if ((err = ps_faces_entry_bound(faces, &bound)) != PS_OK)
         return err;
-    if (bound > cap)
+    if (bound > out->capacity)
         return PS_ECAPACITY;
-    if (weights != PS_WEIGHTS_UNIFORM && (err = check_vertices(n, vertices)))
+    if (opt.weights != PS_WEIGHTS_UNIFORM && (err = check_vertices(n, opt.vertices)))
         return err;
     face_view v = {faces->nfaces, faces->fstart, faces->fvert,
                    faces->fstart != NULL ? 0 : faces->arity};
-    weight_rule rule = {weights, boundary, 1, vertices, fixed};
-    return build(n, &v, bound, vertices, weights, &rule, cap, work, work_size, rowptr,
-                 col, val, rowscale, diag, mass, boundary_flag, uniform);
+    weight_rule rule = {opt.weights, opt.boundary, 1, opt.vertices, opt.fixed};
+    return build(n, &v, bound, &rule, work, work_bytes, out);
 }
 
 int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
-                            const double *vertices, int weights, int boundary,
-                            const unsigned char *fixed, int64_t cap,
-                            void *work, size_t work_size,
-                            int64_t *rowptr, int32_t *col, double *val,
-                            double *rowscale, double *diag, double *mass,
-                            unsigned char *boundary_flag, int *uniform)
+                            const ps_build_options *options, void *work,
+                            size_t work_bytes, ps_build_output *out)
 {
-    int err = check_common(n, weights, boundary, cap, rowptr, col, val,
-                           rowscale, diag);
+    ps_build_options opt;
+    int err = check_common(n, options, out, &opt);
     if (err)
         return err;
-    if (weights == PS_WEIGHTS_COTANGENT || boundary == PS_BOUNDARY_MESHLAB)
+    if (opt.weights == PS_WEIGHTS_COTANGENT || opt.boundary == PS_BOUNDARY_MESHLAB)
         return PS_EINVAL;
     if (ne < 0)
         return PS_EINVAL;
     if (ne > 0 && edges == NULL)
         return PS_ENULL;
-    if (ne > cap / 2)
+    if (ne > out->capacity / 2)
         return PS_ECAPACITY;
-    if (weights != PS_WEIGHTS_UNIFORM && (err = check_vertices(n, vertices)))
+    if (opt.weights != PS_WEIGHTS_UNIFORM && (err = check_vertices(n, opt.vertices)))
         return err;
     face_view v = {ne, NULL, edges, 2};
-    weight_rule rule = {weights, boundary, 0, vertices, fixed};
-    return build(n, &v, 2 * ne, vertices, weights, &rule, cap, work, work_size, rowptr,
-                 col, val, rowscale, diag, mass, boundary_flag, uniform);
+    weight_rule rule = {opt.weights, opt.boundary, 0, opt.vertices, opt.fixed};
+    return build(n, &v, 2 * ne, &rule, work, work_bytes, out);
 }
 
-int ps_operator_check(const ps_operator *K)
+size_t ps_operator_check_work_size(int64_t n)
+{
+    if (n < 0)
+        return 0;
+    if ((uint64_t)n > SIZE_MAX / sizeof(int32_t))
+        return SIZE_MAX;
+    return (size_t)n * sizeof(int32_t);
+}
+
+int ps_operator_check(const ps_operator *K, void *work, size_t work_bytes)
 {
     if (K == NULL)
         return PS_ENULL;
@@ -566,6 +592,11 @@ int ps_operator_check(const ps_operator *K)
     if (K->rowptr == NULL || K->diag == NULL)
         return PS_ENULL;
     if (K->val == NULL && K->rowscale == NULL)
+        return PS_ENULL;
+    const size_t need = ps_operator_check_work_size(K->n);
+    if (work_bytes < need)
+        return PS_ECAPACITY;
+    if (work == NULL && need > 0)
         return PS_ENULL;
     if (K->rowptr[0] != 0)
         return PS_EINVAL;
@@ -579,11 +610,20 @@ int ps_operator_check(const ps_operator *K)
     }
     if (K->rowptr[K->n] > 0 && K->col == NULL)
         return PS_ENULL;
-    for (int64_t k = 0; k < K->rowptr[K->n]; k++) {
-        if (K->col[k] < 0 || (int64_t)K->col[k] >= K->n)
-            return PS_EINDEX;
-        if (K->val != NULL && !isfinite(K->val[k]))
-            return PS_ENONFINITE;
-    }
+    /* mark[j] == i: column j was seen in row i (rows are < INT32_MAX) */
+    int32_t *mark = (int32_t *)work;
+    for (int64_t j = 0; j < K->n; j++)
+        mark[j] = -1;
+    for (int64_t i = 0; i < K->n; i++)
+        for (int64_t k = K->rowptr[i]; k < K->rowptr[i + 1]; k++) {
+            const int32_t j = K->col[k];
+            if (j < 0 || (int64_t)j >= K->n)
+                return PS_EINDEX;
+            if (K->val != NULL && !isfinite(K->val[k]))
+                return PS_ENONFINITE;
+            if ((int64_t)j == i || mark[j] == (int32_t)i)
+                return PS_EINVAL; /* a loop or a repeated column */
+            mark[j] = (int32_t)i;
+        }
     return PS_OK;
 }

@@ -28,13 +28,51 @@ typedef struct op {
 
 static unsigned char wbuf[4096];
 
+/* ps_operator_check with a scratch large enough for every operator here. */
+static int op_check(const ps_operator *K)
+{
+    static int32_t marks[1024];
+    return ps_operator_check(K, marks, sizeof marks);
+}
+
+static ps_build_options options(int weights, int boundary, const double *v,
+                                const unsigned char *fixed)
+{
+    ps_build_options opt;
+    ps_build_options_init(&opt);
+    opt.weights = weights;
+    opt.boundary = boundary;
+    opt.vertices = v;
+    opt.fixed = fixed;
+    return opt;
+}
+
+/* The outputs into o: the required buffers and val with capacity cap,
+ * mass and the boundary flags too when `all`. */
+static ps_build_output outputs(op *o, int64_t cap, int all)
+{
+    ps_build_output out;
+    memset(&out, 0, sizeof out);
+    out.rowptr = o->rowptr;
+    out.col = o->col;
+    out.val = o->val;
+    out.capacity = cap;
+    out.rowscale = o->rowscale;
+    out.diag = o->diag;
+    out.mass = all ? o->mass : NULL;
+    out.boundary_flag = all ? o->bflag : NULL;
+    out.nnz = out.nempty = -1;
+    out.uniform = -1;
+    return out;
+}
+
 static int build_sq(op *o, int weights, int boundary, const unsigned char *fixed)
 {
     ps_faces f = {2, sq_fs, sq_fv, 0};
-    int err = ps_laplacian_from_faces(5, &f, sq_v, weights, boundary, fixed, 32, wbuf,
-                                      sizeof wbuf, o->rowptr, o->col, o->val,
-                                      o->rowscale, o->diag, o->mass, o->bflag,
-                                      &o->uniform);
+    ps_build_options opt = options(weights, boundary, sq_v, fixed);
+    ps_build_output out = outputs(o, 32, 1);
+    int err = ps_laplacian_from_faces(5, &f, &opt, wbuf, sizeof wbuf, &out);
+    o->uniform = out.uniform;
     ps_operator K = {5, o->rowptr, o->col, o->val, o->rowscale, o->diag};
     o->K = K;
     return err;
@@ -45,9 +83,9 @@ static int build_sq(op *o, int weights, int boundary, const unsigned char *fixed
 static int faces_call(int64_t n, const ps_faces *f, const double *v, int weights,
                       int boundary, int64_t cap, void *work, size_t wsize, op *o)
 {
-    return ps_laplacian_from_faces(n, f, v, weights, boundary, NULL, cap, work, wsize,
-                                   o->rowptr, o->col, o->val, o->rowscale, o->diag,
-                                   NULL, NULL, NULL);
+    ps_build_options opt = options(weights, boundary, v, NULL);
+    ps_build_output out = outputs(o, cap, 0);
+    return ps_laplacian_from_faces(n, f, &opt, work, wsize, &out);
 }
 
 /* ------------------------------------------------------------- errors */
@@ -126,12 +164,13 @@ static void test_fixed_arity(check_state *st)
             int32_t c1[24], c2[24];
             double v1[24], v2[24], rs1[5], rs2[5], d1[5], d2[5], m1[5], m2[5];
             unsigned char b1[5], b2[5];
-            int u1, u2;
-            CHECK(st, ps_laplacian_from_faces(5, &csr, v, w, b, NULL, 24, wbuf, sizeof wbuf, rp1,
-                                              c1, v1, rs1, d1, m1, b1, &u1) == PS_OK);
-            CHECK(st, ps_laplacian_from_faces(5, &tri, v, w, b, NULL, 24, wbuf, sizeof wbuf, rp2,
-                                              c2, v2, rs2, d2, m2, b2, &u2) == PS_OK);
-            CHECK(st, memcmp(rp1, rp2, sizeof rp1) == 0 && u1 == u2);
+            ps_build_options opt = options(w, b, v, NULL);
+            ps_build_output o1 = {rp1, c1, v1, 24, rs1, d1, m1, b1, 0, 0, 0};
+            ps_build_output o2 = {rp2, c2, v2, 24, rs2, d2, m2, b2, 0, 0, 0};
+            CHECK(st, ps_laplacian_from_faces(5, &csr, &opt, wbuf, sizeof wbuf, &o1) == PS_OK);
+            CHECK(st, ps_laplacian_from_faces(5, &tri, &opt, wbuf, sizeof wbuf, &o2) == PS_OK);
+            CHECK(st, memcmp(rp1, rp2, sizeof rp1) == 0 && o1.uniform == o2.uniform);
+            CHECK(st, o1.nnz == rp1[5] && o2.nnz == o1.nnz && o2.nempty == o1.nempty);
             CHECK(st, memcmp(c1, c2, (size_t)rp1[5] * sizeof(int32_t)) == 0);
             CHECK(st, memcmp(v1, v2, (size_t)rp1[5] * sizeof(double)) == 0);
             CHECK(st, memcmp(rs1, rs2, sizeof rs1) == 0 && memcmp(d1, d2, sizeof d1) == 0);
@@ -143,32 +182,93 @@ static void test_fixed_arity(check_state *st)
     int64_t rp[6];
     int32_t c[24];
     double rs[5], d[5];
-    CHECK(st, ps_laplacian_from_faces(5, &tri, NULL, 0, 0, NULL, 24, wbuf, sizeof wbuf, rp, c,
-                                      NULL, rs, d, NULL, NULL, NULL) == PS_EINDEX);
+    ps_build_output out = {rp, c, NULL, 24, rs, d, NULL, NULL, 0, 0, 0};
+    CHECK(st, ps_laplacian_from_faces(5, &tri, NULL, wbuf, sizeof wbuf, &out) == PS_EINDEX);
 }
 
 static void test_work_size(check_state *st)
 {
-    CHECK(st, ps_laplacian_work_size(0, 0) == 0);
-    /* T n (int64 + int32) + n int64 for T build threads, 1 <= T <= 8;
-     * the capacity does not enter */
+    CHECK(st, ps_laplacian_work_size(0) == 0);
+    /* T n (int64 + int32) + n int64 bytes for T build threads, 1 <= T <= 8 */
     const size_t one = 5 * 20, per_thread = 5 * 12;
-    CHECK(st, ps_laplacian_work_size(5, 12) >= one);
-    CHECK(st, ps_laplacian_work_size(5, 12) <= one + 7 * per_thread);
-    CHECK(st, (ps_laplacian_work_size(5, 12) - one) % per_thread == 0);
-    CHECK(st, ps_laplacian_work_size(5, 12) == ps_laplacian_work_size(5, 1000));
-    CHECK(st, ps_laplacian_work_size(-1, 12) == 0);
-    CHECK(st, ps_laplacian_work_size(5, -1) == 0);
+    CHECK(st, ps_laplacian_work_size(5) >= one);
+    CHECK(st, ps_laplacian_work_size(5) <= one + 7 * per_thread);
+    CHECK(st, (ps_laplacian_work_size(5) - one) % per_thread == 0);
+    CHECK(st, ps_laplacian_work_size(-1) == 0);
     /* a size that does not fit size_t saturates instead of wrapping */
-    CHECK(st, ps_laplacian_work_size(1, INT64_MAX) == ps_laplacian_work_size(1, 0));
-    CHECK(st, ps_laplacian_work_size(INT64_MAX, 1) == SIZE_MAX);
+    CHECK(st, ps_laplacian_work_size(INT64_MAX) == SIZE_MAX);
+    /* every work size counts bytes */
+    CHECK(st, ps_operator_check_work_size(0) == 0);
+    CHECK(st, ps_operator_check_work_size(5) == 5 * sizeof(int32_t));
+    CHECK(st, ps_operator_check_work_size(-1) == 0);
+    CHECK(st, ps_operator_check_work_size(INT64_MAX) == SIZE_MAX);
+    CHECK(st, ps_moment_work_size(5, 3) == 2 * 3 * sizeof(double));
+    CHECK(st, ps_moment_work_size(INT64_MAX, INT64_MAX) == SIZE_MAX);
+    ps_fft_plan *p = NULL;
+    CHECK(st, ps_fft_plan_create(16, PS_FFT_REAL, &p) == PS_OK);
+    const size_t fw = ps_fft_work_size(p);
+    CHECK(st, fw > 0 && fw % sizeof(double) == 0);
+    CHECK(st, ps_bspline_prefilter_fft_work_size(p) == fw + 3 * 9 * sizeof(double));
+    ps_fft_plan_destroy(p);
+    CHECK(st, ps_bspline_prefilter_fft_work_size(NULL) == 0);
+}
+
+/* The option and output structs: the documented defaults, the reserved
+ * flags, the counts written, and nothing written on an argument error. */
+static void test_build_structs(check_state *st)
+{
+    ps_build_options zero = {0}, init;
+    memset(&init, 0x5a, sizeof init);
+    CHECK(st, ps_build_options_init(&init) == PS_OK);
+    CHECK(st, init.weights == PS_WEIGHTS_UNIFORM && init.boundary == PS_BOUNDARY_GRAPH);
+    CHECK(st, init.vertices == NULL && init.fixed == NULL && init.flags == 0);
+    CHECK(st, zero.weights == init.weights && zero.boundary == init.boundary);
+    CHECK(st, zero.vertices == NULL && zero.fixed == NULL && zero.flags == 0);
+    CHECK(st, ps_build_options_init(NULL) == PS_ENULL);
+    /* {0}, init and NULL build the same operator */
+    ps_faces f = {2, sq_fs, sq_fv, 0};
+    op a, b, c;
+    ps_build_output oa = outputs(&a, 32, 1), ob = outputs(&b, 32, 1), oc = outputs(&c, 32, 1);
+    CHECK(st, ps_laplacian_from_faces(5, &f, &zero, wbuf, sizeof wbuf, &oa) == PS_OK);
+    CHECK(st, ps_laplacian_from_faces(5, &f, &init, wbuf, sizeof wbuf, &ob) == PS_OK);
+    CHECK(st, ps_laplacian_from_faces(5, &f, NULL, wbuf, sizeof wbuf, &oc) == PS_OK);
+    CHECK(st, memcmp(a.rowptr, b.rowptr, 6 * sizeof(int64_t)) == 0);
+    CHECK(st, memcmp(a.rowptr, c.rowptr, 6 * sizeof(int64_t)) == 0);
+    CHECK(st, memcmp(a.col, c.col, 10 * sizeof(int32_t)) == 0);
+    CHECK(st, memcmp(a.rowscale, c.rowscale, 5 * sizeof(double)) == 0);
+    /* the counts: 10 entries, vertex 4 alone, equal weights in every row */
+    CHECK(st, oa.nnz == 10 && oa.nnz == a.rowptr[5] && oa.nempty == 1 && oa.uniform == 1);
+    CHECK(st, oc.nnz == 10 && oc.nempty == 1 && oc.uniform == 1);
+    unsigned char fixed[5] = {1, 0, 0, 1, 0};
+    ps_build_options fx = options(PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH, sq_v, fixed);
+    oa = outputs(&a, 32, 1);
+    CHECK(st, ps_laplacian_from_faces(5, &f, &fx, wbuf, sizeof wbuf, &oa) == PS_OK);
+    CHECK(st, oa.nempty == 3 && oa.nnz == a.rowptr[5] && oa.uniform == 0);
+    /* the reserved flags must be 0 */
+    ps_build_options bad = zero;
+    bad.flags = 1;
+    oa = outputs(&a, 32, 1);
+    a.rowptr[0] = -99;
+    CHECK(st, ps_laplacian_from_faces(5, &f, &bad, wbuf, sizeof wbuf, &oa) == PS_EINVAL);
+    CHECK(st, a.rowptr[0] == -99 && oa.nnz == -1 && oa.nempty == -1 && oa.uniform == -1);
+    const int32_t e[] = {0, 1, 1, 2};
+    CHECK(st, ps_laplacian_from_edges(5, 2, e, &bad, wbuf, sizeof wbuf, &oa) == PS_EINVAL);
+    /* a failing build leaves the counts alone too */
+    CHECK(st, ps_laplacian_from_faces(5, &f, NULL, wbuf, sizeof wbuf, NULL) == PS_ENULL);
+    CHECK(st, ps_laplacian_from_edges(5, 2, e, NULL, wbuf, sizeof wbuf, NULL) == PS_ENULL);
+    oa = outputs(&a, 3, 1); /* capacity 3 < 12 */
+    CHECK(st, ps_laplacian_from_faces(5, &f, NULL, wbuf, sizeof wbuf, &oa) == PS_ECAPACITY);
+    CHECK(st, oa.nnz == -1 && oa.nempty == -1 && oa.uniform == -1);
+    oa = outputs(&a, 4, 1);
+    CHECK(st, ps_laplacian_from_edges(5, 2, e, NULL, wbuf, sizeof wbuf, &oa) == PS_OK);
+    CHECK(st, oa.nnz == 4 && oa.nempty == 2 && oa.uniform == 1);
 }
 
 static void test_from_faces_ok(check_state *st)
 {
     op o;
     CHECK(st, build_sq(&o, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH, NULL) == PS_OK);
-    CHECK(st, ps_operator_check(&o.K) == PS_OK);
+    CHECK(st, op_check(&o.K) == PS_OK);
     CHECK(st, o.rowptr[0] == 0 && o.rowptr[5] == 10 && o.uniform == 1);
     /* vertex 4 is no face's: empty row, zero diagonal, never moves */
     CHECK(st, o.rowptr[4] == o.rowptr[5] && o.diag[4] == 0.0 && o.mass[4] == 0.0);
@@ -186,9 +286,9 @@ static void test_from_faces_ok(check_state *st)
     /* optional outputs may be NULL; the result is the same */
     op p;
     ps_faces f = {2, sq_fs, sq_fv, 0};
-    CHECK(st, ps_laplacian_from_faces(5, &f, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH,
-                                      NULL, 32, wbuf, sizeof wbuf, p.rowptr, p.col, p.val,
-                                      p.rowscale, p.diag, NULL, NULL, NULL) == PS_OK);
+    ps_build_output out = outputs(&p, 32, 0);
+    CHECK(st, ps_laplacian_from_faces(5, &f, NULL, wbuf, sizeof wbuf, &out) == PS_OK);
+    CHECK(st, out.nnz == 10 && out.nempty == 1 && out.uniform == 1);
     CHECK(st, memcmp(p.rowptr, o.rowptr, sizeof o.rowptr[0] * 6) == 0);
     CHECK(st, memcmp(p.col, o.col, sizeof o.col[0] * 10) == 0); /* deterministic order */
     /* fixed flags and the FIXED rule empty rows */
@@ -203,7 +303,7 @@ static void test_from_faces_ok(check_state *st)
                             {PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH}};
     for (int r = 0; r < 3; r++) {
         CHECK(st, build_sq(&p, rules[r][0], rules[r][1], NULL) == PS_OK);
-        CHECK(st, ps_operator_check(&p.K) == PS_OK);
+        CHECK(st, op_check(&p.K) == PS_OK);
         double ones[5] = {1, 1, 1, 1, 1}, k1[5];
         CHECK(st, ps_matvec(&p.K, 1, ones, k1) == PS_OK);
         for (int i = 0; i < 5; i++)
@@ -211,10 +311,9 @@ static void test_from_faces_ok(check_state *st)
     }
     /* n = 0, no faces: a valid empty operator */
     ps_faces none = {0, NULL, NULL, 0};
-    CHECK(st, ps_laplacian_from_faces(0, &none, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH,
-                                      NULL, 0, NULL, 0, p.rowptr, NULL, NULL, p.rowscale,
-                                      p.diag, NULL, NULL, &p.uniform) == PS_OK);
-    CHECK(st, p.rowptr[0] == 0);
+    ps_build_output empty = {p.rowptr, NULL, NULL, 0, p.rowscale, p.diag, NULL, NULL, -1, -1, -1};
+    CHECK(st, ps_laplacian_from_faces(0, &none, NULL, NULL, 0, &empty) == PS_OK);
+    CHECK(st, p.rowptr[0] == 0 && empty.nnz == 0 && empty.nempty == 0 && empty.uniform == 1);
 }
 
 static void test_from_faces_errors(check_state *st)
@@ -233,27 +332,33 @@ static void test_from_faces_errors(check_state *st)
                          &o) == PS_EINVAL);
     CHECK(st, faces_call(5, NULL, sq_v, 0, 0, 32, wbuf, ws, &o) == PS_ENULL);
     /* required outputs */
-    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, NULL, o.col,
-                                      o.val, o.rowscale, o.diag, NULL, NULL, NULL) == PS_ENULL);
-    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, NULL,
-                                      o.val, o.rowscale, o.diag, NULL, NULL, NULL) == PS_ENULL);
+    ps_build_options uni = options(PS_WEIGHTS_UNIFORM, PS_BOUNDARY_GRAPH, sq_v, NULL);
+    ps_build_options cot = options(PS_WEIGHTS_COTANGENT, PS_BOUNDARY_GRAPH, sq_v, NULL);
+    ps_build_output out = outputs(&o, 32, 0);
+    out.rowptr = NULL;
+    CHECK(st, ps_laplacian_from_faces(5, &f, &uni, wbuf, ws, &out) == PS_ENULL);
+    out = outputs(&o, 32, 0);
+    out.col = NULL;
+    CHECK(st, ps_laplacian_from_faces(5, &f, &uni, wbuf, ws, &out) == PS_ENULL);
     /* val may be NULL for uniform weights only */
-    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, PS_WEIGHTS_COTANGENT, 0, NULL, 32, wbuf, ws,
-                                      o.rowptr, o.col, NULL, o.rowscale, o.diag, NULL, NULL,
-                                      NULL) == PS_ENULL);
-    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,
-                                      NULL, o.rowscale, o.diag, NULL, NULL, NULL) == PS_OK);
-    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,
-                                      o.val, NULL, o.diag, NULL, NULL, NULL) == PS_ENULL);
-    CHECK(st, ps_laplacian_from_faces(5, &f, sq_v, 0, 0, NULL, 32, wbuf, ws, o.rowptr, o.col,
-                                      o.val, o.rowscale, NULL, NULL, NULL, NULL) == PS_ENULL);
+    out = outputs(&o, 32, 0);
+    out.val = NULL;
+    CHECK(st, ps_laplacian_from_faces(5, &f, &cot, wbuf, ws, &out) == PS_ENULL);
+    CHECK(st, ps_laplacian_from_faces(5, &f, &uni, wbuf, ws, &out) == PS_OK);
+    out = outputs(&o, 32, 0);
+    out.rowscale = NULL;
+    CHECK(st, ps_laplacian_from_faces(5, &f, &uni, wbuf, ws, &out) == PS_ENULL);
+    out = outputs(&o, 32, 0);
+    out.diag = NULL;
+    CHECK(st, ps_laplacian_from_faces(5, &f, &uni, wbuf, ws, &out) == PS_ENULL);
+    CHECK(st, ps_laplacian_from_faces(5, &f, &uni, wbuf, ws, NULL) == PS_ENULL);
     /* capacity of the entries and of the scratch buffer */
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 11, wbuf, ws, &o) == PS_ECAPACITY);
     /* the one-thread minimum: n (2 int64 + int32) */
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, 5 * 20 - 1, &o) == PS_ECAPACITY);
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, 5 * 20, &o) == PS_OK);
     CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, NULL, ws, &o) == PS_ENULL);
-    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, ps_laplacian_work_size(5, 12), &o)
+    CHECK(st, faces_call(5, &f, sq_v, 0, 0, 12, wbuf, ps_laplacian_work_size(5), &o)
                   == PS_OK);
     /* geometry: needed by the geometric weights only, and finite */
     CHECK(st, faces_call(5, &f, NULL, PS_WEIGHTS_COTANGENT, 0, 32, wbuf, ws, &o) == PS_ENULL);
@@ -325,26 +430,28 @@ static void test_from_edges(check_state *st)
     const int32_t e[] = {0, 1, 1, 2, 2, 1, 2, 3, 3, 3};
     const double v[] = {0, 0, 0, 1, 0, 0, 3, 0, 0, 4, 0, 0, 9, 9, 9};
     op o;
-    unsigned char bflag[5];
-    CHECK(st, ps_laplacian_from_edges(5, 5, e, v, PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH,
-                                      NULL, 10, wbuf, sizeof wbuf, o.rowptr, o.col, o.val,
-                                      o.rowscale, o.diag, o.mass, bflag, &o.uniform) == PS_OK);
-    CHECK(st, o.rowptr[5] == 6 && o.uniform == 0);
+    ps_build_options inv = options(PS_WEIGHTS_INVERSE_LENGTH, PS_BOUNDARY_GRAPH, v, NULL);
+    ps_build_output out = outputs(&o, 10, 1);
+    CHECK(st, ps_laplacian_from_edges(5, 5, e, &inv, wbuf, sizeof wbuf, &out) == PS_OK);
+    CHECK(st, o.rowptr[5] == 6 && out.nnz == 6 && out.uniform == 0 && out.nempty == 1);
+    const unsigned char *bflag = o.bflag;
     CHECK(st, bflag[0] == 1 && bflag[1] == 0 && bflag[3] == 1 && bflag[4] == 0);
     /* row 1: neighbours 0 (distance 1) and 2 (distance 2): weights 2/3, 1/3 */
     CHECK_CLOSE(st, o.val[o.rowptr[1]], 2.0 / 3.0, 1e-15);
     CHECK_CLOSE(st, o.val[o.rowptr[1] + 1], 1.0 / 3.0, 1e-15);
-    CHECK(st, ps_laplacian_from_edges(5, 5, e, NULL, PS_WEIGHTS_UNIFORM, PS_BOUNDARY_FIXED,
-                                      NULL, 10, wbuf, sizeof wbuf, o.rowptr, o.col, o.val,
-                                      o.rowscale, o.diag, NULL, NULL, NULL) == PS_OK);
+    ps_build_options fixed_ends = options(PS_WEIGHTS_UNIFORM, PS_BOUNDARY_FIXED, NULL, NULL);
+    out = outputs(&o, 10, 0);
+    CHECK(st, ps_laplacian_from_edges(5, 5, e, &fixed_ends, wbuf, sizeof wbuf, &out) == PS_OK);
     CHECK(st, o.rowptr[1] == 0 && o.rowptr[4] - o.rowptr[3] == 0); /* ends fixed */
-    CHECK(st, ps_laplacian_from_edges(0, 0, NULL, NULL, 0, 0, NULL, 0, NULL, 0, o.rowptr,
-                                      NULL, NULL, o.rowscale, o.diag, NULL, NULL, NULL)
-                  == PS_OK);
+    CHECK(st, out.nempty == 3);
+    ps_build_output none = {o.rowptr, NULL, NULL, 0, o.rowscale, o.diag, NULL, NULL, 0, 0, 0};
+    CHECK(st, ps_laplacian_from_edges(0, 0, NULL, NULL, NULL, 0, &none) == PS_OK);
 
-#define EDGES(n, ne, edges, verts, w, b, cap, work, wsize)                             \
-    ps_laplacian_from_edges(n, ne, edges, verts, w, b, NULL, cap, work, wsize, o.rowptr, \
-                            o.col, o.val, o.rowscale, o.diag, NULL, NULL, NULL)
+    ps_build_options eo;
+    ps_build_output eout;
+#define EDGES(n, ne, edges, verts, w, b, cap, work, wsize)                    \
+    (eo = options(w, b, verts, NULL), eout = outputs(&o, cap, 0),              \
+     ps_laplacian_from_edges(n, ne, edges, &eo, work, wsize, &eout))
     const size_t ws = sizeof wbuf;
     CHECK(st, EDGES(-1, 5, e, v, 0, 0, 10, wbuf, ws) == PS_EINVAL);
     CHECK(st, EDGES(5, -1, e, v, 0, 0, 10, wbuf, ws) == PS_EINVAL);
@@ -377,28 +484,28 @@ static void test_operator_check(check_state *st)
 {
     op o;
     CHECK(st, build_sq(&o, PS_WEIGHTS_COTANGENT, PS_BOUNDARY_GRAPH, NULL) == PS_OK);
-    CHECK(st, ps_operator_check(NULL) == PS_ENULL);
+    CHECK(st, op_check(NULL) == PS_ENULL);
     ps_operator K = o.K;
-    CHECK(st, ps_operator_check(&K) == PS_OK);
+    CHECK(st, op_check(&K) == PS_OK);
     K.n = -1;
-    CHECK(st, ps_operator_check(&K) == PS_EINVAL);
+    CHECK(st, op_check(&K) == PS_EINVAL);
     K.n = (int64_t)INT32_MAX + 1;
-    CHECK(st, ps_operator_check(&K) == PS_EINVAL);
+    CHECK(st, op_check(&K) == PS_EINVAL);
     K = o.K; K.rowptr = NULL;
-    CHECK(st, ps_operator_check(&K) == PS_ENULL);
+    CHECK(st, op_check(&K) == PS_ENULL);
     K = o.K; K.diag = NULL;
-    CHECK(st, ps_operator_check(&K) == PS_ENULL);
+    CHECK(st, op_check(&K) == PS_ENULL);
     K = o.K; K.val = NULL; K.rowscale = NULL;
-    CHECK(st, ps_operator_check(&K) == PS_ENULL);
+    CHECK(st, op_check(&K) == PS_ENULL);
     K = o.K; K.col = NULL;
-    CHECK(st, ps_operator_check(&K) == PS_ENULL);
+    CHECK(st, op_check(&K) == PS_ENULL);
     int64_t rp[6];
     memcpy(rp, o.rowptr, sizeof rp);
     K = o.K; K.rowptr = rp;
     rp[0] = 1;
-    CHECK(st, ps_operator_check(&K) == PS_EINVAL);
+    CHECK(st, op_check(&K) == PS_EINVAL);
     rp[0] = 0; rp[2] = rp[1] - 1;
-    CHECK(st, ps_operator_check(&K) == PS_EINVAL);
+    CHECK(st, op_check(&K) == PS_EINVAL);
     int32_t col[32];
     double val[32], diag[5], rs[5];
     memcpy(col, o.col, sizeof col);
@@ -407,23 +514,66 @@ static void test_operator_check(check_state *st)
     memcpy(rs, o.rowscale, sizeof rs);
     K = o.K; K.col = col;
     col[3] = 5;
-    CHECK(st, ps_operator_check(&K) == PS_EINDEX);
+    CHECK(st, op_check(&K) == PS_EINDEX);
     col[3] = -1;
-    CHECK(st, ps_operator_check(&K) == PS_EINDEX);
+    CHECK(st, op_check(&K) == PS_EINDEX);
     K = o.K; K.val = val;
     val[2] = NAN;
-    CHECK(st, ps_operator_check(&K) == PS_ENONFINITE);
+    CHECK(st, op_check(&K) == PS_ENONFINITE);
     K = o.K; K.diag = diag;
     diag[4] = INFINITY;
-    CHECK(st, ps_operator_check(&K) == PS_ENONFINITE);
+    CHECK(st, op_check(&K) == PS_ENONFINITE);
     K = o.K; K.val = NULL; K.rowscale = rs;
-    CHECK(st, ps_operator_check(&K) == PS_OK);
+    CHECK(st, op_check(&K) == PS_OK);
     rs[1] = NAN;
-    CHECK(st, ps_operator_check(&K) == PS_ENONFINITE);
+    CHECK(st, op_check(&K) == PS_ENONFINITE);
     /* the empty operator */
     int64_t zero = 0;
     ps_operator E = {0, &zero, NULL, NULL, diag, diag};
-    CHECK(st, ps_operator_check(&E) == PS_OK);
+    CHECK(st, op_check(&E) == PS_OK);
+    CHECK(st, ps_operator_check(&E, NULL, 0) == PS_OK); /* no scratch needed */
+    /* the scratch: n int32 markers, checked before anything is read */
+    int32_t marks[5];
+    K = o.K;
+    CHECK(st, ps_operator_check(&K, marks, sizeof marks) == PS_OK);
+    CHECK(st, ps_operator_check(&K, marks, sizeof marks - 1) == PS_ECAPACITY);
+    CHECK(st, ps_operator_check(&K, NULL, sizeof marks) == PS_ENULL);
+    CHECK(st, ps_operator_check(&K, marks, ps_operator_check_work_size(5)) == PS_OK);
+    /* the columns of a row are distinct and differ from the row */
+    memcpy(col, o.col, sizeof col);
+    K = o.K; K.col = col;
+    col[o.rowptr[1] + 1] = col[o.rowptr[1]]; /* row 1 names a column twice */
+    CHECK(st, op_check(&K) == PS_EINVAL);
+    memcpy(col, o.col, sizeof col);
+    col[o.rowptr[2]] = 2; /* row 2 names itself */
+    CHECK(st, op_check(&K) == PS_EINVAL);
+    /* a column repeated in another row is fine; so are unsorted rows */
+    memcpy(col, o.col, sizeof col);
+    const int64_t r0 = o.rowptr[0], len0 = o.rowptr[1] - o.rowptr[0];
+    CHECK(st, len0 == 2);
+    col[r0] = o.col[r0 + 1];
+    col[r0 + 1] = o.col[r0];
+    CHECK(st, op_check(&K) == PS_OK);
+    /* a repeat in the last row and in a long row */
+    enum { N = 300 };
+    static int64_t rp_long[N + 1];
+    static int32_t col_long[N];
+    static double dg_long[N], rs_long[N];
+    static int32_t marks_long[N];
+    rp_long[0] = 0;
+    for (int r = 0; r < N; r++) {
+        rp_long[r + 1] = r == N - 1 ? N - 1 : 0; /* everything in the last row */
+        dg_long[r] = 0.0;
+        rs_long[r] = 0.0;
+    }
+    for (int k = 0; k < N - 1; k++)
+        col_long[k] = (int32_t)((k * 7) % (N - 1)); /* 0 .. N-2, scrambled */
+    ps_operator L = {N, rp_long, col_long, NULL, rs_long, dg_long};
+    CHECK(st, ps_operator_check(&L, marks_long, sizeof marks_long) == PS_OK);
+    col_long[N - 2] = col_long[0];
+    CHECK(st, ps_operator_check(&L, marks_long, sizeof marks_long) == PS_EINVAL);
+    col_long[N - 2] = N - 1; /* the row itself */
+    CHECK(st, ps_operator_check(&L, marks_long, sizeof marks_long) == PS_EINVAL);
 }
 
 /* ------------------------------------------------------------- apply */
@@ -896,6 +1046,7 @@ int main(void)
     test_strerror_version(&st);
     test_entry_bound(&st);
     test_work_size(&st);
+    test_build_structs(&st);
     test_fixed_arity(&st);
     test_from_faces_ok(&st);
     test_from_faces_errors(&st);

@@ -17,16 +17,35 @@ typedef struct built {
 
 static char work_buf[4096];
 
+/* ps_operator_check with scratch for up to 1024 rows. */
+static int op_check(const ps_operator *K)
+{
+    static int32_t marks[1024];
+    return ps_operator_check(K, marks, sizeof marks);
+}
+
+static ps_build_options rules(int weights, int boundary, const double *v,
+                              const unsigned char *fixed)
+{
+    ps_build_options opt = {0};
+    opt.weights = weights;
+    opt.boundary = boundary;
+    opt.vertices = v;
+    opt.fixed = fixed;
+    return opt;
+}
+
 static int build_faces(built *b, int64_t n, int64_t nf, const int64_t *fs,
                        const int32_t *fv, const double *v, int weights,
                        int boundary, const unsigned char *fixed)
 {
     ps_faces faces = {nf, fs, fv, 0};
     b->n = n;
-    int err = ps_laplacian_from_faces(n, &faces, v, weights, boundary, fixed, 64,
-                                      work_buf, sizeof work_buf, b->rowptr,
-                                      b->col, b->val, b->rowscale, b->diag,
-                                      b->mass, b->bflag, &b->uniform);
+    ps_build_options opt = rules(weights, boundary, v, fixed);
+    ps_build_output out = {b->rowptr, b->col, b->val, 64, b->rowscale, b->diag,
+                           b->mass, b->bflag, 0, 0, 0};
+    int err = ps_laplacian_from_faces(n, &faces, &opt, work_buf, sizeof work_buf, &out);
+    b->uniform = out.uniform;
     ps_operator K = {n, b->rowptr, b->col, b->val, b->rowscale, b->diag};
     b->K = K;
     return err;
@@ -74,7 +93,7 @@ static void test_uniform(check_state *st)
                           PS_BOUNDARY_GRAPH, NULL) == PS_OK);
     CHECK(st, b.rowptr[4] == 12);
     CHECK(st, b.uniform == 1);
-    CHECK(st, ps_operator_check(&b.K) == PS_OK);
+    CHECK(st, op_check(&b.K) == PS_OK);
     for (int i = 0; i < 4; i++) {
         CHECK(st, b.diag[i] == 1.0);
         CHECK(st, b.mass[i] == 3.0);
@@ -105,21 +124,19 @@ static void test_meshlab_rule(check_state *st)
         int64_t rp[5];
         int32_t col[32];
         double rs[4], dg[4];
-        int uni = 0;
-        CHECK(st, ps_laplacian_from_faces(4, &faces, NULL, PS_WEIGHTS_UNIFORM,
-                                          PS_BOUNDARY_MESHLAB, NULL, 12, work_buf,
-                                          sizeof work_buf, rp, col, NULL, rs, dg, NULL,
-                                          NULL, &uni) == PS_OK);
-        CHECK(st, uni == 1 && rp[4] == b.rowptr[4] && dg[1] == b.diag[1]);
+        ps_build_options ml = rules(PS_WEIGHTS_UNIFORM, PS_BOUNDARY_MESHLAB, NULL, NULL);
+        ps_build_output out = {rp, col, NULL, 12, rs, dg, NULL, NULL, 0, 0, 0};
+        CHECK(st, ps_laplacian_from_faces(4, &faces, &ml, work_buf, sizeof work_buf, &out)
+                      == PS_OK);
+        CHECK(st, out.uniform == 1 && rp[4] == b.rowptr[4] && dg[1] == b.diag[1]);
         CHECK_CLOSE(st, rs[1], 1.0 / 3.0, 1e-16);
         /* the tetrahedron with face 0-1-2 twice: edges in three faces make
          * row 0 non-uniform under the MESHLAB rule, so val is needed */
         int64_t dup_fs[] = {0, 3, 6, 9, 12, 15};
         int32_t dup_fv[] = {0, 1, 2, 0, 3, 1, 1, 3, 2, 2, 3, 0, 0, 1, 2};
-        CHECK(st, ps_laplacian_from_faces(4, &(ps_faces){5, dup_fs, dup_fv, 0}, NULL,
-                                          PS_WEIGHTS_UNIFORM, PS_BOUNDARY_MESHLAB, NULL, 30,
-                                          work_buf, sizeof work_buf, rp, col, NULL, rs, dg,
-                                          NULL, NULL, &uni) == PS_ECAPACITY);
+        out.capacity = 30;
+        CHECK(st, ps_laplacian_from_faces(4, &(ps_faces){5, dup_fs, dup_fv, 0}, &ml, work_buf,
+                                          sizeof work_buf, &out) == PS_ECAPACITY);
     }
 
     /* tetrahedron: closed, so MESHLAB equals the plain graph rule */
@@ -200,12 +217,11 @@ static void test_errors(check_state *st)
     int64_t rp[5];
     int32_t col[4];
     double val[4], rs[4], dg[4];
-    CHECK(st, ps_laplacian_from_faces(4, &faces, NULL, 0, 0, NULL, 4, work_buf,
-                                      sizeof work_buf, rp, col, val, rs, dg,
-                                      NULL, NULL, NULL) == PS_ECAPACITY);
-    CHECK(st, ps_laplacian_from_faces(4, &faces, NULL, 0, 0, NULL, 64, work_buf,
-                                      8, rp, col, val, rs, dg, NULL, NULL,
-                                      NULL) == PS_ECAPACITY);
+    ps_build_output out = {rp, col, val, 4, rs, dg, NULL, NULL, 0, 0, 0};
+    CHECK(st, ps_laplacian_from_faces(4, &faces, NULL, work_buf, sizeof work_buf, &out)
+                  == PS_ECAPACITY);
+    out.capacity = 64; /* a lie, but the scratch is checked first */
+    CHECK(st, ps_laplacian_from_faces(4, &faces, NULL, work_buf, 8, &out) == PS_ECAPACITY);
     CHECK(st, strcmp(ps_strerror(PS_EINDEX), ps_strerror(PS_OK)) != 0);
     CHECK(st, ps_strerror(12345) != NULL);
     CHECK(st, ps_version() == PS_VERSION_MAJOR * 1000 + PS_VERSION_MINOR);
@@ -219,11 +235,11 @@ static void test_edges(check_state *st)
     int32_t col[10];
     double val[10], rs[4], dg[4], mass[4];
     unsigned char bf[4];
-    int uni;
-    CHECK(st, ps_laplacian_from_edges(4, 5, e, NULL, PS_WEIGHTS_UNIFORM,
-                                      PS_BOUNDARY_FIXED, NULL, 10, work_buf,
-                                      sizeof work_buf, rp, col, val, rs, dg,
-                                      mass, bf, &uni) == PS_OK);
+    ps_build_options fixed_ends = rules(PS_WEIGHTS_UNIFORM, PS_BOUNDARY_FIXED, NULL, NULL);
+    ps_build_output out = {rp, col, val, 10, rs, dg, mass, bf, 0, 0, 0};
+    CHECK(st, ps_laplacian_from_edges(4, 5, e, &fixed_ends, work_buf, sizeof work_buf, &out)
+                  == PS_OK);
+    CHECK(st, out.nnz == 4 && out.nempty == 2 && out.uniform == 1);
     CHECK(st, bf[0] == 1 && bf[3] == 1 && bf[1] == 0);
     CHECK(st, rp[1] - rp[0] == 0 && rp[2] - rp[1] == 2 && rp[4] == 4);
     CHECK(st, dg[0] == 0.0 && dg[1] == 1.0 && mass[1] == 2.0);
@@ -333,6 +349,7 @@ static void test_moment_step(check_state *st)
                           PS_BOUNDARY_GRAPH, NULL) == PS_OK);
     enum { n = 4, d = 10 };
     double A[16], t1[n * d], t0[n * d], ref[n * d], dots[2 * d], work[2 * d];
+    const size_t wb = sizeof work;
     const double a = 0.7, mass[n] = {1.5, 0.5, 2.0, 1.0};
     dense(&b.K, A);
     for (int k = 0; k < n * d; k++) {
@@ -340,10 +357,10 @@ static void test_moment_step(check_state *st)
         t0[k] = cos(0.9 * k);
     }
     dense_chebyshev_step(A, n, d, a, t1, t0, ref);
-    CHECK(st, ps_moment_work_size(n, d) == 2 * d);
+    CHECK(st, ps_moment_work_size(n, d) == 2 * d * sizeof(double));
     double t1copy[n * d];
     memcpy(t1copy, t1, sizeof t1);
-    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, mass, dots, work) == PS_OK);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, mass, dots, work, wb) == PS_OK);
     for (int c = 0; c < d; c++) {
         double s1 = 0, s2 = 0;
         for (int i = 0; i < n; i++) {
@@ -357,14 +374,16 @@ static void test_moment_step(check_state *st)
     CHECK(st, memcmp(t1, t1copy, sizeof t1) == 0); /* t1 is only read */
     /* no mass: weights one */
     memcpy(t0, ref, sizeof t0);
-    CHECK(st, ps_chebyshev_moment_step(&b.K, 1, a, t1, t0, NULL, dots, work) == PS_OK);
-    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t1, NULL, dots, work) == PS_EINVAL);
-    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, NULL, NULL, work) == PS_ENULL);
-    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, NULL, dots, NULL) == PS_ENULL);
-    CHECK(st, ps_chebyshev_moment_step(&b.K, d, NAN, t1, t0, NULL, dots, work) == PS_ENONFINITE);
-    CHECK(st, ps_chebyshev_moment_step(&b.K, 0, a, t1, t0, NULL, dots, work) == PS_EINVAL);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, 1, a, t1, t0, NULL, dots, work, wb) == PS_OK);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t1, NULL, dots, work, wb) == PS_EINVAL);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, NULL, NULL, work, wb) == PS_ENULL);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, NULL, dots, NULL, wb) == PS_ENULL);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, NAN, t1, t0, NULL, dots, work, wb) == PS_ENONFINITE);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, 0, a, t1, t0, NULL, dots, work, wb) == PS_EINVAL);
+    CHECK(st, ps_chebyshev_moment_step(&b.K, d, a, t1, t0, NULL, dots, work, wb - 1)
+                  == PS_ECAPACITY);
     CHECK(st, ps_moment_work_size(-1, 3) == 0 && ps_moment_work_size(5, 0) == 0);
-    CHECK(st, ps_moment_work_size(PS_MOMENT_BLOCK + 1, 3) == 2 * 2 * 3);
+    CHECK(st, ps_moment_work_size(PS_MOMENT_BLOCK + 1, 3) == 2 * 2 * 3 * sizeof(double));
 }
 
 static void test_progress(check_state *st)
@@ -399,9 +418,16 @@ static void test_bfs_renumber(check_state *st)
         seed = seed * 1103515245u + 12345u;
         const int len = (i % 97 == 0) ? 0 : (int)(seed >> 16) % 7; /* some empty rows */
         for (int k = 0; k < len; k++) {
-            seed = seed * 1103515245u + 12345u;
-            /* two components: even and odd vertices, neighbours scattered */
-            int j = (int)((seed >> 8) % (N / 2)) * 2 + (i & 1);
+            /* two components: even and odd vertices, neighbours scattered,
+             * distinct and not the row itself (a valid operator) */
+            int j, repeat;
+            do {
+                seed = seed * 1103515245u + 12345u;
+                j = (int)((seed >> 8) % (N / 2)) * 2 + (i & 1);
+                repeat = j == i;
+                for (int l = 0; l < k; l++)
+                    repeat |= col[rp[i] + l] == j;
+            } while (repeat);
             col[rp[i] + k] = j;
             val[rp[i] + k] = 0.125 * (k + 1) + 1e-3 * i;
         }
@@ -410,7 +436,7 @@ static void test_bfs_renumber(check_state *st)
         dg[i] = 0.5 + i % 3;
     }
     ps_operator K = {N, rp, col, val, rs, dg};
-    CHECK(st, ps_operator_check(&K) == PS_OK);
+    CHECK(st, op_check(&K) == PS_OK);
     CHECK(st, ps_bfs_order(N, rp, col, ord1, inv1) == PS_OK);
     CHECK(st, ps_operator_permute(&K, ord1, inv1, rp1, col1, val1, rs1, dg1) == PS_OK);
     CHECK(st, ps_operator_bfs_renumber(&K, ord2, inv2, rp2, col2, val2, rs2, dg2) == PS_OK);
@@ -452,7 +478,7 @@ static void test_reorder(check_state *st)
     double val[64], rs[4], dg[4];
     CHECK(st, ps_operator_permute(&b.K, order, inv, rp, col, val, rs, dg) == PS_OK);
     ps_operator P = {4, rp, col, val, rs, dg};
-    CHECK(st, ps_operator_check(&P) == PS_OK);
+    CHECK(st, op_check(&P) == PS_OK);
     double x[8], xp[8], y[8], yp[8], work[16];
     double c[4] = {0.4, 0.3, 0.2, 0.1};
     for (int k = 0; k < 8; k++)

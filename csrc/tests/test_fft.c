@@ -61,7 +61,7 @@ static void test_length(check_state *st, int64_t n)
         return;
     CHECK(st, ps_fft_plan_length(p) == n);
     size_t ws = ps_fft_work_size(p);
-    double *w = malloc(ws * sizeof(double));
+    double *w = malloc(ws);
     double *x = malloc(2 * n * sizeof(double)), *y = malloc(2 * n * sizeof(double)),
            *ref = malloc(2 * n * sizeof(double));
     for (int64_t i = 0; i < 2 * n; i++)
@@ -99,7 +99,7 @@ static void test_length(check_state *st, int64_t n)
     /* real transforms against the complex DFT of the real signal */
     CHECK(st, ps_fft_plan_create(n, PS_FFT_REAL, &p) == PS_OK);
     ws = ps_fft_work_size(p);
-    w = realloc(w, ws * sizeof(double));
+    w = realloc(w, ws);
     double *r = malloc(n * sizeof(double)), *r2 = malloc(n * sizeof(double));
     for (int64_t i = 0; i < n; i++) {
         r[i] = urand();
@@ -131,7 +131,7 @@ static void test_strided(check_state *st, int64_t n)
     ps_fft_plan *p;
     ps_fft_plan_create(n, PS_FFT_COMPLEX, &p);
     size_t ws = ps_fft_work_size(p);
-    double *w = malloc(ws * sizeof(double));
+    double *w = malloc(ws);
     CHECK(st, ps_fft_c2c(p, outer, inner, n * inner, inner, 1, b, -1, 2.0, w, ws) == PS_OK);
     /* out of place along the same axis gives the same bits */
     double *c = malloc(2 * tot * sizeof(double));
@@ -175,7 +175,7 @@ static void test_real_strided(check_state *st, int64_t n, int64_t outer, int64_t
     ps_fft_plan *p;
     CHECK(st, ps_fft_plan_create(n, PS_FFT_REAL, &p) == PS_OK);
     size_t ws = ps_fft_work_size(p);
-    double *w = malloc(ws * sizeof(double));
+    double *w = malloc(ws);
     CHECK(st, ps_fft_r2c(p, outer, inner, n * inner, inner, 1, a, h * inner, inner, 1,
                          f, 0.5, w, ws) == PS_OK);
     double worst = 0;
@@ -218,7 +218,7 @@ static void test_blocked_c2c(check_state *st, int64_t n, int64_t outer, int64_t 
     ps_fft_plan *p;
     ps_fft_plan_create(n, PS_FFT_COMPLEX, &p);
     size_t ws = ps_fft_work_size(p);
-    double *w = malloc(ws * sizeof(double));
+    double *w = malloc(ws);
     double worst = 0;
     for (int sign = -1; sign <= 1; sign += 2) {
         memcpy(b, a, 2 * tot * sizeof(double));

@@ -138,7 +138,7 @@ static void test_prefilter(check_state *st)
                         ps_fft_plan *p;
                         ps_fft_plan_create(n, PS_FFT_REAL, &p);
                         size_t ws = ps_bspline_prefilter_fft_work_size(p);
-                        double *w = malloc(ws * sizeof(double));
+                        double *w = malloc(ws);
                         memcpy(c2, f, tot * sizeof(double));
                         CHECK(st, ps_bspline_prefilter_fft(p, d, outer, inner, c2, w, ws) == PS_OK);
                         double worst = 0;
