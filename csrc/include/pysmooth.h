@@ -41,7 +41,7 @@ extern "C" {
 /* ---------------------------------------------------------------- errors */
 
 #define PS_VERSION_MAJOR 0
-#define PS_VERSION_MINOR 2
+#define PS_VERSION_MINOR 3
 
 #define PS_OK 0
 #define PS_EINVAL 1       /* an argument is out of its documented range    */
