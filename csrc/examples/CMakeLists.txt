@@ -4,7 +4,7 @@
 cmake_minimum_required(VERSION 3.13)
 if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
   project(pysmooth_examples LANGUAGES C)
-  find_package(pysmooth 0.2 REQUIRED)
+  find_package(pysmooth 0.3 REQUIRED)
 endif()
 
 add_executable(ps_smooth ps_smooth.c)
