@@ -114,11 +114,12 @@ def chebyshev_moments(L, X, degree, *, kmax=None, mass=None, per_column=False):
     mu[1] = dot(v1, v0)
     mu[2] = 2.0 * dot(v1, v1) - mu[0]
     dots = np.empty(2 * d)
-    work = np.empty(max(int(lib.ps_moment_work_size(L.n, d)), 1))
+    work_bytes = int(lib.ps_moment_work_size(L.n, d))
+    work = np.empty(max(-(-work_bytes // 8), 1))
     for j in range(1, N):
         # v0 <- v2 = 2 (v1 - a K v1) - v0, dots = (<v2, v1>_M, <v2, v2>_M)
         check_code(lib.ps_chebyshev_moment_step(kernel.op, d, a, ptr(v1), ptr(v0), ptr(m),
-                                                ptr(dots), ptr(work)), "moments")
+                                                ptr(dots), ptr(work), work_bytes), "moments")
         mu[2 * j + 1] = 2.0 * dots[:d] - mu[1]
         mu[2 * j + 2] = 2.0 * dots[d:] - mu[0]
         v0, v1 = v1, v0

@@ -30,10 +30,10 @@ class _Plan:
         check(lib.ps_fft_plan_create(n, kind, out), f"FFT plan of length {n}")
         self.ptr = ffi.gc(out[0], lib.ps_fft_plan_destroy)
         self.n = n
-        self.work_size = int(lib.ps_fft_work_size(self.ptr))
+        self.work_size = int(lib.ps_fft_work_size(self.ptr))  # bytes
 
     def work(self):
-        return np.empty(max(self.work_size, 1))
+        return np.empty(max(-(-self.work_size // 8), 1))
 
 
 @functools.lru_cache(maxsize=64)
@@ -88,11 +88,11 @@ def _c2c(x, axis, sign, norm):
         # out of place: the input is the caller's array (or a view of it)
         out = np.empty_like(a)
         check(lib.ps_fft_c2c_out(p.ptr, outer, inner, n * inner, inner, 1, dptr(a),
-                                  dptr(out), sign, scale, dptr(w), w.size), "fft")
+                                  dptr(out), sign, scale, dptr(w), w.nbytes), "fft")
         return out
     # a is a fresh conversion of x: transform it in place
     check(lib.ps_fft_c2c(p.ptr, outer, inner, n * inner, inner, 1, dptr(a), sign,
-                          scale, dptr(w), w.size), "fft")
+                          scale, dptr(w), w.nbytes), "fft")
     return a
 
 
@@ -127,7 +127,7 @@ def rfft(x, axis=-1, norm="backward"):
     m = n // 2 + 1
     check(lib.ps_fft_r2c(p.ptr, outer, inner, n * inner, inner, 1, dptr(a),
                           m * inner, inner, 1, dptr(out), _scale(norm, n, False),
-                          dptr(w), w.size), "rfft")
+                          dptr(w), w.nbytes), "rfft")
     return out
 
 
@@ -161,7 +161,7 @@ def irfft(x, n=None, axis=-1, norm="backward"):
     w = p.work()
     check(lib.ps_fft_c2r(p.ptr, outer, inner, need * inner, inner, 1, dptr(a),
                           n * inner, inner, 1, dptr(out), _scale(norm, n, True),
-                          dptr(w), w.size), "irfft")
+                          dptr(w), w.nbytes), "irfft")
     return out
 
 

@@ -117,8 +117,8 @@ def _prefilter_axis(a, axis, degree, rule, method):
         a[...] = np.take(ext, np.arange(n), axis=axis)
         return a
     p = _fft_plan(n, real=True)
-    ws = int(lib.ps_bspline_prefilter_fft_work_size(p.ptr))
-    w = np.empty(ws)
+    ws = int(lib.ps_bspline_prefilter_fft_work_size(p.ptr))  # bytes
+    w = np.empty(max(-(-ws // 8), 1))
     check(lib.ps_bspline_prefilter_fft(p.ptr, degree, outer, inner, dptr(a), dptr(w), ws),
            "interpolate")
     return a

@@ -125,16 +125,18 @@ def _build(cfunc, n, topology, cap, v, w, b, flags, weights, boundary):
     diag = np.empty(n, dtype=np.float64)
     mass = np.empty(n, dtype=np.float64)
     bflag = np.empty(n, dtype=np.uint8)
-    uniform = ffi.new("int *")
-    wsize = lib.ps_laplacian_work_size(n, cap)
+    opt = ffi.new("ps_build_options *")  # zeroed: flags 0
+    opt.weights, opt.boundary = w, b
+    opt.vertices, opt.fixed = ptr(v), ptr(flags)
+    out = ffi.new("ps_build_output *")
+    out.rowptr, out.col, out.capacity = ptr(rowptr), ptr(col), cap
+    out.rowscale, out.diag, out.mass, out.boundary_flag = ptr(rowscale), ptr(diag), ptr(mass), ptr(bflag)
+    wsize = lib.ps_laplacian_work_size(n)
     scratch = [np.empty(max(int(wsize), 1), dtype=np.uint8)]  # freed after the build
 
     def run(val):
-        return cfunc(
-            n, *topology, ptr(v), w, b, ptr(flags), cap, ptr(scratch[0]), wsize,
-            ptr(rowptr), ptr(col), ptr(val), ptr(rowscale), ptr(diag),
-            ptr(mass), ptr(bflag), uniform,
-        )  # fmt: skip
+        out.val = ptr(val)
+        return cfunc(n, *topology, opt, ptr(scratch[0]), wsize, out)
 
     # Uniform weights need no per-entry values (rows carry rowscale),
     # which saves 8 bytes per half-edge; only the MeshLab rule on
@@ -148,10 +150,10 @@ def _build(cfunc, n, topology, cap, v, w, b, flags, weights, boundary):
     scratch.clear()
     # Shrink the entry arrays to the entries written, in place (realloc:
     # no copy, the tail goes back to the system; no views of them exist).
-    nnz = int(rowptr[n])
+    nnz = int(out.nnz)
     col.resize(max(nnz, 1), refcheck=False)
     col = col[:nnz]
-    if uniform[0] or val is None:
+    if out.uniform or val is None:
         val = None
     else:
         val.resize(max(nnz, 1), refcheck=False)

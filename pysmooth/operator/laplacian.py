@@ -139,7 +139,8 @@ class Laplacian:
         self._scipy = None
         self._make_kernel()
         if not _trusted:
-            check(lib.ps_operator_check(self.kernel.op), "invalid operator")
+            marks = np.empty(max(int(lib.ps_operator_check_work_size(self.n)), 1), dtype=np.uint8)
+            check(lib.ps_operator_check(self.kernel.op, ptr(marks), marks.size), "invalid operator")
 
     @classmethod
     def _from_arrays(cls, a, reorder):
