@@ -113,7 +113,7 @@ def main():
              "(lambda up to the stability limit of eq. 4.1) found by a grid search, degree = 2 x",
              "steps. Windowed: the paper's designs (section 5) with `k_pb` given and sigma solved",
              "so that `f(k_pb) = 1` (`sigma=\"auto\"`), normalised to `f(0) = 1`. `lsq` and",
-             "`minimax`: `pysmooth.lowpass.lowpass`. Windowed degrees are found by doubling and bisection (their error is\nnot strictly monotone in N). A dash: not reached (windows: below degree 1024; lambda|mu: within 400 steps on\nthe grid of k_pb in [0.2 k_pb, k_stop] x 12 lambdas -- the response exceeds 1 + ripple\nbelow its k_pb before the stop band is attenuated; the rectangular window's Gibbs\novershoot (~9 %) never meets these ripples).",
+             "`minimax`: `pysmooth.lowpass`. Windowed degrees are found by doubling and bisection (their error is\nnot strictly monotone in N). A dash: not reached (windows: below degree 1024; lambda|mu: within 400 steps on\nthe grid of k_pb in [0.2 k_pb, k_stop] x 12 lambdas -- the response exceeds 1 + ripple\nbelow its k_pb before the stop band is attenuated; the rectangular window's Gibbs\novershoot (~9 %) never meets these ripples).",
              ""]
     head = "| kmax | k_pb | k_stop | ripple | atten. | lambda\\|mu | " + \
         " | ".join(f"window {w}" for w in D.WINDOWS) + " | lsq | minimax |"

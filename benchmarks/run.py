@@ -344,16 +344,12 @@ def section_vtk(ctx):
           f"[{k_stop:.3f}, 2]")
 
     designs = {"mirror (same polynomial, N=20)": mirror}
-    lowpass = optional("pysmooth.lowpass")
-    if lowpass is not None and hasattr(lowpass, "lowpass"):
-        try:
-            d = lowpass.lowpass(k_pb=VTK_PASS_BAND, k_stop=k_stop, ripple=ripple,
-                                attenuation=attenuation, method="minimax")
-            designs[f"same spec, minimax N={d.degree}"] = d
-        except Exception as exc:
-            res["spec_design"] = f"failed: {exc}"
-    else:
-        res["spec_design"] = "pysmooth.lowpass not available"
+    try:
+        d = pysmooth.lowpass(k_pb=VTK_PASS_BAND, k_stop=k_stop, ripple=ripple,
+                             attenuation=attenuation, method="minimax")
+        designs[f"same spec, minimax N={d.degree}"] = d
+    except Exception as exc:
+        res["spec_design"] = f"failed: {exc}"
 
     # VTK with boundary smoothing off fixes boundary vertices: pysmooth boundary="fixed"
     L = pysmooth.Laplacian.from_mesh(V, F, boundary="fixed")

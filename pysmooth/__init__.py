@@ -120,8 +120,8 @@ _MOVED = _deprecation.install(
             "pysmooth.spectrum",
             [
                 "pysmooth.analysis.power_spectrum",
-                "pysmooth.analysis.moments",
                 "pysmooth.analysis.kmax",
+                "pysmooth.analysis.moments",
                 "pysmooth.analysis.passband",
                 "pysmooth.report.plots",
             ],

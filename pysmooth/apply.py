@@ -47,6 +47,9 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     dtype : float64 (default) or float32 (faster, less exact: an explicit
         speed option).
     chunk : mat-vecs between progress calls (default: about 1 % of the work).
+        Between chunks a pending signal is handled too, so Ctrl-C stops a
+        long filter (KeyboardInterrupt), as does any exception raised by
+        ``progress``.
 
     With ``L.boundary == "meshlab"`` lambda-mu factors are rounded to float32
     first, as pymeshlab does, so the result matches MeshLab's Taubin filter.
@@ -64,19 +67,24 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     n, d = x.shape
     if out is not None:
         if not isinstance(out, np.ndarray) or out.dtype != dtype or not out.flags.c_contiguous \
-                or not out.flags.writeable or out.size != x.size:
-            raise ValueError(f"out must be a writeable C-contiguous {dtype} array of shape {np.shape(X)}")
+                or not out.flags.writeable or out.shape != np.shape(X):
+            raise ValueError(f"out must be a writeable C-contiguous {dtype} array of shape {np.shape(X)}, "
+                             f"got {type(out).__name__} "
+                             f"{getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}".rstrip())
     _check_interval(L, design)
     product, chebyshev = _KERNELS[dtype]
     total = max(design.degree, 1)
-    if chunk is None:
-        chunk = max(1, total // 100)
-    hook = ProgressHook(None)
+    if progress is not None and not callable(progress):
+        raise TypeError("progress must be a callable progress(done, total) or None")
+    chunk = max(1, total // 100) if chunk is None else check.count(chunk, "chunk", minimum=1)
     done = [0]
-    if progress is not None:
-        def report(k, _total):
-            return progress(done[0] + k, total)
-        hook = ProgressHook(report)
+
+    def report(k, _total):
+        # also without a user callback: returning to Python between chunks
+        # lets a pending signal (Ctrl-C) raise here and stop the kernel
+        return None if progress is None else progress(done[0] + k, total)
+
+    hook = ProgressHook(report)
 
     work = np.empty(2 * x.size if any(isinstance(s, ChebyshevDesign) for s in design.stages())
                     else x.size, dtype=dtype)

@@ -2,24 +2,32 @@
 
 C calls one trampoline with an opaque handle (``ctx``) that leads back to the
 ``ProgressHook`` of the call in progress, so concurrent calls from
-several threads do not interfere.  An exception cannot cross C: the
-trampoline stores it, asks the kernel to stop, and the wrapper re-raises it.
+several threads do not interfere.  An exception cannot cross C: it is
+stored on the hook, the kernel is asked to stop, and the wrapper re-raises
+it (KeyboardInterrupt and SystemExit included).
 """
-
-import sys
 
 from .errors import check
 from .kernels import ffi, lib
 
 
-@ffi.def_extern()
+def _stop_on_error(exc_type, exc_value, tb):
+    """cffi's ``onerror`` of the trampoline: an exception raised anywhere in
+    it -- by the callback, or a KeyboardInterrupt delivered as the trampoline
+    is entered, before any of its code runs -- is kept on the hook and the
+    kernel is told to stop (return 1); the wrapper re-raises it."""
+    while tb is not None and tb.tb_frame.f_code is not _ps_progress_trampoline.__code__:
+        tb = tb.tb_next
+    ctx = None if tb is None else tb.tb_frame.f_locals.get("ctx")
+    if ctx is not None:
+        ffi.from_handle(ctx).error = exc_value
+    return 1
+
+
+@ffi.def_extern(onerror=_stop_on_error)
 def _ps_progress_trampoline(ctx, done, total):
     callback = ffi.from_handle(ctx)
-    try:
-        return 1 if callback(int(done), int(total)) is False else 0
-    except Exception:  # stop the kernel; re-raised by ProgressHook.finish
-        callback.error = sys.exc_info()[1]
-        return 1
+    return 1 if callback(int(done), int(total)) is False else 0
 
 
 class ProgressHook:

@@ -5,6 +5,7 @@ import numbers
 import numpy as np
 
 INT32_MAX = np.iinfo(np.int32).max
+INT64_MAX = np.iinfo(np.int64).max
 
 
 def _as_real_array(x, name):
@@ -59,13 +60,14 @@ def _index_array(idx, name, n):
 
 def faces(f, n):
     """Faces as (fstart, fvert int32, arity): from an (m, k) integer array
-    (k >= 2) fstart is None and every face has arity k vertices; from a
-    sequence of index sequences (polygons) fstart is the int64 (m+1,) CSR
-    offsets and arity 0."""
+    (k >= 3) fstart is None and every face has arity k vertices; from a
+    sequence of index sequences (polygons, two-vertex faces allowed: an
+    edge) fstart is the int64 (m+1,) CSR offsets and arity 0."""
     if isinstance(f, np.ndarray) and f.dtype != object:
         arr = f
-        if arr.ndim != 2 or (arr.shape[0] and arr.shape[1] < 2):
-            raise ValueError(f"faces must have shape (m, k) with k >= 3 (triangles: (m, 3)), got {arr.shape}")
+        if arr.ndim != 2 or (arr.shape[0] and arr.shape[1] < 3):
+            raise ValueError(f"faces must have shape (m, k) with k >= 3 (triangles: (m, 3)), got "
+                             f"{arr.shape}; for edges use Laplacian.from_edges")
         return None, _index_array(arr.reshape(-1), "faces", n), arr.shape[1]
     try:
         polys = [np.asarray(p).reshape(-1) for p in f]
@@ -88,7 +90,11 @@ def edges(e, n):
 
 
 def mask(fixed, n, name="fixed"):
-    """A boolean mask or an index array of vertices -> uint8 flags (n,)."""
+    """A boolean mask or an index array of vertices -> uint8 flags (n,).
+
+    Only a bool array is read as a mask.  An integer array of n zeros and
+    ones could mean either (a 0/1 mask, or indices 0 and 1 repeated) and is
+    refused: pass ``mask.astype(bool)`` or ``np.flatnonzero(mask)``."""
     if fixed is None:
         return None
     arr = np.asarray(fixed)
@@ -98,6 +104,10 @@ def mask(fixed, n, name="fixed"):
         return arr.astype(np.uint8)
     if arr.size and not np.issubdtype(arr.dtype, np.integer):
         raise TypeError(f"{name} must be a boolean mask or an array of vertex indices, got dtype {arr.dtype}")
+    if n >= 2 and arr.shape == (n,) and np.all((arr == 0) | (arr == 1)):
+        raise TypeError(f"{name} is an integer array of {n} zeros and ones: a 0/1 mask or vertex "
+                        f"indices? Pass a boolean mask ({name}.astype(bool)) or indices "
+                        f"(np.flatnonzero({name}))")
     idx = _index_array(arr.reshape(-1), name, n)
     flags = np.zeros(n, dtype=np.uint8)
     flags[idx] = 1
@@ -116,11 +126,15 @@ def signal(x, n, dtype=np.float64, name="signal", reorder=None):
         raise ValueError(f"{name} has {arr.shape[0]} rows but the operator has {n} vertices")
     if arr.ndim == 2 and arr.shape[1] == 0:
         raise ValueError(f"{name} has no columns")
-    if reorder is None:
-        out = np.array(arr.reshape(n, -1), dtype=dtype, order="C", copy=True)
-    else:
-        out = reorder(np.ascontiguousarray(arr.reshape(n, -1), dtype=dtype))
+    with np.errstate(over="ignore"):  # a value beyond float32: reported below
+        if reorder is None:
+            out = np.array(arr.reshape(n, -1), dtype=dtype, order="C", copy=True)
+        else:
+            out = reorder(np.ascontiguousarray(arr.reshape(n, -1), dtype=dtype))
     if not np.all(np.isfinite(out)):
+        if np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} holds values beyond the range of {np.dtype(dtype).name} "
+                             f"(largest magnitude {float(np.max(np.abs(arr))):.4g})")
         raise ValueError(f"{name} holds NaN or infinite values")
     return out, arr.ndim == 1
 
@@ -134,12 +148,17 @@ def positive_number(x, name, *, allow_zero=False):
     return x
 
 
-def count(x, name, *, minimum=0):
+def count(x, name, *, minimum=0, maximum=None):
+    """An integer in ``[minimum, maximum]`` (default maximum: what a C
+    int64_t holds)."""
     if isinstance(x, bool) or not isinstance(x, numbers.Integral):
         raise TypeError(f"{name} must be an integer, got {type(x).__name__}")
     x = int(x)
     if x < minimum:
         raise ValueError(f"{name} must be >= {minimum}, got {x}")
+    top = INT64_MAX if maximum is None else maximum
+    if x > top:
+        raise ValueError(f"{name} must be <= {top}, got {x}")
     return x
 
 

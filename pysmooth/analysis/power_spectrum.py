@@ -48,6 +48,7 @@ from .moments import (
 )
 
 METHODS = ("moments", "bank")
+MAX_TABLE = 1 << 26  # entries of the bands x moments table (512 MB of doubles)
 
 BANK_WINDOWS = ("complementary", "rectangular", "hanning", "hamming", "blackman")
 
@@ -148,6 +149,12 @@ def spectrum(L, X, *, bands=16, degree=None, method="moments", per_column=False,
     edges = band_edges(bands, kint)
     nb = edges.size - 1
     N = 10 * nb if degree is None else check.count(degree, "degree", minimum=1)
+    if nb * (2 * N + 1) > MAX_TABLE:
+        # the band-by-moment table (or the bank's coefficients) would need
+        # more than 512 MB: refuse before any mat-vec
+        raise ValueError(f"{nb} bands with {N} mat-vecs need a table of {nb} x {2 * N + 1} "
+                         f"coefficients; at most {MAX_TABLE} entries (e.g. 1024 bands at the "
+                         "default degree) are supported")
     if method == "moments":
         mu, _ = chebyshev_moments(L, X, N, kmax=kint, mass=mass, per_column=True)
         energy = band_energies(mu, edges, kint)

@@ -19,6 +19,9 @@ class WindowDesign(ChebyshevDesign):
         self.sigma = float(sigma)
 
 WINDOWS = ("rectangular", "hanning", "hamming", "blackman")
+# sigma="auto" solves f(k_pb) = 1 by root finding on the series, which takes
+# seconds at this order and minutes beyond; such designs are refused early.
+MAX_AUTO_DEGREE = 65536
 
 
 def window_weights(window, degree):
@@ -62,10 +65,23 @@ def _solve_sigma(theta_pb, w, normalize):
         return chebyshev_values(c, t_pb) - target
 
     grid = np.linspace(0.0, np.pi - theta_pb, 2049)
-    vals = np.array([g(s) for s in grid])
-    if vals[0] >= 0:
+    if g(grid[0]) >= 0:
         return 0.0
+    # the bracket: g on the whole grid at once (T_n(cos a) = cos(n a)), in
+    # blocks of rows; only its sign is used, and g itself checks the bracket
+    n = np.arange(1, w.size)
+    cos_n = np.cos(n * theta_pb)
+    vals = np.empty(grid.size)
+    for lo in range(0, grid.size, 256):
+        th = theta_pb + grid[lo:lo + 256, None]
+        c_n = w[1:] * 2.0 * np.sin(n * th) / (n * np.pi)
+        c_0 = w[0] * th[:, 0] / np.pi
+        f_pb = c_0 + c_n @ cos_n
+        vals[lo:lo + 256] = f_pb - ((c_0 + c_n.sum(axis=1)) if normalize else 1.0)
     crossing = np.nonzero(vals >= 0)[0]
+    crossing = crossing[crossing > 0]
+    if crossing.size and not (g(grid[crossing[0] - 1]) < 0 <= g(grid[crossing[0]])):
+        crossing = np.nonzero([g(x) >= 0 for x in grid])[0]  # rounding near a root: exact scan
     if crossing.size == 0:
         raise ValueError("sigma='auto' found no sigma with f(k_pb) = 1; give sigma as a number")
     i = crossing[0]
@@ -84,7 +100,8 @@ def window(*, k_pb, degree, window="hamming", sigma=0.0, power=1, interval="spec
     """A windowed Fourier-series low-pass design (section 5, eqs. 5.1-5.4).
 
     k_pb : pass-band frequency, in ``(0, kmax]``.
-    degree : N, the order of the Chebyshev series (``power * N`` mat-vecs).
+    degree : N, the order of the Chebyshev series (``power * N`` mat-vecs);
+        at most ``MAX_AUTO_DEGREE`` (65536) with ``sigma="auto"``.
     window : "rectangular", "hanning", "hamming" or "blackman" (eq. 5.3).
     sigma : a shift of the cut-off angle (eq. 5.4), or "auto": solved so
         that ``f(k_pb) = 1`` (after normalisation when ``normalize``).
@@ -98,7 +115,8 @@ def window(*, k_pb, degree, window="hamming", sigma=0.0, power=1, interval="spec
     k_pb = check.positive_number(k_pb, "k_pb")
     if k_pb > ikmax:
         raise ValueError(f"k_pb = {k_pb:g} is outside (0, kmax] = (0, {ikmax:g}]")
-    degree = check.count(degree, "degree", minimum=0)
+    auto = isinstance(sigma, str)
+    degree = check.count(degree, "degree", minimum=0, maximum=MAX_AUTO_DEGREE if auto else None)
     w = window_weights(window, degree)
     theta_pb = _theta(k_pb, ikmax)
     if isinstance(sigma, str):

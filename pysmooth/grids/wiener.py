@@ -28,7 +28,7 @@ from .spline import symbol
 __all__ = ["WienerFit", "fit", "ideal_lowpass", "noise_spectrum"]
 
 WienerFit = namedtuple("WienerFit", "coeffs fitted noise gain boundary")
-WienerFit.__doc__ = """Result of ``wiener``.
+WienerFit.__doc__ = """Result of ``fit``.
 
 coeffs    control points (shape of the data); evaluate with ``boundary``.
 fitted    the fitted spline at the data knots (shape of the data).
