@@ -10,6 +10,7 @@ import warnings
 import numpy as np
 
 from ._core import ProgressHook, lib, ptr
+from ._core import check as check_code
 from ._core import validate as check
 from .design import ChebyshevDesign, Design, ProductDesign, UnstableDesignWarning
 from .operator import Laplacian
@@ -52,7 +53,11 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
         ``progress``.
 
     With ``L.boundary == "meshlab"`` lambda-mu factors are rounded to float32
-    first, as pymeshlab does, so the result matches MeshLab's Taubin filter.
+    first (in C, ``ps_round_to_float``), as pymeshlab does, so the result
+    matches MeshLab's Taubin filter.  Vertices with empty rows (fixed, or in
+    no face) keep their values bit for bit through every stage with f(0) = 1
+    (lambda-mu stages always, Chebyshev series summing to 1): the C kernels
+    copy those rows instead of summing ``c_j x``, which can miss x by an ulp.
     Returns the filtered signal, shaped like X.
     """
     if not isinstance(L, Laplacian):
@@ -88,16 +93,12 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
 
     work = np.empty(2 * x.size if any(isinstance(s, ChebyshevDesign) for s in design.stages())
                     else x.size, dtype=dtype)
-    # Vertices with empty rows (fixed, unreferenced) get f(0) x.  The
-    # Chebyshev recurrence forms that as a running sum of c_j x, which can
-    # miss x by an ulp even when f(0) = 1; such rows are written back exactly.
-    empty = kernel.empty_rows
-    f0 = float(design.response(0.0))
-    exact_rows = x[empty].copy() if empty.size and abs(f0 - 1.0) < 1e-12 else None
     y = x  # every kernel accepts y == x, so the stages run in place on our copy
     for stage in design.stages():
         if isinstance(stage, ProductDesign):
-            s = np.ascontiguousarray(stage.factors.astype(L.factor_dtype).astype(np.float64))
+            s = np.array(stage.factors, dtype=np.float64)  # our copy, C-contiguous
+            if L.factor_dtype == np.float32:  # MeshLab takes lambda and mu as C floats
+                check_code(lib.ps_round_to_float(s.size, ptr(s), ptr(s)), "lambda-mu factors")
             code = product(kernel.op, d, s.size, ptr(s), ptr(y), ptr(y), ptr(work),
                            hook.fn, hook.handle, chunk)
             hook.finish(code, "product filter")
@@ -117,8 +118,6 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
             f"the filtered signal overflowed to NaN or infinity: {design!r} amplifies part of "
             f"the spectrum of this operator (|f(k)| > 1 on [0, kmax = {L.kmax:.4g}]); use a "
             f"stable design (eq. 4.1) or fewer steps")
-    if exact_rows is not None:
-        y[empty] = exact_rows
     y = kernel.to_external(y)
     result = y.reshape(n) if was_1d else y
     if out is not None:

@@ -18,21 +18,20 @@ from .reorder import bfs_renumber, gather_rows, poor_locality
 class OperatorKernel:
     """What the apply and analysis layers need to run C kernels on an
     operator, and nothing more: the C handle ``op`` (a ``ps_operator *``
-    over arrays in the internal row order), the rows in that order that are
-    empty, and the maps between vertex order and internal order.
+    over arrays in the internal row order) and the maps between vertex
+    order and internal order.
 
     Obtained as ``Laplacian.kernel``; it stays valid while the
     Laplacian lives (it holds a reference to it)."""
 
-    __slots__ = ("_owner", "op", "n", "order", "inverse", "empty_rows")
+    __slots__ = ("_owner", "op", "n", "order", "inverse")
 
-    def __init__(self, owner, op, order, inverse, empty_rows):
+    def __init__(self, owner, op, order, inverse):
         self._owner = owner  # keeps the arrays behind op alive
         self.op = op
         self.n = owner.n
         self.order = order  # internal row r is vertex order[r] (None: same)
         self.inverse = inverse
-        self.empty_rows = empty_rows  # in internal order
 
     @property
     def reordered(self):
@@ -158,8 +157,7 @@ class Laplacian:
         op.val = ptr(self._val)
         op.rowscale = ptr(self._rowscale)
         op.diag = ptr(self._diag)
-        empty = np.flatnonzero(np.diff(self._rowptr) == 0)  # internal order
-        self.kernel = OperatorKernel(self, op, self._order, self._inverse, empty)
+        self.kernel = OperatorKernel(self, op, self._order, self._inverse)
 
     # ------------------------------------------------------------ pickling
     def __getstate__(self):
