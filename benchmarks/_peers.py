@@ -4,6 +4,7 @@ numpy arrays, and a measurement of VTK's windowed-sinc response.
 Every peer is imported lazily through :func:`optional`; a missing peer is
 reported as "not installed" by the caller, never raised.
 """
+
 import importlib
 
 import numpy as np
@@ -77,8 +78,10 @@ def vtk_polydata(vtk, V, F):
     pts.SetData(ns.numpy_to_vtk(np.ascontiguousarray(V, dtype=np.float64), deep=1))
     off = np.arange(0, 3 * len(F) + 1, 3, dtype=np.int64)
     cells = vtk.vtkCellArray()
-    cells.SetData(ns.numpy_to_vtkIdTypeArray(off, deep=1),
-                  ns.numpy_to_vtkIdTypeArray(np.ascontiguousarray(F, dtype=np.int64).ravel(), deep=1))
+    cells.SetData(
+        ns.numpy_to_vtkIdTypeArray(off, deep=1),
+        ns.numpy_to_vtkIdTypeArray(np.ascontiguousarray(F, dtype=np.int64).ravel(), deep=1),
+    )
     pd = vtk.vtkPolyData()
     pd.SetPoints(pts)
     pd.SetPolys(cells)
@@ -123,9 +126,9 @@ def vtk_measured_response(vtk, pysmooth, *, degree=20, pass_band=0.1, subdiv=3):
     k, U = scipy.linalg.eigh(D - A, D)
     resp = np.empty(n)
     for i in range(0, n, 3):
-        cols = U[:, i:i + 3]
+        cols = U[:, i : i + 3]
         X = np.zeros((n, 3))
-        X[:, :cols.shape[1]] = cols
+        X[:, : cols.shape[1]] = cols
         f = vtk_windowed_sinc(vtk, vtk_polydata(vtk, X, F), degree=degree, pass_band=pass_band)
         f.Update()
         Y = vtk_points(f)
@@ -161,15 +164,16 @@ def fit_nuttall_cutoff(k, resp, degree):
 
     grid = np.linspace(0.005, np.pi - 0.005, 629)
     best = grid[int(np.argmin([err(t) for t in grid]))]
-    res = minimize_scalar(err, bounds=(best - 0.01, best + 0.01), method="bounded",
-                          options={"xatol": 1e-12})
+    res = minimize_scalar(err, bounds=(best - 0.01, best + 0.01), method="bounded", options={"xatol": 1e-12})
     return float(res.x), float(res.fun)
 
 
 # ---------------------------------------------------------------- Open3D / trimesh
 def open3d_mesh(o3d, V, F):
-    return o3d.geometry.TriangleMesh(o3d.utility.Vector3dVector(np.ascontiguousarray(V)),
-                                     o3d.utility.Vector3iVector(np.ascontiguousarray(F, dtype=np.int32)))
+    return o3d.geometry.TriangleMesh(
+        o3d.utility.Vector3dVector(np.ascontiguousarray(V)),
+        o3d.utility.Vector3iVector(np.ascontiguousarray(F, dtype=np.int32)),
+    )
 
 
 def trimesh_mesh(trimesh, V, F):

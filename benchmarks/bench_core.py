@@ -7,6 +7,7 @@ memory-bandwidth bound, side by side in one run.
 
 Prints medians of several repeats and ratios; nothing here is asserted.
 """
+
 import argparse
 import statistics
 import time
@@ -49,10 +50,12 @@ def build_mesh(quick):
 
 def scipy_chebyshev_degree(K, alpha, c):
     """One Chebyshev degree with scipy.sparse: the peer implementation."""
+
     def step(t0, t1, acc):
         t2 = 2.0 * (t1 - alpha * (K @ t1)) - t0
         acc += c * t2
         return t1, t2
+
     return step
 
 
@@ -72,6 +75,7 @@ def main(argv=None):
     lam, mu, steps = 0.5, -0.53, 10
     # -- pymeshlab Taubin, on a MeshSet that already holds the mesh
     import pymeshlab
+
     first = []
 
     def meshlab():
@@ -99,7 +103,9 @@ def main(argv=None):
     print()
     print(f"lambda|mu, {steps} steps (lam={lam}, mu={mu}), MeshLab boundary rule")
     print(f"  {'pymeshlab apply_coord_taubin_smoothing':44s} {t_meshlab:8.3f} s")
-    print(f"  {'pysmooth end to end (build + filter)':44s} {t_total:8.3f} s   {t_meshlab / t_total:6.1f}x faster")
+    print(
+        f"  {'pysmooth end to end (build + filter)':44s} {t_total:8.3f} s   {t_meshlab / t_total:6.1f}x faster"
+    )
     print(f"  {'  operator build':44s} {t_build:8.3f} s")
     print(f"  {'  filter, per lambda or mu pass':44s} {t_filter / d.degree * 1e3:8.2f} ms")
     print(f"  max difference to pymeshlab: {err:.1e} of the bbox diagonal")
@@ -120,13 +126,19 @@ def main(argv=None):
     t_scipy = median_time(lambda: step(t0s, t1s, accs), repeats)
     t_spmv = median_time(lambda: K @ V, repeats)
     print()
-    print(f"one Chebyshev degree on ({n}, 3) float64: {bytes_min / 1e6:.0f} MB must move, "
-          f"bound {t_bound * 1e3:.2f} ms at {bw / 1e9:.1f} GB/s")
+    print(
+        f"one Chebyshev degree on ({n}, 3) float64: {bytes_min / 1e6:.0f} MB must move, "
+        f"bound {t_bound * 1e3:.2f} ms at {bw / 1e9:.1f} GB/s"
+    )
     print(f"  {'pysmooth fused degree':44s} {t_cheb * 1e3:8.2f} ms   {t_cheb / t_bound:5.2f}x the bound")
-    print(f"  {'scipy.sparse degree (K @ t1 + axpys)':44s} {t_scipy * 1e3:8.2f} ms   {t_scipy / t_bound:5.2f}x the bound")
+    print(
+        f"  {'scipy.sparse degree (K @ t1 + axpys)':44s} {t_scipy * 1e3:8.2f} ms   {t_scipy / t_bound:5.2f}x the bound"
+    )
     print(f"  {'scipy.sparse K @ X alone':44s} {t_spmv * 1e3:8.2f} ms   {t_spmv / t_bound:5.2f}x the bound")
-    print(f"  {'MeshLab Taubin, per pass':44s} {t_meshlab / (2 * steps) * 1e3:8.2f} ms   "
-          f"{t_meshlab / (2 * steps) / t_bound:5.2f}x the bound")
+    print(
+        f"  {'MeshLab Taubin, per pass':44s} {t_meshlab / (2 * steps) * 1e3:8.2f} ms   "
+        f"{t_meshlab / (2 * steps) / t_bound:5.2f}x the bound"
+    )
     return 0
 
 

@@ -14,6 +14,7 @@ it) is printed beside it as a cross-check that counts Python-side arrays only
     python benchmarks/bench_memory.py --mesh bunny   # pymeshlab's bunny, midpoint-subdivided
     python benchmarks/bench_memory.py --check        # exit 1 if a case exceeds BOUND
 """
+
 import argparse
 import json
 import os
@@ -38,8 +39,13 @@ CASES = {
 def torus(n, m):
     u, v = np.meshgrid(2 * np.pi * np.arange(n) / n, 2 * np.pi * np.arange(m) / m, indexing="ij")
     r = 1 + 0.01 * np.sin(40 * u) * np.cos(30 * v)
-    V = np.column_stack([((2 + r * np.cos(v)) * np.cos(u)).ravel(),
-                         ((2 + r * np.cos(v)) * np.sin(u)).ravel(), (r * np.sin(v)).ravel()])
+    V = np.column_stack(
+        [
+            ((2 + r * np.cos(v)) * np.cos(u)).ravel(),
+            ((2 + r * np.cos(v)) * np.sin(u)).ravel(),
+            (r * np.sin(v)).ravel(),
+        ]
+    )
     return V, grid_faces(n, m, wrap_u=True, wrap_v=True)
 
 
@@ -50,8 +56,7 @@ def pymeshlab_mesh(kind):
     if kind == "sphere":
         ms.create_sphere(subdiv=8)
     else:
-        path = os.path.join(os.path.dirname(pymeshlab.__file__), "tests", "sample_meshes",
-                            "bunny.obj")
+        path = os.path.join(os.path.dirname(pymeshlab.__file__), "tests", "sample_meshes", "bunny.obj")
         ms.load_new_mesh(path)
         while ms.current_mesh().vertex_number() < 500_000:
             ms.meshing_surface_subdivision_midpoint(iterations=1)
@@ -102,28 +107,39 @@ def main():
     args = ap.parse_args()
     V, F = torus(1000, 1000) if args.mesh == "torus" else pymeshlab_mesh(args.mesh)
     mesh_bytes = V.nbytes + F.nbytes
-    print(f"mesh: {args.mesh}, {len(V):,} vertices, {len(F):,} triangles; "
-          f"own arrays {mesh_bytes / 2**20:.1f} MiB (V float64 + F int32)")
+    print(
+        f"mesh: {args.mesh}, {len(V):,} vertices, {len(F):,} triangles; "
+        f"own arrays {mesh_bytes / 2**20:.1f} MiB (V float64 + F int32)"
+    )
     worst = 0.0
     with tempfile.TemporaryDirectory() as tmp:
         vp, fp = os.path.join(tmp, "V.npy"), os.path.join(tmp, "F.npy")
         np.save(vp, V)
         np.save(fp, F)
         del V, F
-        print(f"{'case':28s} {'build MiB':>10s} {'peak MiB':>10s} {'x mesh':>8s} "
-              f"{'traced MiB':>11s} {'x mesh':>8s}")
+        print(
+            f"{'case':28s} {'build MiB':>10s} {'peak MiB':>10s} {'x mesh':>8s} "
+            f"{'traced MiB':>11s} {'x mesh':>8s}"
+        )
         for name, case in CASES.items():
-            out = subprocess.run([sys.executable, "-c", CHILD, vp, fp, json.dumps(case)],
-                                 capture_output=True, text=True, check=True)
+            out = subprocess.run(
+                [sys.executable, "-c", CHILD, vp, fp, json.dumps(case)],
+                capture_output=True,
+                text=True,
+                check=True,
+            )
             r = json.loads(out.stdout.strip().splitlines()[-1])
             assert r["finite"]
             mult = r["total"] / mesh_bytes
             worst = max(worst, mult)
-            print(f"{name:28s} {r['build'] / 2**20:10.1f} {r['total'] / 2**20:10.1f} "
-                  f"{mult:8.2f} {r['traced'] / 2**20:11.1f} {r['traced'] / mesh_bytes:8.2f}")
+            print(
+                f"{name:28s} {r['build'] / 2**20:10.1f} {r['total'] / 2**20:10.1f} "
+                f"{mult:8.2f} {r['traced'] / 2**20:11.1f} {r['traced'] / mesh_bytes:8.2f}"
+            )
     verdict = "within" if worst <= BOUND else "EXCEEDS"
-    print(f"peak extra memory: {worst:.2f} x the mesh's own arrays ({verdict} the stated "
-          f"bound of {BOUND:g} x)")
+    print(
+        f"peak extra memory: {worst:.2f} x the mesh's own arrays ({verdict} the stated bound of {BOUND:g} x)"
+    )
     if args.check and worst > BOUND:
         sys.exit(1)
 

@@ -14,6 +14,7 @@ vertex RMS error is about sqrt(3) = 1.73).  Usage:
 
     python benchmarks/denoise_benchmark.py [mesh ...] [--quick]
 """
+
 import argparse
 import os
 import sys
@@ -24,8 +25,8 @@ import pymeshlab
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 import pysmooth  # noqa: E402
-from pysmooth.analysis.denoising import denoise  # noqa: E402
 from pysmooth.analysis import bbox_diagonal
+from pysmooth.analysis.denoising import denoise  # noqa: E402
 from pysmooth.files import sample_mesh_path  # noqa: E402
 
 MESHES = ["bone.ply", "cow.obj", "bunny10k_textured.obj", "airplane.obj", "bunny.obj"]
@@ -57,10 +58,8 @@ def hausdorff_rms(Y, V, F):
     ms.add_mesh(pymeshlab.Mesh(vertex_matrix=Y, face_matrix=F))
     ms.add_mesh(pymeshlab.Mesh(vertex_matrix=V, face_matrix=F))
     n = len(V)
-    a = ms.get_hausdorff_distance(sampledmesh=0, targetmesh=1, samplevert=True, sampleface=False,
-                                  samplenum=n)
-    b = ms.get_hausdorff_distance(sampledmesh=1, targetmesh=0, samplevert=True, sampleface=False,
-                                  samplenum=n)
+    a = ms.get_hausdorff_distance(sampledmesh=0, targetmesh=1, samplevert=True, sampleface=False, samplenum=n)
+    b = ms.get_hausdorff_distance(sampledmesh=1, targetmesh=0, samplevert=True, sampleface=False, samplenum=n)
     return 0.5 * (a["RMS"] + b["RMS"])
 
 
@@ -111,18 +110,21 @@ def hc_runs(X, F, steps):
 
 
 def two_step_runs(X, F, quick):
-    for smooth in ([1, 3, 6] if not quick else [1, 3]):
-        for thr in ([20.0, 40.0, 60.0, 90.0] if not quick else [40.0, 60.0]):
-            for nn in ([5, 20] if not quick else [20]):
-                for fit in ([5, 20, 50] if not quick else [20]):
+    for smooth in [1, 3, 6] if not quick else [1, 3]:
+        for thr in [20.0, 40.0, 60.0, 90.0] if not quick else [40.0, 60.0]:
+            for nn in [5, 20] if not quick else [20]:
+                for fit in [5, 20, 50] if not quick else [20]:
                     ms = meshlab_set(X, F)
                     try:
-                        ms.apply_coord_two_steps_smoothing(stepsmoothnum=smooth, normalthr=thr,
-                                                           stepnormalnum=nn, stepfitnum=fit)
+                        ms.apply_coord_two_steps_smoothing(
+                            stepsmoothnum=smooth, normalthr=thr, stepnormalnum=nn, stepfitnum=fit
+                        )
                     except pymeshlab.PyMeshLabException:
                         continue
-                    yield (f"smooth={smooth} thr={thr:g} normal={nn} fit={fit}",
-                           ms.current_mesh().vertex_matrix())
+                    yield (
+                        f"smooth={smooth} thr={thr:g} normal={nn} fit={fit}",
+                        ms.current_mesh().vertex_matrix(),
+                    )
 
 
 def main(argv=None):
@@ -133,8 +135,11 @@ def main(argv=None):
     steps = STEPS if not args.quick else [1, 3, 10, 30, 100]
     cols = ["denoise", "denoise(known)", "Taubin", "Laplacian", "HC", "two-step"]
     rows = []
-    print(f"{'mesh':24s} {'noise':>6s} {'sigma est/true':>14s} | "
-          + " ".join(f"{c:>14s}" for c in cols) + " | best MeshLab settings")
+    print(
+        f"{'mesh':24s} {'noise':>6s} {'sigma est/true':>14s} | "
+        + " ".join(f"{c:>14s}" for c in cols)
+        + " | best MeshLab settings"
+    )
     for name in args.meshes:
         V, F, used = clean_mesh(name)
         diag = bbox_diagonal(V[used])
@@ -148,24 +153,34 @@ def main(argv=None):
             Y, s_est = denoise(L, X)
             t_dn = time.perf_counter() - t0
             Yk, _ = denoise(L, X, noise=sigma)
-            res = {"denoise": (vertex_rms(Y, V, used), "", Y),
-                   "denoise(known)": (vertex_rms(Yk, V, used), "", Yk)}
-            for col, runs in (("Taubin", taubin_runs(X, F, steps)),
-                              ("Laplacian", laplacian_runs(X, F, steps)),
-                              ("HC", hc_runs(X, F, steps)),
-                              ("two-step", two_step_runs(X, F, args.quick))):
+            res = {
+                "denoise": (vertex_rms(Y, V, used), "", Y),
+                "denoise(known)": (vertex_rms(Yk, V, used), "", Yk),
+            }
+            for col, runs in (
+                ("Taubin", taubin_runs(X, F, steps)),
+                ("Laplacian", laplacian_runs(X, F, steps)),
+                ("HC", hc_runs(X, F, steps)),
+                ("two-step", two_step_runs(X, F, args.quick)),
+            ):
                 res[col] = tune(X, F, V, used, runs)
             h = {c: hausdorff_rms(res[c][2], V, F) for c in cols}
-            line = (f"{name:24s} {100 * level:5.1f}% {s_est / sigma:14.3f} | "
-                    + " ".join(f"{res[c][0] / sigma:6.3f}/{h[c] / sigma:6.3f} " for c in cols)
-                    + " | " + "; ".join(f"{c}: {res[c][1]}" for c in cols[2:]))
+            line = (
+                f"{name:24s} {100 * level:5.1f}% {s_est / sigma:14.3f} | "
+                + " ".join(f"{res[c][0] / sigma:6.3f}/{h[c] / sigma:6.3f} " for c in cols)
+                + " | "
+                + "; ".join(f"{c}: {res[c][1]}" for c in cols[2:])
+            )
             print(line, flush=True)
-            rows.append((name, level, s_est / sigma, {c: (res[c][0] / sigma, h[c] / sigma) for c in cols},
-                         t_dn))
+            rows.append(
+                (name, level, s_est / sigma, {c: (res[c][0] / sigma, h[c] / sigma) for c in cols}, t_dn)
+            )
     print("\nentries: vertex RMS / Hausdorff RMS, in units of sigma (input vertex RMS ~ 1.73)")
     wins = sum(all(r[3]["denoise"][0] < r[3][c][0] for c in cols[2:]) for r in rows)
-    print(f"pysmooth.denoise (no parameters) beats every tuned MeshLab filter (vertex RMS) "
-          f"in {wins} of {len(rows)} cases")
+    print(
+        f"pysmooth.denoise (no parameters) beats every tuned MeshLab filter (vertex RMS) "
+        f"in {wins} of {len(rows)} cases"
+    )
     return rows
 
 

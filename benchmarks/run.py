@@ -10,6 +10,7 @@ goes to stderr.  A peer that is not installed is reported, never raised.
 Nothing is asserted: CI checks that this runs, never its timings.
 See benchmarks/README.md for the columns and the bytes-moved bound.
 """
+
 import argparse
 import json
 import os
@@ -27,12 +28,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.dirname(HERE))  # run from a checkout without installing
 
-import pysmooth  # noqa: E402
-from pysmooth.analysis import bbox_diagonal
-from pysmooth.files import sample_mesh_path  # noqa: E402
-
 import _peers  # noqa: E402
 from _peers import NOT_INSTALLED, optional, version  # noqa: E402
+
+import pysmooth  # noqa: E402
+from pysmooth.analysis import bbox_diagonal  # noqa: E402
+from pysmooth.files import sample_mesh_path  # noqa: E402
 
 SECTIONS = ("taubin", "vtk", "analysis", "fft", "bound", "scaling")
 LAM, MU, STEPS = 0.5, -0.53, 10
@@ -96,13 +97,19 @@ class Table:
     def show(self):
         print()
         print(self.title)
-        line = "  " + " ".join(f"{c:<{w}s}" if i == 0 else f"{c:>{w}s}"
-                               for i, (c, w) in enumerate(zip(self.columns, self.widths)))
+        line = "  " + " ".join(
+            f"{c:<{w}s}" if i == 0 else f"{c:>{w}s}"
+            for i, (c, w) in enumerate(zip(self.columns, self.widths))
+        )
         print(line)
         print("  " + "-" * (len(line) - 2))
         for r in self.rows:
-            print("  " + " ".join(f"{c:<{w}s}" if i == 0 else f"{c:>{w}s}"
-                                  for i, (c, w) in enumerate(zip(r, self.widths))))
+            print(
+                "  "
+                + " ".join(
+                    f"{c:<{w}s}" if i == 0 else f"{c:>{w}s}" for i, (c, w) in enumerate(zip(r, self.widths))
+                )
+            )
         sys.stdout.flush()
 
 
@@ -149,7 +156,8 @@ class Meshes:
                 sub = self.SPECS[name][1]
                 if sub:
                     ms.meshing_surface_subdivision_midpoint(
-                        iterations=sub[0], threshold=pymeshlab.PureValue(sub[1]))
+                        iterations=sub[0], threshold=pymeshlab.PureValue(sub[1])
+                    )
             m = ms.current_mesh()
             V = np.ascontiguousarray(m.vertex_matrix(), dtype=np.float64)
             F = np.ascontiguousarray(m.face_matrix(), dtype=np.int32)
@@ -177,13 +185,15 @@ def section_taubin(ctx):
         kw = dict(weights="inverse_length") if rule == "inverse_length" else dict(boundary=rule)
         t_build, L = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, **kw), R)
         t_filt, Y = timed(lambda: pysmooth.filter(L, V, design), R)
-        rows[rule] = dict(build=t_build, filter=t_filt, total=t_build + t_filt,
-                          per_pass=t_filt / passes, result=Y)
+        rows[rule] = dict(
+            build=t_build, filter=t_filt, total=t_build + t_filt, per_pass=t_filt / passes, result=Y
+        )
     with pysmooth.num_threads(1):  # robust to a loaded machine; pymeshlab is single-threaded
         t_build, L = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab"), R)
         t_filt, Y = timed(lambda: pysmooth.filter(L, V, design), R)
-    rows["meshlab_1thread"] = dict(build=t_build, filter=t_filt, total=t_build + t_filt,
-                                   per_pass=t_filt / passes, result=Y)
+    rows["meshlab_1thread"] = dict(
+        build=t_build, filter=t_filt, total=t_build + t_filt, per_pass=t_filt / passes, result=Y
+    )
     ours = rows
 
     peers = {}
@@ -204,9 +214,14 @@ def section_taubin(ctx):
             return ms.current_mesh().vertex_matrix()
 
         t, Y = timed(run, R, setup=fresh)
-        peers["pymeshlab"] = dict(total=t, build=None, per_pass=t / passes, vs="meshlab",
-                                  diff=distance(Y, ours["meshlab"]["result"], diag),
-                                  call="apply_coord_taubin_smoothing(lambda_=0.5, mu=-0.53, stepsmoothnum=10)")
+        peers["pymeshlab"] = dict(
+            total=t,
+            build=None,
+            per_pass=t / passes,
+            vs="meshlab",
+            diff=distance(Y, ours["meshlab"]["result"], diag),
+            call="apply_coord_taubin_smoothing(lambda_=0.5, mu=-0.53, stepsmoothnum=10)",
+        )
     # trimesh: one iteration is one pass, nu = -mu
     trimesh = optional("trimesh")
     if trimesh is None:
@@ -215,8 +230,9 @@ def section_taubin(ctx):
         log("taubin: trimesh")
         import trimesh.smoothing as tsm
 
-        t_build, Lt = timed(lambda: tsm.laplacian_calculation(_peers.trimesh_mesh(trimesh, V, F)),
-                            max(1, R // 2))
+        t_build, Lt = timed(
+            lambda: tsm.laplacian_calculation(_peers.trimesh_mesh(trimesh, V, F)), max(1, R // 2)
+        )
 
         def run_tm(_):
             m = _peers.trimesh_mesh(trimesh, V, F)
@@ -229,9 +245,14 @@ def section_taubin(ctx):
 
         t_total, Y = timed(run_tm, max(1, R // 2), setup=lambda: None)
         t_filt, _ = timed(run_tm_op, R, setup=lambda: _peers.trimesh_mesh(trimesh, V, F))
-        peers["trimesh"] = dict(total=t_total, build=t_build, per_pass=t_filt / passes, vs="graph",
-                                diff=distance(Y, ours["graph"]["result"], diag),
-                                call=f"filter_taubin(lamb=0.5, nu=0.53, iterations={passes})")
+        peers["trimesh"] = dict(
+            total=t_total,
+            build=t_build,
+            per_pass=t_filt / passes,
+            vs="graph",
+            diff=distance(Y, ours["graph"]["result"], diag),
+            call=f"filter_taubin(lamb=0.5, nu=0.53, iterations={passes})",
+        )
     # Open3D: inverse-distance weights, recomputed from the current positions
     o3d = optional("open3d")
     if o3d is None:
@@ -241,8 +262,9 @@ def section_taubin(ctx):
 
         def run_o3d(_):
             m = _peers.open3d_mesh(o3d, V, F)
-            return np.asarray(m.filter_smooth_taubin(number_of_iterations=STEPS,
-                                                     lambda_filter=LAM, mu=MU).vertices)
+            return np.asarray(
+                m.filter_smooth_taubin(number_of_iterations=STEPS, lambda_filter=LAM, mu=MU).vertices
+            )
 
         def pre_o3d():
             m = _peers.open3d_mesh(o3d, V, F)
@@ -250,11 +272,19 @@ def section_taubin(ctx):
             return m
 
         t_total, Y = timed(run_o3d, R, setup=lambda: None)
-        t_filt, _ = timed(lambda m: m.filter_smooth_taubin(number_of_iterations=STEPS,
-                                                           lambda_filter=LAM, mu=MU), R, setup=pre_o3d)
-        peers["open3d"] = dict(total=t_total, build=t_total - t_filt, per_pass=t_filt / passes,
-                               vs="inverse_length", diff=distance(Y, ours["inverse_length"]["result"], diag),
-                               call="filter_smooth_taubin(number_of_iterations=10, lambda_filter=0.5, mu=-0.53)")
+        t_filt, _ = timed(
+            lambda m: m.filter_smooth_taubin(number_of_iterations=STEPS, lambda_filter=LAM, mu=MU),
+            R,
+            setup=pre_o3d,
+        )
+        peers["open3d"] = dict(
+            total=t_total,
+            build=t_total - t_filt,
+            per_pass=t_filt / passes,
+            vs="inverse_length",
+            diff=distance(Y, ours["inverse_length"]["result"], diag),
+            call="filter_smooth_taubin(number_of_iterations=10, lambda_filter=0.5, mu=-0.53)",
+        )
     # plain scipy.sparse
     if optional("scipy.sparse") is None:
         peers["scipy.sparse"] = NOT_INSTALLED
@@ -262,17 +292,35 @@ def section_taubin(ctx):
         log("taubin: scipy.sparse")
         t_build, W = timed(lambda: _peers.scipy_operator(n, F), R)
         t_filt, Y = timed(lambda: _peers.scipy_taubin(W, V, design.factors), R)
-        peers["scipy.sparse"] = dict(total=t_build + t_filt, build=t_build, per_pass=t_filt / passes,
-                                     vs="graph", diff=distance(Y, ours["graph"]["result"], diag),
-                                     call="W = D^-1 A (csr); Y += s (W @ Y - Y) per pass")
+        peers["scipy.sparse"] = dict(
+            total=t_build + t_filt,
+            build=t_build,
+            per_pass=t_filt / passes,
+            vs="graph",
+            diff=distance(Y, ours["graph"]["result"], diag),
+            call="W = D^-1 A (csr); Y += s (W @ Y - Y) per pass",
+        )
 
-    tab = Table(f"lambda|mu, {STEPS} steps (lam {LAM}, mu {MU}) on {ctx.main_mesh}, {n} vertices, "
-                f"{pysmooth.get_num_threads()} threads; ratio = peer / pysmooth (>1: pysmooth faster)",
-                ["implementation", "end to end", "build", "per pass", "e2e ratio", "pass ratio",
-                 "max / RMS diff (bbox)"], [38, 11, 10, 10, 9, 10, 22])
-    labels = {"meshlab": 'pysmooth boundary="meshlab"', "graph": 'pysmooth boundary="graph"',
-              "meshlab_1thread": 'pysmooth boundary="meshlab" 1 thread',
-              "inverse_length": 'pysmooth weights="inverse_length"'}
+    tab = Table(
+        f"lambda|mu, {STEPS} steps (lam {LAM}, mu {MU}) on {ctx.main_mesh}, {n} vertices, "
+        f"{pysmooth.get_num_threads()} threads; ratio = peer / pysmooth (>1: pysmooth faster)",
+        [
+            "implementation",
+            "end to end",
+            "build",
+            "per pass",
+            "e2e ratio",
+            "pass ratio",
+            "max / RMS diff (bbox)",
+        ],
+        [38, 11, 10, 10, 9, 10, 22],
+    )
+    labels = {
+        "meshlab": 'pysmooth boundary="meshlab"',
+        "graph": 'pysmooth boundary="graph"',
+        "meshlab_1thread": 'pysmooth boundary="meshlab" 1 thread',
+        "inverse_length": 'pysmooth weights="inverse_length"',
+    }
     for rule, r in ours.items():
         tab.add(labels[rule], fmt_t(r["total"]), fmt_t(r["build"]), fmt_t(r["per_pass"]), "", "", "")
     for name, p in peers.items():
@@ -282,19 +330,35 @@ def section_taubin(ctx):
         ref = ours[p["vs"]]
         p["ratio_total"] = p["total"] / ref["total"]
         p["ratio_pass"] = p["per_pass"] / ref["per_pass"]
-        tab.add(f"{name} (vs {p['vs']})", fmt_t(p["total"]), fmt_t(p["build"]), fmt_t(p["per_pass"]),
-                fmt_x(p["ratio_total"]), fmt_x(p["ratio_pass"]), fmt_d(p["diff"]))
+        tab.add(
+            f"{name} (vs {p['vs']})",
+            fmt_t(p["total"]),
+            fmt_t(p["build"]),
+            fmt_t(p["per_pass"]),
+            fmt_x(p["ratio_total"]),
+            fmt_x(p["ratio_pass"]),
+            fmt_d(p["diff"]),
+        )
         if name == "pymeshlab":
             one = ours["meshlab_1thread"]
             p["ratio_total_1thread"] = p["total"] / one["total"]
             p["ratio_pass_1thread"] = p["per_pass"] / one["per_pass"]
-            tab.add("pymeshlab (vs meshlab 1 thread)", "", "", "", fmt_x(p["ratio_total_1thread"]),
-                    fmt_x(p["ratio_pass_1thread"]), "")
+            tab.add(
+                "pymeshlab (vs meshlab 1 thread)",
+                "",
+                "",
+                "",
+                fmt_x(p["ratio_total_1thread"]),
+                fmt_x(p["ratio_pass_1thread"]),
+                "",
+            )
     tab.show()
-    print("  end to end: pysmooth = operator build + filter from numpy arrays; pymeshlab = the filter "
-          "call on a MeshSet already holding the mesh.\n  Open3D's weights are inverse edge lengths "
-          "recomputed from the moving vertices (nonlinear); its diff is against pysmooth's fixed "
-          "inverse-length operator.")
+    print(
+        "  end to end: pysmooth = operator build + filter from numpy arrays; pymeshlab = the filter "
+        "call on a MeshSet already holding the mesh.\n  Open3D's weights are inverse edge lengths "
+        "recomputed from the moving vertices (nonlinear); its diff is against pysmooth's fixed "
+        "inverse-length operator."
+    )
     for r in ours.values():
         r.pop("result")
     res["pysmooth"] = ours
@@ -330,23 +394,33 @@ def section_vtk(ctx):
     attenuation = 0.01
     above = np.nonzero(np.abs(fm) > attenuation)[0]
     k_stop = float(kk[min(above[-1] + 1, kk.size - 1)])
-    info = dict(measured_dc_gain=float(fv[0]), theta_c=theta_c, fit_max_error=fit_err,
-                response_at={f"{x:g}": float(mirror.response(x)) for x in (0.1, 0.25, 0.5, 1.0, 1.5)},
-                spec=dict(k_pb=VTK_PASS_BAND, ripple=ripple, k_stop=k_stop, attenuation=attenuation))
+    info = dict(
+        measured_dc_gain=float(fv[0]),
+        theta_c=theta_c,
+        fit_max_error=fit_err,
+        response_at={f"{x:g}": float(mirror.response(x)) for x in (0.1, 0.25, 0.5, 1.0, 1.5)},
+        spec=dict(k_pb=VTK_PASS_BAND, ripple=ripple, k_stop=k_stop, attenuation=attenuation),
+    )
     res["vtk_response"] = info
-    print(f"\nVTK vtkWindowedSincPolyDataFilter (NumberOfIterations {VTK_DEGREE}, PassBand {VTK_PASS_BAND}, "
-          f"window {vtk.vtkWindowedSincPolyDataFilter().GetWindowFunction()} = Nuttall):")
-    print(f"  measured on a sphere's eigenvectors: f(0) = {fv[0]:.7f} (not 1); matches a Nuttall-windowed "
-          f"sinc in t = 1 - k/2 cut at theta = {theta_c:.5f} rad\n  (max error {fit_err:.1e}); "
-          "f(k) at k = 0.1, 0.25, 0.5, 1, 1.5: "
-          + ", ".join(f"{v:.4f}" for v in info["response_at"].values()))
-    print(f"  its spec: |f - 1| <= {ripple:.2e} on [0, {VTK_PASS_BAND}], |f| <= {attenuation} on "
-          f"[{k_stop:.3f}, 2]")
+    print(
+        f"\nVTK vtkWindowedSincPolyDataFilter (NumberOfIterations {VTK_DEGREE}, PassBand {VTK_PASS_BAND}, "
+        f"window {vtk.vtkWindowedSincPolyDataFilter().GetWindowFunction()} = Nuttall):"
+    )
+    print(
+        f"  measured on a sphere's eigenvectors: f(0) = {fv[0]:.7f} (not 1); matches a Nuttall-windowed "
+        f"sinc in t = 1 - k/2 cut at theta = {theta_c:.5f} rad\n  (max error {fit_err:.1e}); "
+        "f(k) at k = 0.1, 0.25, 0.5, 1, 1.5: " + ", ".join(f"{v:.4f}" for v in info["response_at"].values())
+    )
+    print(
+        f"  its spec: |f - 1| <= {ripple:.2e} on [0, {VTK_PASS_BAND}], |f| <= {attenuation} on "
+        f"[{k_stop:.3f}, 2]"
+    )
 
     designs = {"mirror (same polynomial, N=20)": mirror}
     try:
-        d = pysmooth.lowpass(k_pb=VTK_PASS_BAND, k_stop=k_stop, ripple=ripple,
-                             attenuation=attenuation, method="minimax")
+        d = pysmooth.lowpass(
+            k_pb=VTK_PASS_BAND, k_stop=k_stop, ripple=ripple, attenuation=attenuation, method="minimax"
+        )
         designs[f"same spec, minimax N={d.degree}"] = d
     except Exception as exc:
         res["spec_design"] = f"failed: {exc}"
@@ -356,9 +430,12 @@ def section_vtk(ctx):
     log("vtk: building polydata")
     t_pd, pd = timed(lambda: _peers.vtk_polydata(vtk, V, F), 1, warmup=0)
     res["vtk_polydata_from_numpy"] = t_pd
-    tab = Table(f"windowed sinc, degree {VTK_DEGREE}, on {ctx.main_mesh} ({n} vertices; boundary vertices "
-                f"fixed); ratio = VTK / pysmooth", ["implementation", "threads", "time", "ratio",
-                                                     "max / RMS diff to VTK (bbox)"], [50, 7, 10, 8, 28])
+    tab = Table(
+        f"windowed sinc, degree {VTK_DEGREE}, on {ctx.main_mesh} ({n} vertices; boundary vertices "
+        f"fixed); ratio = VTK / pysmooth",
+        ["implementation", "threads", "time", "ratio", "max / RMS diff to VTK (bbox)"],
+        [50, 7, 10, 8, 28],
+    )
     runs = {}
     for nt in (1, 2):
         log(f"vtk: {nt} thread(s)")
@@ -396,19 +473,28 @@ def section_vtk(ctx):
         t_g, G = timed(lambda: pygsp.graphs.Graph(A, lap_type="normalized"), 1, warmup=0)
         G._lmax = 2.0  # the exact bound of a normalized Laplacian; no estimate needed
         filt = pygsp.filters.Filter(G, lambda x: mirror.response(x))
-        t_f, Yg = timed(lambda: filt.filter(V * sq[:, None], method="chebyshev", order=VTK_DEGREE),
-                        max(1, R // 2))
+        t_f, Yg = timed(
+            lambda: filt.filter(V * sq[:, None], method="chebyshev", order=VTK_DEGREE), max(1, R // 2)
+        )
         Yg = np.asarray(Yg).reshape(n, 3) / sq[:, None]
         t_p, Yp = timed(lambda: pysmooth.filter(Lg, V, mirror), R)
         dm = distance(Yg, Yp, diag)
         runs["pygsp"] = dict(graph_build=t_g, time=t_f, pysmooth=t_p, ratio=t_f / t_p, diff=dm)
-        tab.add(f"PyGSP chebyshev order {VTK_DEGREE} (graph build {fmt_t(t_g)})", "default", fmt_t(t_f),
-                "", "")
-        tab.add("pysmooth mirror, boundary=graph", str(pysmooth.get_num_threads()), fmt_t(t_p),
-                fmt_x(t_f / t_p), fmt_d(dm) + " (to PyGSP)")
+        tab.add(
+            f"PyGSP chebyshev order {VTK_DEGREE} (graph build {fmt_t(t_g)})", "default", fmt_t(t_f), "", ""
+        )
+        tab.add(
+            "pysmooth mirror, boundary=graph",
+            str(pysmooth.get_num_threads()),
+            fmt_t(t_p),
+            fmt_x(t_f / t_p),
+            fmt_d(dm) + " (to PyGSP)",
+        )
     tab.show()
-    print("  mirror: pysmooth.design.chebyshev(Nuttall-windowed sinc coefficients, kmax=4), the polynomial "
-          "VTK applies; same spec: pysmooth.lowpass with VTK's measured pass-band ripple and stop band.")
+    print(
+        "  mirror: pysmooth.design.chebyshev(Nuttall-windowed sinc coefficients, kmax=4), the polynomial "
+        "VTK applies; same spec: pysmooth.lowpass with VTK's measured pass-band ripple and stop band."
+    )
     res["runs"] = runs
     return res
 
@@ -418,12 +504,17 @@ def section_analysis(ctx):
     V, F = ctx.meshes.get(ctx.main_mesh)
     n, R = len(V), max(1, ctx.repeats // 2)
     res = {"mesh": ctx.main_mesh, "n": n}
-    tab = Table(f"analysis on {ctx.main_mesh} ({n} vertices, {pysmooth.get_num_threads()} threads)",
-                ["step", "time", "per vertex"], [52, 10, 12])
-    for label, kw in (("Laplacian.from_mesh (uniform, graph)", {}),
-                      ('Laplacian.from_mesh (boundary="meshlab")', dict(boundary="meshlab")),
-                      ("Laplacian.from_mesh (cotangent)", dict(weights="cotangent")),
-                      ("Laplacian.from_mesh (uniform, reorder=False)", dict(reorder=False))):
+    tab = Table(
+        f"analysis on {ctx.main_mesh} ({n} vertices, {pysmooth.get_num_threads()} threads)",
+        ["step", "time", "per vertex"],
+        [52, 10, 12],
+    )
+    for label, kw in (
+        ("Laplacian.from_mesh (uniform, graph)", {}),
+        ('Laplacian.from_mesh (boundary="meshlab")', dict(boundary="meshlab")),
+        ("Laplacian.from_mesh (cotangent)", dict(weights="cotangent")),
+        ("Laplacian.from_mesh (uniform, reorder=False)", dict(reorder=False)),
+    ):
         log(f"analysis: {label}")
         t, _ = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, **kw), ctx.repeats)
         res[label] = t
@@ -432,9 +523,11 @@ def section_analysis(ctx):
 
     L = pysmooth.Laplacian.from_mesh(V, F)
     noisy = V + np.random.default_rng(0).normal(scale=1e-3 * bbox_diagonal(V), size=V.shape)
-    for label, call in (("spectrum(L, V) (defaults)", lambda: spectrum(L, V)),
-                        ("estimate_kmax(L)", lambda: estimate_kmax(L)),
-                        ("denoise(L, V + noise)", lambda: denoise(L, noisy))):
+    for label, call in (
+        ("spectrum(L, V) (defaults)", lambda: spectrum(L, V)),
+        ("estimate_kmax(L)", lambda: estimate_kmax(L)),
+        ("denoise(L, V + noise)", lambda: denoise(L, noisy)),
+    ):
         log(f"analysis: {label}")
         try:
             t, _ = timed(call, R, warmup=0 if n > 100_000 else 1)
@@ -450,13 +543,14 @@ def section_analysis(ctx):
 
 def section_fft(ctx):
     """FFT against numpy.fft, scipy.fft, pyfftw; B-spline prefilter against ndimage."""
-    from pysmooth.grids import fft as pf, spline
+    from pysmooth.grids import fft as pf
+    from pysmooth.grids import spline
 
     rng = np.random.default_rng(0)
     if ctx.quick:
-        sizes = [2 ** 10, 2 ** 12, 4099]
+        sizes = [2**10, 2**12, 4099]
     else:
-        sizes = [2 ** e for e in range(10, 21, 2)] + [2 ** 20, 1000003]
+        sizes = [2**e for e in range(10, 21, 2)] + [2**20, 1000003]
         sizes = sorted(set(sizes))
     scipy_fft = optional("scipy.fft")
     pyfftw = optional("pyfftw")
@@ -466,10 +560,12 @@ def section_fft(ctx):
         except Exception:
             pyfftw = None
     res = {"fft": [], "spline": []}
-    tab = Table("FFT (complex, float64): median time; ratio = pysmooth / peer (<1: pysmooth faster); "
-                "pyfftw 1 thread, FFTW_MEASURE (powers of 2) / FFTW_ESTIMATE (others), planning apart",
-                ["n", "pysmooth", "numpy.fft", "scipy.fft", "pyfftw", "plan", "/numpy", "/scipy", "/pyfftw"],
-                [9, 10, 10, 10, 10, 10, 7, 7, 8])
+    tab = Table(
+        "FFT (complex, float64): median time; ratio = pysmooth / peer (<1: pysmooth faster); "
+        "pyfftw 1 thread, FFTW_MEASURE (powers of 2) / FFTW_ESTIMATE (others), planning apart",
+        ["n", "pysmooth", "numpy.fft", "scipy.fft", "pyfftw", "plan", "/numpy", "/scipy", "/pyfftw"],
+        [9, 10, 10, 10, 10, 10, 7, 7, 8],
+    )
     for n in sizes:
         log(f"fft: n = {n}")
         x = rng.standard_normal(n) + 1j * rng.standard_normal(n)
@@ -492,31 +588,46 @@ def section_fft(ctx):
             v = row[key]
             return fmt_x(row["pysmooth"] / v) if isinstance(v, float) else "-"
 
-        tab.add(str(n), fmt_t(row["pysmooth"]), fmt_t(row["numpy"]),
-                fmt_t(row["scipy"]) if isinstance(row["scipy"], float) else row["scipy"],
-                fmt_t(row["pyfftw"]) if isinstance(row["pyfftw"], float) else row["pyfftw"],
-                fmt_t(row["pyfftw_plan"]), ratio("numpy"), ratio("scipy"), ratio("pyfftw"))
+        tab.add(
+            str(n),
+            fmt_t(row["pysmooth"]),
+            fmt_t(row["numpy"]),
+            fmt_t(row["scipy"]) if isinstance(row["scipy"], float) else row["scipy"],
+            fmt_t(row["pyfftw"]) if isinstance(row["pyfftw"], float) else row["pyfftw"],
+            fmt_t(row["pyfftw_plan"]),
+            ratio("numpy"),
+            ratio("scipy"),
+            ratio("pyfftw"),
+        )
     tab.show()
 
     ndimage = optional("scipy.ndimage")
-    tab = Table("periodic cubic B-spline prefilter: ratio = scipy.ndimage / pysmooth (>1: pysmooth faster)",
-                ["case", "pysmooth", "ndimage", "ratio", "max diff"], [44, 10, 10, 8, 9])
-    n1 = 2 ** 16 if ctx.quick else 2 ** 20
+    tab = Table(
+        "periodic cubic B-spline prefilter: ratio = scipy.ndimage / pysmooth (>1: pysmooth faster)",
+        ["case", "pysmooth", "ndimage", "ratio", "max diff"],
+        [44, 10, 10, 8, 9],
+    )
+    n1 = 2**16 if ctx.quick else 2**20
     side = 256 if ctx.quick else 1024
-    cases = [(f"1-D {n1}", rng.standard_normal(n1)), (f"2-D {side}x{side}", rng.standard_normal((side, side)))]
+    cases = [
+        (f"1-D {n1}", rng.standard_normal(n1)),
+        (f"2-D {side}x{side}", rng.standard_normal((side, side))),
+    ]
     for label, x in cases:
         log(f"spline: {label}")
         for method in ("recursive", "fft"):
-            t_p, yp = timed(lambda: spline.interpolate(x, degree=3, boundary="periodic", method=method),
-                            ctx.repeats)
+            t_p, yp = timed(
+                lambda: spline.interpolate(x, degree=3, boundary="periodic", method=method), ctx.repeats
+            )
             if ndimage is None:
                 tab.add(f"{label} {method}", fmt_t(t_p), NOT_INSTALLED, "", "")
                 res["spline"].append(dict(case=label, method=method, pysmooth=t_p, ndimage=NOT_INSTALLED))
                 continue
             t_s, ys = timed(lambda: ndimage.spline_filter(x, order=3, mode="grid-wrap"), ctx.repeats)
             err = float(np.abs(yp - ys).max())
-            res["spline"].append(dict(case=label, method=method, pysmooth=t_p, ndimage=t_s,
-                                      ratio=t_s / t_p, max_diff=err))
+            res["spline"].append(
+                dict(case=label, method=method, pysmooth=t_p, ndimage=t_s, ratio=t_s / t_p, max_diff=err)
+            )
             tab.add(f"{label} {method}", fmt_t(t_p), fmt_t(t_s), fmt_x(t_s / t_p), f"{err:.0e}")
     tab.show()
     return res
@@ -534,11 +645,25 @@ def section_bound(ctx):
     log("bound: RCM order")
     orders["RCM (scipy)"] = _peers.rcm_order(n, F0)
     orders["random"] = _peers.random_order(n)
-    tab = Table(f"kernels on {ctx.main_mesh} ({n} vertices, (n, 3) signal): time per pass / bound "
-                f"(bound = 8(n+1) + 4 nnz + 2*d*itemsize*n bytes at {bw / 1e9:.1f} GB/s copy bandwidth)",
-                ["vertex order", "reorder", "BFS", "thr", "lambda|mu f64", "x bound", "Cheb f64",
-                 "x bound", "Cheb f32", "x bound", "matvec", "x bound"],
-                [13, 7, 4, 3, 13, 7, 9, 7, 9, 7, 9, 7])
+    tab = Table(
+        f"kernels on {ctx.main_mesh} ({n} vertices, (n, 3) signal): time per pass / bound "
+        f"(bound = 8(n+1) + 4 nnz + 2*d*itemsize*n bytes at {bw / 1e9:.1f} GB/s copy bandwidth)",
+        [
+            "vertex order",
+            "reorder",
+            "BFS",
+            "thr",
+            "lambda|mu f64",
+            "x bound",
+            "Cheb f64",
+            "x bound",
+            "Cheb f32",
+            "x bound",
+            "matvec",
+            "x bound",
+        ],
+        [13, 7, 4, 3, 13, 7, 9, 7, 9, 7, 9, 7],
+    )
     for oname, order in orders.items():
         V, F = (V0, F0) if order is None else _peers.permute_mesh(V0, F0, order)
         for reorder in (False, "auto"):
@@ -553,17 +678,40 @@ def section_bound(ctx):
                     tc = timed(lambda: pysmooth.filter(L, V, cheb), R)[0] / cheb.degree
                     tc32 = timed(lambda: pysmooth.filter(L, V32, cheb, dtype=np.float32), R)[0] / cheb.degree
                     tm = timed(lambda: L.matvec(V), R)[0]
-                row = dict(order=oname, reorder=str(reorder), bfs=L.reordered, threads=nt, nnz=L.nnz,
-                           bound_f64=b64, bound_f32=b32, product=tp, chebyshev=tc, chebyshev_f32=tc32,
-                           matvec=tm)
+                row = dict(
+                    order=oname,
+                    reorder=str(reorder),
+                    bfs=L.reordered,
+                    threads=nt,
+                    nnz=L.nnz,
+                    bound_f64=b64,
+                    bound_f32=b32,
+                    product=tp,
+                    chebyshev=tc,
+                    chebyshev_f32=tc32,
+                    matvec=tm,
+                )
                 res["rows"].append(row)
-                tab.add(oname, str(reorder), "yes" if L.reordered else "no", str(nt), fmt_t(tp),
-                        f"{tp / b64:.2f}", fmt_t(tc), f"{tc / b64:.2f}", fmt_t(tc32), f"{tc32 / b32:.2f}",
-                        fmt_t(tm), f"{tm / b64:.2f}")
+                tab.add(
+                    oname,
+                    str(reorder),
+                    "yes" if L.reordered else "no",
+                    str(nt),
+                    fmt_t(tp),
+                    f"{tp / b64:.2f}",
+                    fmt_t(tc),
+                    f"{tc / b64:.2f}",
+                    fmt_t(tc32),
+                    f"{tc32 / b32:.2f}",
+                    fmt_t(tm),
+                    f"{tm / b64:.2f}",
+                )
     tab.show()
-    print("  lambda|mu / Cheb: filter time / degree (one pass); matvec: L.matvec(V), a whole call incl. "
-          "the permutation in and out when BFS = yes.\n  Chebyshev degrees also read t_{j-1} and update "
-          "an accumulator: their own minimum traffic is above the one-pass bound.")
+    print(
+        "  lambda|mu / Cheb: filter time / degree (one pass); matvec: L.matvec(V), a whole call incl. "
+        "the permutation in and out when BFS = yes.\n  Chebyshev degrees also read t_{j-1} and update "
+        "an accumulator: their own minimum traffic is above the one-pass bound."
+    )
     return res
 
 
@@ -590,10 +738,16 @@ def peak_memory(V, F):
         np.save(pf, F)
         out = {}
         for mode in ("load", "smooth"):
-            r = subprocess.run([sys.executable, "-c", MEM_CHILD, pv, pf, mode],
-                               capture_output=True, text=True, check=True,
-                               env=dict(os.environ, PYTHONPATH=os.pathsep.join(
-                                   [os.path.dirname(HERE), os.environ.get("PYTHONPATH", "")])))
+            r = subprocess.run(
+                [sys.executable, "-c", MEM_CHILD, pv, pf, mode],
+                capture_output=True,
+                text=True,
+                check=True,
+                env=dict(
+                    os.environ,
+                    PYTHONPATH=os.pathsep.join([os.path.dirname(HERE), os.environ.get("PYTHONPATH", "")]),
+                ),
+            )
             out[mode] = int(r.stdout.split()[-1]) * 1024  # VmHWM is in kB
     return out["smooth"] - out["load"], out
 
@@ -603,10 +757,12 @@ def section_scaling(ctx):
     names = ["bunny"] if ctx.quick else ["bunny", "sphere655k", "bunny1M", "bunny4M"]
     design = pysmooth.taubin(lam=LAM, mu=MU, steps=STEPS)
     res = {"rows": []}
-    tab = Table(f"scaling: lambda|mu {STEPS} steps, uniform weights, {pysmooth.get_num_threads()} threads; "
-                "ns per vertex (per pass for the filter)",
-                ["mesh", "vertices", "build", "ns/vert", "filter", "ns/vert/pass", "x bound/pass"],
-                [11, 9, 10, 8, 10, 12, 12])
+    tab = Table(
+        f"scaling: lambda|mu {STEPS} steps, uniform weights, {pysmooth.get_num_threads()} threads; "
+        "ns per vertex (per pass for the filter)",
+        ["mesh", "vertices", "build", "ns/vert", "filter", "ns/vert/pass", "x bound/pass"],
+        [11, 9, 10, 8, 10, 12, 12],
+    )
     for name in names:
         V, F = ctx.meshes.get(name)
         n = len(V)
@@ -616,10 +772,26 @@ def section_scaling(ctx):
         tf, _ = timed(lambda: pysmooth.filter(L, V, design), R)
         bound = pass_bound_bytes(n, L.nnz) / ctx.bandwidth
         per_pass = tf / design.degree
-        res["rows"].append(dict(mesh=name, n=n, build=tb, filter=tf, per_vertex_pass_ns=per_pass / n * 1e9,
-                                build_ns_per_vertex=tb / n * 1e9, x_bound=per_pass / bound))
-        tab.add(name, str(n), fmt_t(tb), f"{tb / n * 1e9:.0f}", fmt_t(tf), f"{per_pass / n * 1e9:.2f}",
-                f"{per_pass / bound:.2f}")
+        res["rows"].append(
+            dict(
+                mesh=name,
+                n=n,
+                build=tb,
+                filter=tf,
+                per_vertex_pass_ns=per_pass / n * 1e9,
+                build_ns_per_vertex=tb / n * 1e9,
+                x_bound=per_pass / bound,
+            )
+        )
+        tab.add(
+            name,
+            str(n),
+            fmt_t(tb),
+            f"{tb / n * 1e9:.0f}",
+            fmt_t(tf),
+            f"{per_pass / n * 1e9:.2f}",
+            f"{per_pass / bound:.2f}",
+        )
         if name == "bunny4M":
             ctx.meshes.drop(name)
     tab.show()
@@ -632,11 +804,14 @@ def section_scaling(ctx):
     try:
         extra, raw = peak_memory(V, F)
         own = V.nbytes + F.nbytes
-        res["memory"] = dict(mesh=mname, n=len(V), mesh_arrays=own, extra_peak=extra, raw=raw,
-                             multiple=extra / own)
-        print(f"  peak memory of smoothing {mname} ({len(V)} vertices, build + {STEPS} steps): "
-              f"{extra / 2**20:.0f} MiB above a child that only loads the arrays = "
-              f"{extra / own:.2f}x the mesh's own arrays ({own / 2**20:.0f} MiB: V float64 + F int32)")
+        res["memory"] = dict(
+            mesh=mname, n=len(V), mesh_arrays=own, extra_peak=extra, raw=raw, multiple=extra / own
+        )
+        print(
+            f"  peak memory of smoothing {mname} ({len(V)} vertices, build + {STEPS} steps): "
+            f"{extra / 2**20:.0f} MiB above a child that only loads the arrays = "
+            f"{extra / own:.2f}x the mesh's own arrays ({own / 2**20:.0f} MiB: V float64 + F int32)"
+        )
     except Exception as exc:
         res["memory"] = f"failed: {exc}"
         print(f"  peak memory: failed ({exc})")
@@ -677,10 +852,13 @@ def main(argv=None):
     ap.add_argument("--repeats", type=int, default=None, help="timed repeats per case (default 5, quick 2)")
     ap.add_argument("--json", default=os.path.join(HERE, "results.json"), help="where to write the results")
     ap.add_argument("--only", default=None, help=f"comma-separated sections of {','.join(SECTIONS)}")
-    ap.add_argument("--same-process", action="store_true",
-                    help="run every section in this process (default: each section in a fresh "
-                         "child process, so that no peer's thread pool or allocator state from "
-                         "one section affects the next)")
+    ap.add_argument(
+        "--same-process",
+        action="store_true",
+        help="run every section in this process (default: each section in a fresh "
+        "child process, so that no peer's thread pool or allocator state from "
+        "one section affects the next)",
+    )
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     only = SECTIONS if not args.only else tuple(s.strip() for s in args.only.split(","))
@@ -701,15 +879,27 @@ def main(argv=None):
         mod = optional(name)
         peers[name] = NOT_INSTALLED if mod is None else str(version(mod))
     results = dict(
-        machine=dict(platform=platform.platform(), python=platform.python_version(), cpus=os.cpu_count(),
-                     numpy=np.__version__, pysmooth=pysmooth.__version__,
-                     threads=pysmooth.get_num_threads(), copy_bandwidth=ctx.bandwidth),
-        quick=args.quick, repeats=ctx.repeats, peers=peers, sections={})
+        machine=dict(
+            platform=platform.platform(),
+            python=platform.python_version(),
+            cpus=os.cpu_count(),
+            numpy=np.__version__,
+            pysmooth=pysmooth.__version__,
+            threads=pysmooth.get_num_threads(),
+            copy_bandwidth=ctx.bandwidth,
+        ),
+        quick=args.quick,
+        repeats=ctx.repeats,
+        peers=peers,
+        sections={},
+    )
     if not args.child:
-        print(f"pysmooth {pysmooth.__version__} benchmark{' (--quick)' if args.quick else ''}: "
-              f"{os.cpu_count()} cpus, {pysmooth.get_num_threads()} kernel threads, median of "
-              f"{ctx.repeats} repeats after a warm-up"
-              f"{'' if args.same_process or len(only) == 1 else ', each section in its own process'}")
+        print(
+            f"pysmooth {pysmooth.__version__} benchmark{' (--quick)' if args.quick else ''}: "
+            f"{os.cpu_count()} cpus, {pysmooth.get_num_threads()} kernel threads, median of "
+            f"{ctx.repeats} repeats after a warm-up"
+            f"{'' if args.same_process or len(only) == 1 else ', each section in its own process'}"
+        )
         print(f"copy bandwidth (numpy copy, read + write counted): {ctx.bandwidth / 1e9:.2f} GB/s")
         print("peers: " + ", ".join(f"{k} {v}" for k, v in peers.items()))
     elif only[0] in ("bound", "scaling"):  # they divide by the bandwidth this process measured
@@ -719,8 +909,14 @@ def main(argv=None):
         with open(args.json, "w") as fh:
             json.dump(results, fh, indent=1, default=float)
 
-    funcs = dict(taubin=section_taubin, vtk=section_vtk, analysis=section_analysis, fft=section_fft,
-                 bound=section_bound, scaling=section_scaling)
+    funcs = dict(
+        taubin=section_taubin,
+        vtk=section_vtk,
+        analysis=section_analysis,
+        fft=section_fft,
+        bound=section_bound,
+        scaling=section_scaling,
+    )
     if not args.same_process and not args.child and len(only) > 1:
         for name in only:
             log(f"section {name} (child process)")

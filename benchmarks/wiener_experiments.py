@@ -5,13 +5,15 @@ a reference), and writes images to OUTDIR (default ./out, git-ignored).
 
     python benchmarks/wiener_experiments.py [OUTDIR]
 """
+
 import pathlib
 import sys
 
 import numpy as np
 
-from pysmooth.grids import metrics, wiener as W
 from pysmooth.cli.warp import preset_grid, warp_image
+from pysmooth.grids import metrics
+from pysmooth.grids import wiener as W
 
 
 def terrain(n=100, seed=1, fc=0.06):
@@ -20,7 +22,7 @@ def terrain(n=100, seed=1, fc=0.06):
     m = 2 * n
     f = np.fft.fftfreq(m)
     rho = np.hypot(f[:, None], f[None, :])
-    amp = (rho ** 2 + (2 / m) ** 2) ** -0.75 * np.exp(-0.5 * (rho / fc) ** 2)
+    amp = (rho**2 + (2 / m) ** 2) ** -0.75 * np.exp(-0.5 * (rho / fc) ** 2)
     z = np.fft.ifft2(amp * (rng.standard_normal((m, m)) + 1j * rng.standard_normal((m, m))))
     z = z.real[:n, :n]
     return 10 * z / z.std()
@@ -30,29 +32,32 @@ def goblet(n=100):
     """A goblet-like surface of revolution sampled (angle u periodic, height v)."""
     u = np.arange(n) / n
     v = np.linspace(0, 1, n)
-    r = 0.25 + 0.7 * v ** 2 * (1 - 0.3 * v) + 0.25 * np.exp(-((v - 0.12) / 0.05) ** 2)
+    r = 0.25 + 0.7 * v**2 * (1 - 0.3 * v) + 0.25 * np.exp(-(((v - 0.12) / 0.05) ** 2))
     r = np.where(v < 0.05, 0.8 - 8 * v, r)
     z = v
     ang = 2 * np.pi * u
-    return np.stack([np.outer(np.cos(ang), r), np.outer(np.sin(ang), r),
-                     np.outer(np.ones(n), z)], axis=-1)
+    return np.stack([np.outer(np.cos(ang), r), np.outer(np.sin(ang), r), np.outer(np.ones(n), z)], axis=-1)
 
 
 def quantise(x, bits):
     lo, hi = x.min(), x.max()
-    q = np.round((x - lo) / (hi - lo) * (2 ** bits - 1))
-    return lo + q / (2 ** bits - 1) * (hi - lo)
+    q = np.round((x - lo) / (hi - lo) * (2**bits - 1))
+    return lo + q / (2**bits - 1) * (hi - lo)
 
 
 def row(name, est, ref):
-    return (f"{name:18s} {metrics.snr_db(est, ref):8.2f} {metrics.l2_error(est, ref):10.3e} "
-            f"{metrics.linf_error(est, ref):10.3e}")
+    return (
+        f"{name:18s} {metrics.snr_db(est, ref):8.2f} {metrics.l2_error(est, ref):10.3e} "
+        f"{metrics.linf_error(est, ref):10.3e}"
+    )
 
 
 def main(outdir):
     import matplotlib
+
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
     outdir = pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     clean = terrain()
@@ -96,8 +101,9 @@ def main(outdir):
         for j, (surf, title) in enumerate([(q, f"{bits} bits"), (fit.fitted, "Wiener")]):
             ax = fig.add_subplot(2, 3, 1 + k + 3 * j, projection="3d")
             s = np.concatenate([surf, surf[:1]], axis=0)
-            ax.plot_surface(s[..., 0], s[..., 1], s[..., 2], cmap="viridis",
-                            rstride=2, cstride=2, linewidth=0)
+            ax.plot_surface(
+                s[..., 0], s[..., 1], s[..., 2], cmap="viridis", rstride=2, cstride=2, linewidth=0
+            )
             ax.set_title(title)
             ax.set_axis_off()
     fig.tight_layout()
@@ -111,6 +117,7 @@ def main(outdir):
     img = np.dstack([checker, 0.5 + 0.5 * np.sin(xx / 15.0), yy / h])
     out = warp_image(img, preset_grid("twist", 7, 7, h, w, 0.08))
     import matplotlib.image as mpimg
+
     mpimg.imsave(outdir / "warp_source.png", np.clip(img, 0, 1))
     mpimg.imsave(outdir / "warp_result.png", np.clip(out, 0, 1))
     print(f"\nimages written to {outdir}/")

@@ -53,14 +53,42 @@ foreach(_src IN LISTS PYSMOOTH_SOURCES)
 endforeach()
 file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/pysmooth_sources.txt" "${_ps_names}")
 
+# Compiler flags: the list in cflags.txt, shared with csrc/Makefile and the
+# cffi build (pysmooth/_build.py; tests/test_packaging.py checks all three).
+# Its -O level applies unless the build type chooses its own (Debug,
+# RelWithDebInfo, MinSizeRel); GCC-style flags only (not MSVC).
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/cflags.txt" _ps_cflag_lines)
+set(PYSMOOTH_CFLAGS "")
+foreach(_line IN LISTS _ps_cflag_lines)
+  if(NOT _line MATCHES "^[ \t]*(#|$)")
+    separate_arguments(_flags UNIX_COMMAND "${_line}")
+    list(APPEND PYSMOOTH_CFLAGS ${_flags})
+  endif()
+endforeach()
+if(NOT PYSMOOTH_CFLAGS)
+  message(FATAL_ERROR "no flags read from cflags.txt")
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             "${CMAKE_CURRENT_SOURCE_DIR}/cflags.txt")
+set(_ps_own_opt "$<OR:$<CONFIG:Debug>,$<CONFIG:RelWithDebInfo>,$<CONFIG:MinSizeRel>>")
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
-  set(PYSMOOTH_WARNINGS -Wall -Wextra -pedantic)
+  set(PYSMOOTH_COMPILE_FLAGS "")
+  foreach(_flag IN LISTS PYSMOOTH_CFLAGS)
+    if(_flag MATCHES "^-O")
+      list(APPEND PYSMOOTH_COMPILE_FLAGS "$<$<NOT:${_ps_own_opt}>:${_flag}>")
+    else()
+      list(APPEND PYSMOOTH_COMPILE_FLAGS "${_flag}")
+    endif()
+  endforeach()
   if(PYSMOOTH_WERROR)
-    list(APPEND PYSMOOTH_WARNINGS -Werror)
+    list(APPEND PYSMOOTH_COMPILE_FLAGS -Werror)
   endif()
 else()
-  set(PYSMOOTH_WARNINGS "")
+  set(PYSMOOTH_COMPILE_FLAGS "")
 endif()
+# For tests that compare the flags of the three builds.
+string(REPLACE ";" "\n" _ps_flag_text "${PYSMOOTH_CFLAGS}")
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/pysmooth_cflags.txt" "${_ps_flag_text}\n")
 
 # libm, where the platform has it separately (not MSVC, not macOS).
 find_library(PYSMOOTH_LIBM m)
@@ -91,7 +119,7 @@ function(pysmooth_library target kind)
     OUTPUT_NAME pysmooth
     C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
     POSITION_INDEPENDENT_CODE ON)
-  target_compile_options(${target} PRIVATE ${PYSMOOTH_WARNINGS})
+  target_compile_options(${target} PRIVATE ${PYSMOOTH_COMPILE_FLAGS})
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -182,7 +210,7 @@ if(PYSMOOTH_BUILD_TESTS)
     get_filename_component(_name "${_test}" NAME_WE)
     add_executable(${_name} "${_test}")
     set_target_properties(${_name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
-    target_compile_options(${_name} PRIVATE ${PYSMOOTH_WARNINGS})
+    target_compile_options(${_name} PRIVATE ${PYSMOOTH_COMPILE_FLAGS})
     target_link_libraries(${_name} PRIVATE ${_ps_test_lib})
     add_test(NAME ${_name} COMMAND ${_name})
   endforeach()

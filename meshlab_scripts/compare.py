@@ -7,6 +7,7 @@ Without MESH the Stanford bunny shipped with pymeshlab is used.  The MeshLab
 filters run through pymeshlab with the parameters of the .mlx scripts in
 pysmooth/meshlab/scripts/ (installed with the package); see docs/meshlab.md for how parameters are mapped.
 """
+
 import argparse
 import sys
 
@@ -14,12 +15,18 @@ from pysmooth.report import compare, text_table
 
 PRESETS = {
     # name: (description, keyword arguments of pysmooth.report.compare)
-    "defaults": ("MeshLab's Taubin defaults (lambda 0.5, mu -0.53, 10 steps), no noise",
-                 dict(lam=0.5, mu=-0.53, steps=10)),
-    "denoise": ("the defaults on a copy with Gaussian noise of 0.2 % of the diagonal",
-                dict(lam=0.5, mu=-0.53, steps=10, noise=0.002, seed=0)),
-    "strong": ("50 Taubin steps (100 mat-vecs) with 0.5 % noise",
-               dict(lam=0.5, mu=-0.53, steps=50, noise=0.005, seed=0)),
+    "defaults": (
+        "MeshLab's Taubin defaults (lambda 0.5, mu -0.53, 10 steps), no noise",
+        dict(lam=0.5, mu=-0.53, steps=10),
+    ),
+    "denoise": (
+        "the defaults on a copy with Gaussian noise of 0.2 % of the diagonal",
+        dict(lam=0.5, mu=-0.53, steps=10, noise=0.002, seed=0),
+    ),
+    "strong": (
+        "50 Taubin steps (100 mat-vecs) with 0.5 % noise",
+        dict(lam=0.5, mu=-0.53, steps=50, noise=0.005, seed=0),
+    ),
 }
 
 

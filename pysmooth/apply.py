@@ -5,6 +5,7 @@ A design's stages run one after the other: a ``ProductDesign`` as
 series with the three-term recurrence (Fig. 9), one fused pass over memory
 per degree, ``power`` times.
 """
+
 import warnings
 
 import numpy as np
@@ -32,7 +33,10 @@ def _check_interval(L, design):
                 warnings.warn(
                     f"the operator's spectrum bound kmax = {L.kmax:.4g} exceeds the design "
                     f"interval [0, {stage.kmax:g}] of {stage!r}, where |f| reaches {peak:.4g}; "
-                    f"design with kmax=L.kmax", UnstableDesignWarning, stacklevel=3)
+                    f"design with kmax=L.kmax",
+                    UnstableDesignWarning,
+                    stacklevel=3,
+                )
 
 
 def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=None):
@@ -63,7 +67,9 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     if not isinstance(L, Laplacian):
         raise TypeError(f"L must be a pysmooth.Laplacian, got {type(L).__name__}")
     if not isinstance(design, Design):
-        raise TypeError(f"design must be a pysmooth design (taubin, window, ...), got {type(design).__name__}")
+        raise TypeError(
+            f"design must be a pysmooth design (taubin, window, ...), got {type(design).__name__}"
+        )
     dtype = np.dtype(dtype)
     if dtype not in _KERNELS:
         raise ValueError(f"dtype must be float64 or float32, got {dtype}")
@@ -71,11 +77,18 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     x, was_1d = check.signal(X, L.n, dtype=dtype, name="X", reorder=kernel.reorder_hook())
     n, d = x.shape
     if out is not None:
-        if not isinstance(out, np.ndarray) or out.dtype != dtype or not out.flags.c_contiguous \
-                or not out.flags.writeable or out.shape != np.shape(X):
-            raise ValueError(f"out must be a writeable C-contiguous {dtype} array of shape {np.shape(X)}, "
-                             f"got {type(out).__name__} "
-                             f"{getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}".rstrip())
+        if (
+            not isinstance(out, np.ndarray)
+            or out.dtype != dtype
+            or not out.flags.c_contiguous
+            or not out.flags.writeable
+            or out.shape != np.shape(X)
+        ):
+            raise ValueError(
+                f"out must be a writeable C-contiguous {dtype} array of shape {np.shape(X)}, "
+                f"got {type(out).__name__} "
+                f"{getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}".rstrip()
+            )
     _check_interval(L, design)
     product, chebyshev = _KERNELS[dtype]
     total = max(design.degree, 1)
@@ -91,23 +104,36 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
 
     hook = ProgressHook(report)
 
-    work = np.empty(2 * x.size if any(isinstance(s, ChebyshevDesign) for s in design.stages())
-                    else x.size, dtype=dtype)
+    work = np.empty(
+        2 * x.size if any(isinstance(s, ChebyshevDesign) for s in design.stages()) else x.size, dtype=dtype
+    )
     y = x  # every kernel accepts y == x, so the stages run in place on our copy
     for stage in design.stages():
         if isinstance(stage, ProductDesign):
             s = np.array(stage.factors, dtype=np.float64)  # our copy, C-contiguous
             if L.factor_dtype == np.float32:  # MeshLab takes lambda and mu as C floats
                 check_code(lib.ps_round_to_float(s.size, ptr(s), ptr(s)), "lambda-mu factors")
-            code = product(kernel.op, d, s.size, ptr(s), ptr(y), ptr(y), ptr(work),
-                           hook.fn, hook.handle, chunk)
+            code = product(
+                kernel.op, d, s.size, ptr(s), ptr(y), ptr(y), ptr(work), hook.fn, hook.handle, chunk
+            )
             hook.finish(code, "product filter")
             done[0] += s.size
         elif isinstance(stage, ChebyshevDesign):
             c = np.ascontiguousarray(stage.coeffs)
             for _ in range(stage.power):
-                code = chebyshev(kernel.op, d, c.size - 1, ptr(c), stage.alpha, ptr(y), ptr(y),
-                                 ptr(work), hook.fn, hook.handle, chunk)
+                code = chebyshev(
+                    kernel.op,
+                    d,
+                    c.size - 1,
+                    ptr(c),
+                    stage.alpha,
+                    ptr(y),
+                    ptr(y),
+                    ptr(work),
+                    hook.fn,
+                    hook.handle,
+                    chunk,
+                )
                 hook.finish(code, "Chebyshev filter")
                 done[0] += c.size - 1
         else:  # pragma: no cover - every design reduces to the two forms
@@ -117,7 +143,8 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
         raise ValueError(
             f"the filtered signal overflowed to NaN or infinity: {design!r} amplifies part of "
             f"the spectrum of this operator (|f(k)| > 1 on [0, kmax = {L.kmax:.4g}]); use a "
-            f"stable design (eq. 4.1) or fewer steps")
+            f"stable design (eq. 4.1) or fewer steps"
+        )
     y = kernel.to_external(y)
     result = y.reshape(n) if was_1d else y
     if out is not None:

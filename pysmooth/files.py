@@ -1,12 +1,15 @@
 """Mesh files and output files, shared by the command line, the demo and
 the reports: pymeshlab's sample meshes, loading meshes as numpy arrays, and
 writing outputs atomically (a target is complete or untouched)."""
+
 import os
+
+from ._core.optional import require
 
 
 def sample_mesh_path(name="bunny.obj"):
     """Path of a mesh shipped with pymeshlab (tests/sample_meshes)."""
-    import pymeshlab
+    pymeshlab = require("pymeshlab", "meshlab")
 
     path = os.path.join(os.path.dirname(pymeshlab.__file__), "tests", "sample_meshes", name)
     if not os.path.exists(path):
@@ -24,8 +27,27 @@ def load_mesh(path):
 
 # formats pymeshlab writes (checked before any work is done, so a bad output
 # name fails fast)
-SAVE_FORMATS = ("ply", "obj", "off", "stl", "wrl", "x3d", "dae", "dxf", "gltf", "glb", "e57",
-                "ctm", "u3d", "idtf", "xyz", "pts", "vmi", "nxs", "nxz")
+SAVE_FORMATS = (
+    "ply",
+    "obj",
+    "off",
+    "stl",
+    "wrl",
+    "x3d",
+    "dae",
+    "dxf",
+    "gltf",
+    "glb",
+    "e57",
+    "ctm",
+    "u3d",
+    "idtf",
+    "xyz",
+    "pts",
+    "vmi",
+    "nxs",
+    "nxz",
+)
 
 
 def check_output_path(path, *, inputs=(), force=False, formats=SAVE_FORMATS):
@@ -37,8 +59,10 @@ def check_output_path(path, *, inputs=(), force=False, formats=SAVE_FORMATS):
     full = os.path.abspath(path)
     ext = os.path.splitext(full)[1].lower().lstrip(".")
     if formats is not None and ext not in formats:
-        raise ValueError(f"cannot write {path}: unknown mesh format {('.' + ext) if ext else '(no extension)'}"
-                         f"; use one of .{', .'.join(formats[:6])}, ...")
+        raise ValueError(
+            f"cannot write {path}: unknown mesh format {('.' + ext) if ext else '(no extension)'}"
+            f"; use one of .{', .'.join(formats[:6])}, ..."
+        )
     parent = os.path.dirname(full)
     if not os.path.isdir(parent):
         raise OSError(f"cannot write {path}: directory {parent} does not exist")
@@ -68,7 +92,7 @@ def save_mesh_atomic(ms, path, **save_kw):
     import shutil
     import tempfile
 
-    import pymeshlab
+    pymeshlab = require("pymeshlab", "meshlab")
 
     full = os.path.abspath(path)
     parent, name = os.path.split(full)
@@ -133,7 +157,7 @@ def one_line(exc):
 def load_meshset(path):
     """A MeshSet with the mesh at ``path`` loaded, or a one-line
     FileNotFoundError / ValueError saying why not."""
-    import pymeshlab
+    pymeshlab = require("pymeshlab", "meshlab")
 
     if not os.path.exists(path):
         raise FileNotFoundError(f"no such mesh file: {path}")
@@ -154,13 +178,13 @@ def save_mesh_like(ms, V, out, *, force=False, source=None):
     ``out``, atomically (``save_mesh_atomic``); refuses to overwrite
     ``source`` (the input) unless ``force``."""
     import numpy as np
-    import pymeshlab
+
+    pymeshlab = require("pymeshlab", "meshlab")
 
     if source is not None and os.path.exists(out) and os.path.samefile(out, source) and not force:
         raise ValueError(f"refusing to overwrite the input {source} (use --force)")
     m = ms.current_mesh()
-    new = pymeshlab.Mesh(vertex_matrix=np.ascontiguousarray(V, dtype=np.float64),
-                         face_matrix=m.face_matrix())
+    new = pymeshlab.Mesh(vertex_matrix=np.ascontiguousarray(V, dtype=np.float64), face_matrix=m.face_matrix())
     ms2 = pymeshlab.MeshSet()
     ms2.add_mesh(new)
     save_mesh_atomic(ms2, out)

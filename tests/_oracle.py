@@ -1,5 +1,6 @@
 """Independent oracle: f(K) x from a dense eigendecomposition of
 L.to_scipy(), without the C kernels (docs/design.md, "oracles for tests")."""
+
 import numpy as np
 
 

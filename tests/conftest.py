@@ -1,5 +1,6 @@
 """Shared fixtures: real meshes from the pymeshlab wheel and its create_*
 filters (nothing is downloaded)."""
+
 import os
 
 import numpy as np

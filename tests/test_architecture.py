@@ -71,7 +71,7 @@ def test_no_import_cycles():
         stack.append(m)
         for t in sorted(graph[m]):
             if state.get(t) == "open":
-                cycle = stack[stack.index(t):] + [t]
+                cycle = stack[stack.index(t) :] + [t]
                 pytest.fail("import cycle: " + " -> ".join(cycle))
             if t not in state:
                 visit(t)
@@ -109,8 +109,13 @@ def test_no_private_access_across_modules():
 def test_private_access_check_can_fail(tmp_path):
     """The checks above see the patterns they forbid (on a small sample)."""
     tree = ast.parse("L._op\nfrom pysmooth.grids.spline import _array\nself._ok\n")
-    seen = [n for n in ast.walk(tree) if isinstance(n, ast.Attribute) and _private(n.attr)
-            and not (isinstance(n.value, ast.Name) and n.value.id == "self")]
+    seen = [
+        n
+        for n in ast.walk(tree)
+        if isinstance(n, ast.Attribute)
+        and _private(n.attr)
+        and not (isinstance(n.value, ast.Name) and n.value.id == "self")
+    ]
     assert [n.attr for n in seen] == ["_op"]
 
 
@@ -155,6 +160,16 @@ def test_old_submodule_attribute_warns_and_new_paths_do_not():
 def test_help_is_an_api_map_without_sphinx_roles():
     text = pydoc.render_doc(pysmooth, renderer=pydoc.plaintext)
     assert not re.search(r":(func|class|mod|meth|attr|data|exc|obj):`", text)
-    for name in ("Laplacian", "filter", "taubin", "window", "spectrum", "choose_passband",
-                 "denoise", "interpolate", "pysmooth.grids", "pysmooth.meshlab"):
+    for name in (
+        "Laplacian",
+        "filter",
+        "taubin",
+        "window",
+        "spectrum",
+        "choose_passband",
+        "denoise",
+        "interpolate",
+        "pysmooth.grids",
+        "pysmooth.meshlab",
+    ):
         assert name in text

@@ -1,4 +1,5 @@
 """The real command line, run as ``python -m pysmooth`` in a temp dir."""
+
 import json
 import subprocess
 import sys
@@ -6,14 +7,19 @@ import sys
 import numpy as np
 import pymeshlab
 import pytest
+from conftest import sample_path
 
 import pysmooth
-from conftest import sample_path
 
 
 def run(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "pysmooth", *map(str, args)], cwd=cwd,
-                          capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "pysmooth", *map(str, args)],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 _alive = []  # a Mesh is only valid while its MeshSet lives
@@ -53,8 +59,23 @@ def test_smooth_taubin_writes_what_meshlab_filter_computes(tmp_path):
 
 def test_smooth_window_with_fixed_selection(tmp_path):
     src = sample_path("bone.ply")
-    r = run("smooth", src, "bone_s.ply", "--filter", "window", "--k-pb", "0.05", "--degree", "24",
-            "--window", "blackman", "--select", "x > 0.5", "--fixed-selected", cwd=tmp_path)
+    r = run(
+        "smooth",
+        src,
+        "bone_s.ply",
+        "--filter",
+        "window",
+        "--k-pb",
+        "0.05",
+        "--degree",
+        "24",
+        "--window",
+        "blackman",
+        "--select",
+        "x > 0.5",
+        "--fixed-selected",
+        cwd=tmp_path,
+    )
     assert r.returncode == 0, r.stderr
     assert "window(blackman, k_pb=0.05, N=24" in r.stderr  # the summary line
     m = load(src)
@@ -70,14 +91,30 @@ def test_smooth_window_with_fixed_selection(tmp_path):
 
 def test_smooth_quality_and_schedule(tmp_path):
     src = sample_path("colored_airplane.ply")
-    r = run("smooth", src, "q.ply", "--signal", "quality", "--filter", "schedule", "--k-pb", "0.1",
-            "--lams", "0.5,0.6", "--steps", "3", "-q", cwd=tmp_path)
+    r = run(
+        "smooth",
+        src,
+        "q.ply",
+        "--signal",
+        "quality",
+        "--filter",
+        "schedule",
+        "--k-pb",
+        "0.1",
+        "--lams",
+        "0.5,0.6",
+        "--steps",
+        "3",
+        "-q",
+        cwd=tmp_path,
+    )
     assert r.returncode == 0, r.stderr
     m, out = load(src), load(tmp_path / "q.ply")
     assert np.array_equal(out.vertex_matrix(), m.vertex_matrix())
     d = pysmooth.taubin_schedule(k_pb=0.1, lams=[0.5, 0.6], steps=3)
-    want = pysmooth.filter(pysmooth.Laplacian.from_mesh(m.vertex_matrix(), m.face_matrix()),
-                           m.vertex_scalar_array(), d)
+    want = pysmooth.filter(
+        pysmooth.Laplacian.from_mesh(m.vertex_matrix(), m.face_matrix()), m.vertex_scalar_array(), d
+    )
     # PLY stores quality as float32
     assert np.allclose(out.vertex_scalar_array(), want, rtol=1e-6, atol=1e-6 * np.abs(want).max())
     assert not np.allclose(out.vertex_scalar_array(), m.vertex_scalar_array())
@@ -94,21 +131,35 @@ def test_smooth_default_input_is_the_bunny(tmp_path):
 
 
 def test_design_prints_and_plots(tmp_path):
-    r = run("design", "--filter", "window", "--k-pb", "0.1", "--degree", "20", "--plot", "tf.png",
-            cwd=tmp_path)
+    r = run(
+        "design", "--filter", "window", "--k-pb", "0.1", "--degree", "20", "--plot", "tf.png", cwd=tmp_path
+    )
     assert r.returncode == 0, r.stderr
     assert "degree   20 mat-vecs" in r.stdout and "k_pb     0.1" in r.stdout
     png = (tmp_path / "tf.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10000
-    r = run("design", "--filter", "taubin", "--lam", "0.5", "--mu", "-0.53", "--steps", "10", "--json",
-            cwd=tmp_path)
+    r = run(
+        "design",
+        "--filter",
+        "taubin",
+        "--lam",
+        "0.5",
+        "--mu",
+        "-0.53",
+        "--steps",
+        "10",
+        "--json",
+        cwd=tmp_path,
+    )
     assert r.returncode == 0, r.stderr
     s = json.loads(r.stdout)
     d = pysmooth.taubin(lam=0.5, mu=-0.53, steps=10)
     assert s["degree"] == 20 and s["k_pb"] == pytest.approx(d.k_pb)
     assert s["response"]["1"] == pytest.approx(float(d.response(1.0)), rel=1e-12)
     assert s["response"]["0"] == 1.0
-    assert s["stopband_max_abs"] == pytest.approx(float(np.max(np.abs(d.response(np.linspace(2 * d.k_pb, 2, 2001))))))
+    assert s["stopband_max_abs"] == pytest.approx(
+        float(np.max(np.abs(d.response(np.linspace(2 * d.k_pb, 2, 2001)))))
+    )
 
 
 def test_unstable_design_warns_in_one_line(tmp_path):
@@ -118,8 +169,19 @@ def test_unstable_design_warns_in_one_line(tmp_path):
     assert len(warn) == 1 and warn[0].startswith("pysmooth: warning:") and "unstable" in warn[0]
 
 
-@pytest.mark.parametrize("case", ["missing", "corrupt", "unwritable", "bad-k-pb", "bad-int",
-                                  "bad-format", "input-overwrite", "bad-select"])
+@pytest.mark.parametrize(
+    "case",
+    [
+        "missing",
+        "corrupt",
+        "unwritable",
+        "bad-k-pb",
+        "bad-int",
+        "bad-format",
+        "input-overwrite",
+        "bad-select",
+    ],
+)
 def test_errors_are_one_line_nonzero_and_leave_no_output(tmp_path, case):
     good = sample_path("bone.ply")
     (tmp_path / "corrupt.ply").write_bytes(b"ply\nformat ascii 1.0\nelement vertex 9\ngarbage\n")
@@ -173,8 +235,9 @@ def test_every_command_module_is_registered():
     from pysmooth.cli import app as cli_main
 
     modules = {m.name for m in pkgutil.iter_modules(cli_pkg.__path__)}
-    with_register = {name for name in modules
-                     if hasattr(__import__(f"pysmooth.cli.{name}", fromlist=["x"]), "register")}
+    with_register = {
+        name for name in modules if hasattr(__import__(f"pysmooth.cli.{name}", fromlist=["x"]), "register")
+    }
     assert with_register == set(cli_main.COMMANDS)
     parser = cli_main.build_parser()
     sub = next(a for a in parser._actions if a.dest == "command")

@@ -1,18 +1,19 @@
 """Spectral Wiener denoising: the applied filter is the designed gain (dense
 oracle), the gains follow the exact band energies, the noise level is
 recovered on smooth meshes, and the error really drops."""
+
 import functools
 
 import numpy as np
 import pytest
-
-import pysmooth
-from pysmooth.analysis.denoising import denoise, wiener_gain
 from conftest import created
 from test_spectrum import exact_bands, mesh, operator
 
+import pysmooth
+from pysmooth.analysis.denoising import denoise, wiener_gain
 
-@functools.lru_cache(maxsize=None)
+
+@functools.cache
 def smooth_sphere():
     return created("create_sphere", subdiv=4)[1:]
 
@@ -33,8 +34,8 @@ def test_sphere_noise_estimate_and_error(level):
     X, sigma = noisy(V, level)
     L = pysmooth.Laplacian.from_mesh(X, F)
     Y, s = denoise(L, X)
-    assert abs(s / sigma - 1) < 0.1, s / sigma           # noise level recovered
-    assert rms(Y, V) < 0.45 * rms(X, V)                   # much better than the input
+    assert abs(s / sigma - 1) < 0.1, s / sigma  # noise level recovered
+    assert rms(Y, V) < 0.45 * rms(X, V)  # much better than the input
     Yk, s2 = denoise(L, X, noise=sigma)
     assert s2 == sigma
     assert rms(Yk, V) < 0.45 * rms(X, V)
@@ -84,7 +85,7 @@ def test_zero_noise_is_identity_and_signals():
     assert g.shape == f.shape
     assert abs(sg / 0.2 - 1) < 0.15
     assert np.sqrt(((g - f) ** 2).mean()) < 0.3 * 0.2
-    C = np.column_stack([f, f ** 2, V[:, 2], np.ones(L.n)])
+    C = np.column_stack([f, f**2, V[:, 2], np.ones(L.n)])
     Cn = C + 0.05 * np.random.default_rng(2).standard_normal(C.shape)
     Cd, _ = denoise(L, Cn, per_column=True)
     assert Cd.shape == C.shape
@@ -111,6 +112,7 @@ def test_arguments():
 
 def test_pymeshlab_filter_adds_a_layer():
     import pymeshlab
+
     from pysmooth.meshlab import apply_coord_spectral_denoising
 
     V, F = smooth_sphere()
@@ -121,7 +123,7 @@ def test_pymeshlab_filter_adds_a_layer():
     assert ms.mesh_number() == 2 and ms.current_mesh_id() == 1
     Y = ms.current_mesh().vertex_matrix()
     assert np.array_equal(ms.current_mesh().face_matrix(), F)
-    assert np.array_equal(ms.mesh(0).vertex_matrix(), X)          # source layer untouched
+    assert np.array_equal(ms.mesh(0).vertex_matrix(), X)  # source layer untouched
     Yd, s = denoise(pysmooth.Laplacian.from_mesh(X, F), X)
     assert np.allclose(Y, Yd, atol=1e-12) and out["noise"] == s
     assert rms(Y, V) < 0.45 * rms(X, V)
@@ -129,6 +131,7 @@ def test_pymeshlab_filter_adds_a_layer():
 
 def test_cli(tmp_path):
     import pymeshlab
+
     from pysmooth.cli import main
 
     V, F = smooth_sphere()
@@ -144,7 +147,7 @@ def test_cli(tmp_path):
     ms2.load_new_mesh(out)
     Y = ms2.current_mesh().vertex_matrix()
     assert rms(Y, V) < 0.45 * rms(X, V)
-    assert main(["denoise", src, src]) == 1                          # never overwrites the input
+    assert main(["denoise", src, src]) == 1  # never overwrites the input
     assert open(src, "rb").read() == before
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".pysmooth-")]
     png = str(tmp_path / "spec.png")

@@ -1,4 +1,5 @@
 """Designs on their own: the paper's numbers, stability, composition."""
+
 import warnings
 
 import numpy as np
@@ -85,8 +86,9 @@ def test_window_design_properties():
     d = D.window(k_pb=0.1, degree=10, window="rectangular", interval="paper", normalize=False)
     theta = np.arccos(1 - 0.1 / 2)
     k = np.linspace(0, 2, 7)
-    ref = theta / np.pi + sum(2 * np.sin(n * theta) / (n * np.pi) * np.cos(n * np.arccos(1 - k / 2))
-                              for n in range(1, 11))
+    ref = theta / np.pi + sum(
+        2 * np.sin(n * theta) / (n * np.pi) * np.cos(n * np.arccos(1 - k / 2)) for n in range(1, 11)
+    )
     assert np.allclose(d.response(k), ref, atol=1e-13)
     # power iterates the filter
     p = D.window(k_pb=0.1, degree=10, power=3)

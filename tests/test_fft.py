@@ -1,10 +1,11 @@
 """pysmooth.fft against numpy.fft (the oracle) for awkward lengths and axes."""
+
 import numpy as np
 import pytest
 
 from pysmooth.grids import fft as pf
 
-LENGTHS = [1, 2, 3, 1000, 1024, 4099, 2 ** 16]
+LENGTHS = [1, 2, 3, 1000, 1024, 4099, 2**16]
 
 
 def relerr(a, b):
@@ -32,9 +33,10 @@ def test_real_forward_inverse(n):
     assert relerr(pf.irfft(X, n), x) < 1e-12
 
 
-@pytest.mark.parametrize("shape,axis", [((6, 1000), 0), ((6, 1000), 1),
-                                        ((5, 257, 3), 1), ((5, 257, 3), 0),
-                                        ((4, 3, 4099), -1), ((12, 7, 9), 2)])
+@pytest.mark.parametrize(
+    "shape,axis",
+    [((6, 1000), 0), ((6, 1000), 1), ((5, 257, 3), 1), ((5, 257, 3), 0), ((4, 3, 4099), -1), ((12, 7, 9), 2)],
+)
 def test_axes(shape, axis):
     rng = np.random.default_rng(7)
     x = rng.standard_normal(shape) + 1j * rng.standard_normal(shape)

@@ -1,18 +1,19 @@
 """pysmooth.filter against a dense eigendecomposition of L.to_scipy():
 f(K) x = sum_i f(k_i) xhat_i e_i to 1e-10 relative, for every design kind,
 weights uniform and cotangent, boundary "graph" and "fixed"."""
+
 import functools
 
 import numpy as np
 import pytest
-
-import pysmooth
-from pysmooth import design as D
 from _oracle import DenseSpectrum
 from conftest import created, load_sample
 
+import pysmooth
+from pysmooth import design as D
 
-@functools.lru_cache(maxsize=None)
+
+@functools.cache
 def mesh(name):
     if name == "sphere":
         return created("create_sphere", subdiv=3)[1:]
@@ -23,7 +24,7 @@ def mesh(name):
     raise KeyError(name)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def operator(name, weights, boundary):
     V, F = mesh(name)
     fixed = None
@@ -40,24 +41,41 @@ def operator(name, weights, boundary):
     return L, spec
 
 
-CASES = [("sphere", "uniform", "graph"), ("sphere", "cotangent", "graph"),
-         ("sphere", "uniform", "fixed"), ("cap", "uniform", "graph"),
-         ("cap", "cotangent", "graph"), ("cap", "uniform", "fixed"),
-         ("cap", "cotangent", "fixed"), ("cow", "uniform", "graph"),
-         ("cow", "cotangent", "graph")]
+CASES = [
+    ("sphere", "uniform", "graph"),
+    ("sphere", "cotangent", "graph"),
+    ("sphere", "uniform", "fixed"),
+    ("cap", "uniform", "graph"),
+    ("cap", "cotangent", "graph"),
+    ("cap", "uniform", "fixed"),
+    ("cap", "cotangent", "fixed"),
+    ("cow", "uniform", "graph"),
+    ("cow", "cotangent", "graph"),
+]
 
 
 def designs(kmax):
-    out = [D.taubin(lam=0.5, mu=-0.53, steps=10, kmax=kmax),
-           D.taubin(k_pb=0.1, lam=0.6307, steps=5, kmax=kmax),
-           D.bandpass(k_low=0.2, k_high=0.6, degree=30, kmax=kmax),
-           D.highpass(k_pb=0.5, degree=12, kmax=kmax)]
+    out = [
+        D.taubin(lam=0.5, mu=-0.53, steps=10, kmax=kmax),
+        D.taubin(k_pb=0.1, lam=0.6307, steps=5, kmax=kmax),
+        D.bandpass(k_low=0.2, k_high=0.6, degree=30, kmax=kmax),
+        D.highpass(k_pb=0.5, degree=12, kmax=kmax),
+    ]
     for window in D.WINDOWS:
         for sigma in (0.0, "auto"):
             for interval in ("spectrum", "paper"):
                 for power in (1, 3):
-                    out.append(D.window(k_pb=0.1, degree=10, window=window, sigma=sigma,
-                                        interval=interval, power=power, kmax=kmax))
+                    out.append(
+                        D.window(
+                            k_pb=0.1,
+                            degree=10,
+                            window=window,
+                            sigma=sigma,
+                            interval=interval,
+                            power=power,
+                            kmax=kmax,
+                        )
+                    )
     out.append(out[0] * out[5])
     return out
 
@@ -155,6 +173,7 @@ def test_progress_and_cancel(sphere):
 
     def boom(done, total):
         raise KeyError("from the callback")
+
     with pytest.raises(KeyError):
         pysmooth.filter(L, V, d, progress=boom)
 

@@ -1,4 +1,5 @@
 """Grid surfaces <-> meshes, and range maps (real scans on a grid) as inputs."""
+
 import os
 
 import numpy as np
@@ -8,8 +9,7 @@ pymeshlab = pytest.importorskip("pymeshlab")
 
 from pysmooth.grids import gridmesh, metrics, wiener  # noqa: E402
 
-FACE = os.path.join(os.path.dirname(pymeshlab.__file__), "tests", "sample_meshes",
-                    "rangemaps", "face000.ply")
+FACE = os.path.join(os.path.dirname(pymeshlab.__file__), "tests", "sample_meshes", "rangemaps", "face000.ply")
 
 
 def _face_mesh():
@@ -40,7 +40,7 @@ def test_rangemap_grid_structure(face):
     g, m = face
     v = m.vertex_matrix()
     assert g.mask.sum() == m.vertex_number()
-    assert g.residual < 0.15                      # vertices sit on the lattice
+    assert g.residual < 0.15  # vertices sit on the lattice
     assert g.shape[0] * g.shape[1] <= 640 * 480
     # every sample is where its vertex is, and the grid positions of the valid
     # cells are the vertices, in the source's scan-line order
@@ -54,8 +54,11 @@ def test_rangemap_grid_structure(face):
     # the fill rule: missing cells are the mean of their 4 neighbours
     miss = np.argwhere(~g.mask)
     i, j = miss[len(miss) // 2]
-    nb = [g.xyz[a, b] for a, b in ((i - 1, j), (i + 1, j), (i, j - 1), (i, j + 1))
-          if 0 <= a < g.shape[0] and 0 <= b < g.shape[1]]
+    nb = [
+        g.xyz[a, b]
+        for a, b in ((i - 1, j), (i + 1, j), (i, j - 1), (i, j + 1))
+        if 0 <= a < g.shape[0] and 0 <= b < g.shape[1]
+    ]
     np.testing.assert_allclose(g.xyz[i, j], np.mean(nb, axis=0), atol=1e-8)
 
 
@@ -75,7 +78,7 @@ def test_wiener_fit_of_noisy_scan(face):
     g, _ = face
     rng = np.random.default_rng(42)
     clean = g.xyz
-    for sigma in (0.6,):          # the scan itself carries ~0.18 of noise
+    for sigma in (0.6,):  # the scan itself carries ~0.18 of noise
         noisy = clean.copy()
         noisy[..., 2][g.mask] += sigma * rng.standard_normal(int(g.mask.sum()))
         noisy = gridmesh.fill_missing(noisy, g.mask)
@@ -129,6 +132,7 @@ def test_not_a_grid_is_rejected():
 
 def test_cli_spline_fit_accepts_a_range_map(tmp_path, face):
     from pysmooth.cli import build_parser
+
     g, m = face
     parser = build_parser()
     out = tmp_path / "fit.ply"
@@ -141,13 +145,13 @@ def test_cli_spline_fit_accepts_a_range_map(tmp_path, face):
     assert fitted.shape == m.vertex_matrix().shape
     expect = wiener.fit(g.xyz, axes=(0, 1), boundary="mirror").fitted[g.mask]
     np.testing.assert_allclose(fitted[g.index[g.mask]], expect, atol=1e-4)
-    args = parser.parse_args(["spline-fit", FACE, str(tmp_path / "c.npy"), "--mode",
-                              "interpolate"])
+    args = parser.parse_args(["spline-fit", FACE, str(tmp_path / "c.npy"), "--mode", "interpolate"])
     assert args.func(args) == 0
     assert np.load(tmp_path / "c.npy").shape == g.xyz.shape
     np.save(tmp_path / "grid.npy", np.zeros((8, 8)))
     # a grid cannot become a mesh: the documented one-line error, exit 1
     from pysmooth.cli import main
+
     assert main(["spline-fit", str(tmp_path / "grid.npy"), str(out)]) == 1
 
 
@@ -156,6 +160,7 @@ def test_grid_faces_wrap_both_axes_is_closed():
     boundary, each vertex of degree 6 (the regular triangulated grid)."""
     import pysmooth
     from pysmooth.grids.gridmesh import grid_faces
+
     n, m = 7, 5
     F = grid_faces(n, m, wrap_u=True, wrap_v=True)
     assert F.shape == (2 * n * m, 3)

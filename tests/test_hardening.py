@@ -1,6 +1,7 @@
 """The input validation matrix of the Python layer: every bad input
 gives a clear ValueError / TypeError -- or a documented correct result --
 never a crash, and never changes the caller's arrays."""
+
 import warnings
 
 import numpy as np
@@ -26,8 +27,7 @@ def grid():
     i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
     V = np.column_stack([i.ravel(), j.ravel(), 0.1 * np.sin(i.ravel() * 1.3 + j.ravel())])
     q = (i[:-1, :-1] * n + j[:-1, :-1]).ravel()
-    F = np.concatenate([np.column_stack([q, q + n, q + 1]),
-                        np.column_stack([q + 1, q + n, q + n + 1])])
+    F = np.concatenate([np.column_stack([q, q + n, q + 1]), np.column_stack([q + 1, q + n, q + n + 1])])
     return V.astype(float), F
 
 
@@ -63,18 +63,25 @@ def fan(spokes):
 
 # ------------------------------------------------------------ NaN / inf
 
+
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_non_finite_everywhere(tet, bad):
     V, F = tet
     Vb = V.copy()
     Vb[1, 2] = bad
     for weights in ("uniform", "cotangent", "inverse_length"):
-        raises(ValueError, "NaN or infinite.*vertex 1", pysmooth.Laplacian.from_mesh, Vb, F,
-               weights=weights)
+        raises(ValueError, "NaN or infinite.*vertex 1", pysmooth.Laplacian.from_mesh, Vb, F, weights=weights)
     L = pysmooth.Laplacian.from_mesh(V, F)
     raises(ValueError, "NaN or infinite", pysmooth.filter, L, Vb, D.taubin(lam=0.5, mu=-0.53))
-    raises(ValueError, "NaN or infinite", pysmooth.filter, L, Vb[:, 2],
-           D.window(k_pb=0.1, degree=4), dtype=np.float32)
+    raises(
+        ValueError,
+        "NaN or infinite",
+        pysmooth.filter,
+        L,
+        Vb[:, 2],
+        D.window(k_pb=0.1, degree=4),
+        dtype=np.float32,
+    )
     raises(ValueError, "NaN or infinite", L.matvec, Vb)
     raises(ValueError, "finite", D.chebyshev, np.array([1.0, bad]))
     raises(ValueError, "finite", D.ProductDesign, np.array([0.5, bad]))
@@ -84,8 +91,15 @@ def test_non_finite_everywhere(tet, bad):
         D.window(k_pb=bad, degree=4)
     with pytest.raises(ValueError):
         D.window(k_pb=0.1, degree=4, kmax=bad)
-    raises(ValueError, "NaN or infinite", pysmooth.Laplacian.from_edges, 4, [[0, 1], [1, 2]],
-           weights="inverse_length", vertices=Vb)
+    raises(
+        ValueError,
+        "NaN or infinite",
+        pysmooth.Laplacian.from_edges,
+        4,
+        [[0, 1], [1, 2]],
+        weights="inverse_length",
+        vertices=Vb,
+    )
     W = np.ones((3, 3))
     W[0, 1] = bad
     raises(ValueError, "NaN or infinite", pysmooth.Laplacian.from_matrix, W)
@@ -110,20 +124,30 @@ def test_values_near_overflow_are_fine(tet):
 
 # ------------------------------------------------------------ indices
 
+
 @pytest.mark.parametrize("index", [4, 5, 2**31 - 1, 2**31, 2**31 + 1, 2**32 + 1, 2**40, 2**63 - 1])
 def test_out_of_range_indices_beyond_int32(tet, index):
     """Large int64 indices never wrap around to valid int32 ones."""
     V, F = tet
     Fb = F.astype(np.int64)
     Fb[2, 1] = index
-    raises(ValueError, f"vertex index {index}, but there are only 4", pysmooth.Laplacian.from_mesh,
-           V, Fb)
-    raises(ValueError, f"index {index}", pysmooth.Laplacian.from_mesh, V,
-           [[0, 1, 2], [0, 1, index, 3]])
-    raises(ValueError, f"index {index}", pysmooth.Laplacian.from_edges, 4,
-           np.array([[0, 1], [1, index]], dtype=np.int64))
-    raises(ValueError, f"index {index}", pysmooth.Laplacian.from_mesh, V, F,
-           fixed=np.array([0, index], dtype=np.int64))
+    raises(ValueError, f"vertex index {index}, but there are only 4", pysmooth.Laplacian.from_mesh, V, Fb)
+    raises(ValueError, f"index {index}", pysmooth.Laplacian.from_mesh, V, [[0, 1, 2], [0, 1, index, 3]])
+    raises(
+        ValueError,
+        f"index {index}",
+        pysmooth.Laplacian.from_edges,
+        4,
+        np.array([[0, 1], [1, index]], dtype=np.int64),
+    )
+    raises(
+        ValueError,
+        f"index {index}",
+        pysmooth.Laplacian.from_mesh,
+        V,
+        F,
+        fixed=np.array([0, index], dtype=np.int64),
+    )
 
 
 @pytest.mark.parametrize("index", [-1, -4, -(2**31), -(2**31) - 1, -(2**63)])
@@ -164,17 +188,21 @@ def test_vertex_count_beyond_int32_is_refused_before_allocating():
 def test_hand_made_csr_is_checked_before_c_reads_it():
     """Laplacian(...) from raw CSR arrays: sizes and indices are checked in
     Python (the C check would read past short arrays)."""
-    ok = dict(rowptr=[0, 1, 2, 2], col=[1, 0], val=[1.0, 1.0], rowscale=np.zeros(3),
-              diag=[1.0, 1.0, 0.0])
+    ok = dict(rowptr=[0, 1, 2, 2], col=[1, 0], val=[1.0, 1.0], rowscale=np.zeros(3), diag=[1.0, 1.0, 0.0])
     L = pysmooth.Laplacian(3, **ok)
     assert np.allclose(L.matvec(np.array([1.0, 3.0, 5.0])), [-2.0, 2.0, 0.0])
-    for key, value, match in (("rowptr", [0, 1], "rowptr"), ("col", [1], "col"),
-                              ("col", [1, 3], "col"), ("col", [1, -1], "col"),
-                              ("col", np.array([1, 2**32], dtype=np.int64), "col"),
-                              ("val", [1.0], "val"), ("diag", [1.0], "diag"),
-                              ("rowscale", [0.0], "rowscale"),
-                              ("rowptr", [0, 2, 1, 2], "invalid operator"),
-                              ("val", [np.nan, 1.0], "invalid operator")):
+    for key, value, match in (
+        ("rowptr", [0, 1], "rowptr"),
+        ("col", [1], "col"),
+        ("col", [1, 3], "col"),
+        ("col", [1, -1], "col"),
+        ("col", np.array([1, 2**32], dtype=np.int64), "col"),
+        ("val", [1.0], "val"),
+        ("diag", [1.0], "diag"),
+        ("rowscale", [0.0], "rowscale"),
+        ("rowptr", [0, 2, 1, 2], "invalid operator"),
+        ("val", [np.nan, 1.0], "invalid operator"),
+    ):
         bad = dict(ok, **{key: value})
         with pytest.raises(ValueError, match=match):
             pysmooth.Laplacian(3, **bad)
@@ -185,6 +213,7 @@ def test_hand_made_csr_is_checked_before_c_reads_it():
 
 
 # ------------------------------------------------------------ shapes, dtypes, strides
+
 
 def test_wrong_shapes_and_dtypes(tet):
     V, F = tet
@@ -225,8 +254,13 @@ def test_out_argument(tet):
     assert pysmooth.filter(L, V, d, out=out) is out and np.array_equal(out, want)
     ro = np.empty_like(V)
     ro.setflags(write=False)
-    for bad in (np.empty((4, 3), np.float32), np.empty((3, 3)), np.empty((6, 4))[::2, :3],
-                ro, [[0.0] * 3] * 4):
+    for bad in (
+        np.empty((4, 3), np.float32),
+        np.empty((3, 3)),
+        np.empty((6, 4))[::2, :3],
+        ro,
+        [[0.0] * 3] * 4,
+    ):
         with pytest.raises(ValueError, match="out must be"):
             pysmooth.filter(L, V, d, out=bad)
     out32 = np.empty((4, 3), np.float32)
@@ -234,8 +268,7 @@ def test_out_argument(tet):
     assert np.allclose(out32, want, atol=1e-6)
 
 
-@pytest.mark.parametrize("layout", ["fortran", "every_other", "reversed", "readonly", "list",
-                                    "big_endian"])
+@pytest.mark.parametrize("layout", ["fortran", "every_other", "reversed", "readonly", "list", "big_endian"])
 def test_strides_and_layouts_give_the_same_result(grid, layout):
     V, F = grid
     L = pysmooth.Laplacian.from_mesh(V, F, weights="cotangent")
@@ -264,6 +297,7 @@ def test_strides_and_layouts_give_the_same_result(grid, layout):
 
 # ------------------------------------------------------------ empty / isolated
 
+
 def test_empty_inputs(tet):
     V, F = tet
     raises(ValueError, "empty", pysmooth.Laplacian.from_mesh, np.zeros((0, 3)), F[:0])
@@ -274,8 +308,7 @@ def test_empty_inputs(tet):
         assert L.nnz == 0 and L.fixed_vertices.all()
         assert np.array_equal(pysmooth.filter(L, V, D.taubin(lam=0.5, mu=-0.53, steps=3)), V)
         # f(K) x = f(0) x = (sum c_j) x, 1 up to the rounding of the coefficients
-        assert np.allclose(pysmooth.filter(L, V, D.window(k_pb=0.1, degree=7)), V,
-                           rtol=1e-15, atol=0)
+        assert np.allclose(pysmooth.filter(L, V, D.window(k_pb=0.1, degree=7)), V, rtol=1e-15, atol=0)
     L = pysmooth.Laplacian.from_edges(3, np.zeros((0, 2), dtype=int))
     assert L.nnz == 0
     # a design of degree 0 is c0 * x; an empty taubin is the identity
@@ -293,8 +326,11 @@ def test_isolated_vertices_never_move(tet, weights):
     V2 = np.vstack([V, [[5.0, 5, 5], [-3, 2, 1]]])  # vertices 4, 5: no face uses them
     L = pysmooth.Laplacian.from_mesh(V2, F, weights=weights)
     assert L.fixed_vertices[4:].all() and not L.fixed_vertices[:4].any()
-    for d in (D.taubin(lam=0.6, mu=-0.64, steps=5), D.window(k_pb=0.1, degree=12),
-              D.highpass(k_pb=0.5, degree=8)):
+    for d in (
+        D.taubin(lam=0.6, mu=-0.64, steps=5),
+        D.window(k_pb=0.1, degree=12),
+        D.highpass(k_pb=0.5, degree=8),
+    ):
         y = pysmooth.filter(L, V2, d)
         # row of K is zero, so f(K) x = f(0) x there: exactly x for f(0) = 1
         assert np.allclose(y[4:], d.response(0.0) * V2[4:], rtol=0, atol=1e-15)
@@ -304,6 +340,7 @@ def test_isolated_vertices_never_move(tet, weights):
 
 
 # ------------------------------------------------------------ huge degree
+
 
 def test_vertex_of_huge_degree():
     """A 100k-spoke fan: the centre's row holds 100k entries."""
@@ -326,10 +363,10 @@ def test_vertex_of_huge_degree():
 
 # ------------------------------------------------------------ non-manifold, degenerate
 
+
 def test_non_manifold_edges_and_vertices():
     # three triangles on edge 0-1 (a "book"), plus a bow-tie at vertex 0
-    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1],
-                  [-1, 0.5, 0], [-1, -0.5, 0.0]])
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [-1, 0.5, 0], [-1, -0.5, 0.0]])
     F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4], [0, 5, 6]])
     for weights in ("uniform", "cotangent", "inverse_length"):
         for boundary in ("graph", "fixed", "meshlab"):
@@ -366,10 +403,17 @@ def test_degenerate_faces():
         pysmooth.Laplacian.from_mesh(V, Ft, weights="cotangent")
     assert np.isfinite(Lc.to_scipy().toarray()).all()
     # all vertices on one point: the geometric weights are degenerate
-    raises(ValueError, "degenerate", pysmooth.Laplacian.from_mesh, np.zeros((5, 3)), Ft[:2],
-           weights="inverse_length")
-    raises(ValueError, "degenerate", pysmooth.Laplacian.from_mesh, np.zeros((5, 3)), Ft[:2],
-           weights="cotangent")
+    raises(
+        ValueError,
+        "degenerate",
+        pysmooth.Laplacian.from_mesh,
+        np.zeros((5, 3)),
+        Ft[:2],
+        weights="inverse_length",
+    )
+    raises(
+        ValueError, "degenerate", pysmooth.Laplacian.from_mesh, np.zeros((5, 3)), Ft[:2], weights="cotangent"
+    )
     # a sliver triangle: vertex 0's cotangent weights +-1/2 cancel to about
     # d of their absolute sum, so its normalised weights are about +-1/(2 d);
     # at d = 1e-8 (5e7, summing to 1 only to about 1e-8) the row is rejected
@@ -380,11 +424,13 @@ def test_degenerate_faces():
             row = Ks.to_scipy().toarray()[0]
             assert abs(row[1]) > 4e3 and abs(row.sum()) < 1e-11
         else:
-            raises(ValueError, "degenerate", pysmooth.Laplacian.from_mesh, Vs, [[0, 1, 2]],
-                   weights="cotangent")
+            raises(
+                ValueError, "degenerate", pysmooth.Laplacian.from_mesh, Vs, [[0, 1, 2]], weights="cotangent"
+            )
 
 
 # ------------------------------------------------------------ unstable designs
+
 
 def test_lambda_beyond_eq_4_1_warns_and_overflow_is_an_error(grid):
     V, F = grid
@@ -430,12 +476,17 @@ def test_degree_1e5_on_a_small_mesh(tet):
 
 
 def test_design_argument_errors():
-    for kw, exc in ((dict(k_pb=0.1, degree=-1), ValueError), (dict(k_pb=0.1, degree=2.5), TypeError),
-                    (dict(k_pb=0.1, degree=True), TypeError), (dict(k_pb=0, degree=4), ValueError),
-                    (dict(k_pb=-0.1, degree=4), ValueError), (dict(k_pb=2.5, degree=4), ValueError),
-                    (dict(k_pb=0.1, degree=4, window="kaiser"), ValueError),
-                    (dict(k_pb=0.1, degree=4, power=0), ValueError),
-                    (dict(k_pb="0.1", degree=4), TypeError)):
+    for kw, exc in (
+        (dict(k_pb=0.1, degree=-1), ValueError),
+        (dict(k_pb=0.1, degree=2.5), TypeError),
+        (dict(k_pb=0.1, degree=True), TypeError),
+        (dict(k_pb=0, degree=4), ValueError),
+        (dict(k_pb=-0.1, degree=4), ValueError),
+        (dict(k_pb=2.5, degree=4), ValueError),
+        (dict(k_pb=0.1, degree=4, window="kaiser"), ValueError),
+        (dict(k_pb=0.1, degree=4, power=0), ValueError),
+        (dict(k_pb="0.1", degree=4), TypeError),
+    ):
         with pytest.raises(exc):
             D.window(**kw)
     with pytest.raises(ValueError):

@@ -2,6 +2,7 @@
 into a temporary prefix, then build the example program against the
 installed library through pkg-config and through find_package(pysmooth), run
 it on a real mesh and compare its output with the Python layer."""
+
 import os
 import re
 import shutil
@@ -29,8 +30,9 @@ pytestmark = [
 def run(cmd, **kw):
     proc = subprocess.run(cmd, capture_output=True, text=True, **kw)
     if proc.returncode != 0:
-        raise AssertionError(f"{' '.join(map(str, cmd))} failed ({proc.returncode}):\n"
-                             f"{proc.stdout}\n{proc.stderr}")
+        raise AssertionError(
+            f"{' '.join(map(str, cmd))} failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}"
+        )
     return proc
 
 
@@ -39,9 +41,20 @@ def installed(tmp_path_factory):
     """(prefix, build dir) of a fresh install of csrc/ (shared + static)."""
     base = tmp_path_factory.mktemp("cmake")
     build, prefix = base / "build", base / "prefix"
-    run(["cmake", "-S", CSRC, "-B", str(build), f"-DCMAKE_INSTALL_PREFIX={prefix}",
-         "-DCMAKE_BUILD_TYPE=Release", "-DPYSMOOTH_BUILD_TESTS=OFF",
-         "-DPYSMOOTH_BUILD_EXAMPLES=OFF", "-DPYSMOOTH_WERROR=ON"])
+    run(
+        [
+            "cmake",
+            "-S",
+            CSRC,
+            "-B",
+            str(build),
+            f"-DCMAKE_INSTALL_PREFIX={prefix}",
+            "-DCMAKE_BUILD_TYPE=Release",
+            "-DPYSMOOTH_BUILD_TESTS=OFF",
+            "-DPYSMOOTH_BUILD_EXAMPLES=OFF",
+            "-DPYSMOOTH_WERROR=ON",
+        ]
+    )
     run(["cmake", "--build", str(build), "-j", "2"])
     run(["cmake", "--install", str(build)])
     return prefix, build
@@ -69,11 +82,12 @@ def read_vertices(path, nv):
         start = lines.index("end_header") + 1
     else:
         start = 2
-    return np.array([[float(t) for t in ln.split()[:3]] for ln in lines[start:start + nv]])
+    return np.array([[float(t) for t in ln.split()[:3]] for ln in lines[start : start + nv]])
 
 
-def python_result(V, F, *, k_pb, degree, window="hamming", weights="uniform",
-                  boundary="graph", kmax=2.0, power=1):
+def python_result(
+    V, F, *, k_pb, degree, window="hamming", weights="uniform", boundary="graph", kmax=2.0, power=1
+):
     L = pysmooth.Laplacian.from_mesh(V, F, weights=weights, boundary=boundary)
     kmax = L.kmax if kmax == "auto" else kmax
     d = pysmooth.window(k_pb=k_pb, degree=degree, window=window, kmax=kmax, power=power)
@@ -95,17 +109,38 @@ def example_pkgconfig(installed, tmp_path_factory):
     cflags = pkg_config(prefix, "--cflags")
     libs = pkg_config(prefix, "--libs")
     libdir = pkg_config(prefix, "--variable=libdir")[0]
-    run([CC, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O2", *cflags,
-         EXAMPLE, "-o", str(exe), *libs, f"-Wl,-rpath,{libdir}", "-lm"])  # the example uses libm
+    run(
+        [
+            CC,
+            "-std=c99",
+            "-Wall",
+            "-Wextra",
+            "-pedantic",
+            "-Werror",
+            "-O2",
+            *cflags,
+            EXAMPLE,
+            "-o",
+            str(exe),
+            *libs,
+            f"-Wl,-rpath,{libdir}",
+            "-lm",
+        ]
+    )  # the example uses libm
     return exe
 
 
 def test_installed_layout_and_version(installed):
     prefix, build = installed
-    for rel in ("include/pysmooth.h", "lib/libpysmooth.a", "lib/libpysmooth.so",
-                "lib/pkgconfig/pysmooth.pc", "lib/cmake/pysmooth/pysmoothConfig.cmake",
-                "lib/cmake/pysmooth/pysmoothConfigVersion.cmake",
-                "lib/cmake/pysmooth/pysmoothTargets.cmake"):
+    for rel in (
+        "include/pysmooth.h",
+        "lib/libpysmooth.a",
+        "lib/libpysmooth.so",
+        "lib/pkgconfig/pysmooth.pc",
+        "lib/cmake/pysmooth/pysmoothConfig.cmake",
+        "lib/cmake/pysmooth/pysmoothConfigVersion.cmake",
+        "lib/cmake/pysmooth/pysmoothTargets.cmake",
+    ):
         assert (prefix / rel).exists(), rel
     header = open(os.path.join(CSRC, "include", "pysmooth.h")).read()
     major = re.search(r"#define PS_VERSION_MAJOR (\d+)", header).group(1)
@@ -134,8 +169,9 @@ def test_pkgconfig_example_matches_python(example_pkgconfig, mesh_files, tmp_pat
     ply, off, V, F = mesh_files
     src = ply if fmt == "ply" else off
     out = tmp_path / f"out.{fmt}"
-    run([str(example_pkgconfig), "--k-pb", "0.1", "--degree", "20", "--window", "hamming",
-         str(src), str(out)])
+    run(
+        [str(example_pkgconfig), "--k-pb", "0.1", "--degree", "20", "--window", "hamming", str(src), str(out)]
+    )
     got = read_vertices(out, len(V))
     want = python_result(V, F, k_pb=0.1, degree=20)
     assert np.abs(got - want).max() < 1e-12
@@ -145,21 +181,38 @@ def test_pkgconfig_example_matches_python(example_pkgconfig, mesh_files, tmp_pat
     assert len(a) == len(b)
     start = b.index("end_header") + 1 if fmt == "ply" else 2
     assert a[:start] == b[:start]
-    assert a[start + len(V):] == b[start + len(V):]
+    assert a[start + len(V) :] == b[start + len(V) :]
 
 
 def test_pkgconfig_example_options(example_pkgconfig, mesh_files, tmp_path):
     ply, _, V, F = mesh_files
     out = tmp_path / "cot.ply"
-    run([str(example_pkgconfig), "--k-pb", "0.2", "--degree", "12", "--window", "blackman",
-         "--weights", "cotangent", "--kmax", "auto", "--power", "2", str(ply), str(out)])
-    want = python_result(V, F, k_pb=0.2, degree=12, window="blackman", weights="cotangent",
-                         kmax="auto", power=2)
+    run(
+        [
+            str(example_pkgconfig),
+            "--k-pb",
+            "0.2",
+            "--degree",
+            "12",
+            "--window",
+            "blackman",
+            "--weights",
+            "cotangent",
+            "--kmax",
+            "auto",
+            "--power",
+            "2",
+            str(ply),
+            str(out),
+        ]
+    )
+    want = python_result(
+        V, F, k_pb=0.2, degree=12, window="blackman", weights="cotangent", kmax="auto", power=2
+    )
     assert np.abs(read_vertices(out, len(V)) - want).max() < 1e-11
     # coefficients given directly: c = (1/2, 1/2) is f(k) = 1 - k/2 on [0, 2]
     out2 = tmp_path / "coeffs.ply"
-    run([str(example_pkgconfig), "--coeffs", "0.5,0.5", "--boundary", "fixed", str(ply),
-         str(out2)])
+    run([str(example_pkgconfig), "--coeffs", "0.5,0.5", "--boundary", "fixed", str(ply), str(out2)])
     L = pysmooth.Laplacian.from_mesh(V, F, boundary="fixed")
     want = V - 0.5 * L.matvec(V)
     assert np.abs(read_vertices(out2, len(V)) - want).max() < 1e-14
@@ -169,8 +222,10 @@ def test_static_link_via_pkgconfig(installed, mesh_files, tmp_path):
     prefix, _ = installed
     ply, _, V, F = mesh_files
     libdir = pkg_config(prefix, "--variable=libdir")[0]
-    libs = [a if a != "-lpysmooth" else os.path.join(libdir, "libpysmooth.a")
-            for a in pkg_config(prefix, "--static", "--libs")]
+    libs = [
+        a if a != "-lpysmooth" else os.path.join(libdir, "libpysmooth.a")
+        for a in pkg_config(prefix, "--static", "--libs")
+    ]
     assert any(a.endswith("libpysmooth.a") for a in libs)
     exe = tmp_path / "ps_smooth_static"
     run([CC, "-std=c99", "-O2", *pkg_config(prefix, "--cflags"), EXAMPLE, "-o", str(exe), *libs])
@@ -185,8 +240,17 @@ def test_find_package_example(installed, mesh_files, tmp_path):
     prefix, _ = installed
     ply, _, V, F = mesh_files
     build = tmp_path / "build"
-    run(["cmake", "-S", os.path.join(CSRC, "examples"), "-B", str(build),
-         f"-DCMAKE_PREFIX_PATH={prefix}", "-DCMAKE_BUILD_TYPE=Release"])
+    run(
+        [
+            "cmake",
+            "-S",
+            os.path.join(CSRC, "examples"),
+            "-B",
+            str(build),
+            f"-DCMAKE_PREFIX_PATH={prefix}",
+            "-DCMAKE_BUILD_TYPE=Release",
+        ]
+    )
     run(["cmake", "--build", str(build)])
     exe = build / "ps_smooth"
     assert exe.exists()
@@ -199,6 +263,7 @@ def test_find_package_example(installed, mesh_files, tmp_path):
 
 # ----------------------------------------------------------- example errors
 
+
 def _files(d):
     return sorted(os.listdir(d))
 
@@ -208,10 +273,8 @@ BAD_INPUTS = {
     "negative": ("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "out of range"),
     "nan": ("OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "NaN or infinite"),
     "truncated": ("OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n", "file ends"),
-    "binary": ("ply\nformat binary_little_endian 1.0\nelement vertex 0\nend_header\n",
-               "only ASCII PLY"),
-    "no_xyz": ("ply\nformat ascii 1.0\nelement vertex 1\nproperty float u\nend_header\n0\n",
-               "x, y, z"),
+    "binary": ("ply\nformat binary_little_endian 1.0\nelement vertex 0\nend_header\n", "only ASCII PLY"),
+    "no_xyz": ("ply\nformat ascii 1.0\nelement vertex 1\nproperty float u\nend_header\n0\n", "x, y, z"),
     "garbage": ("hello world\n", "not an OFF file"),
     "word": ("OFF\n3 1 0\n0 0 zero\n1 0 0\n0 1 0\n3 0 1 2\n", "not a number"),
 }
@@ -223,8 +286,11 @@ def test_example_bad_input_leaves_no_output(example_pkgconfig, tmp_path, case):
     src = tmp_path / "bad.off"
     src.write_text(text)
     out = tmp_path / "out.off"
-    proc = subprocess.run([str(example_pkgconfig), "--k-pb", "0.1", "--degree", "5",
-                           str(src), str(out)], capture_output=True, text=True)
+    proc = subprocess.run(
+        [str(example_pkgconfig), "--k-pb", "0.1", "--degree", "5", str(src), str(out)],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 1
     assert message in proc.stderr
     assert _files(tmp_path) == ["bad.off"]  # no output, no temporary file
@@ -237,16 +303,21 @@ def test_example_usage_and_overwrite_rules(example_pkgconfig, mesh_files, tmp_pa
     src = tmp_path / "in.ply"
     shutil.copy(ply, src)
     original = src.read_bytes()
-    for args in ([], ["--degree", "5", str(src), "o.ply"], ["--k-pb", "x", str(src), "o.ply"],
-                 ["--coeffs", "1", "--k-pb", "0.1", "--degree", "3", str(src), "o.ply"],
-                 ["--bogus", "1", str(src), "o.ply"]):
+    for args in (
+        [],
+        ["--degree", "5", str(src), "o.ply"],
+        ["--k-pb", "x", str(src), "o.ply"],
+        ["--coeffs", "1", "--k-pb", "0.1", "--degree", "3", str(src), "o.ply"],
+        ["--bogus", "1", str(src), "o.ply"],
+    ):
         assert subprocess.run([exe, *args], capture_output=True, cwd=tmp_path).returncode == 2
-    for args, msg in ((["--coeffs", "1,nan"], "not a finite"),
-                      (["--k-pb", "3", "--degree", "4"], "outside"),
-                      (["--k-pb", "0.1", "--degree", "4", "--window", "kaiser"], "unknown window"),
-                      (["--coeffs", "1", "--weights", "cot"], "unknown --weights")):
-        proc = subprocess.run([exe, *args, str(src), str(tmp_path / "o.ply")],
-                              capture_output=True, text=True)
+    for args, msg in (
+        (["--coeffs", "1,nan"], "not a finite"),
+        (["--k-pb", "3", "--degree", "4"], "outside"),
+        (["--k-pb", "0.1", "--degree", "4", "--window", "kaiser"], "unknown window"),
+        (["--coeffs", "1", "--weights", "cot"], "unknown --weights"),
+    ):
+        proc = subprocess.run([exe, *args, str(src), str(tmp_path / "o.ply")], capture_output=True, text=True)
         assert proc.returncode in (1, 2) and msg in proc.stderr, (args, proc.stderr)
     assert _files(tmp_path) == ["in.ply"]
     # never overwrites the input or an existing output without --force

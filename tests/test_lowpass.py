@@ -2,19 +2,22 @@
 spec on a dense grid and on the exact eigenvalues of a mesh operator, have
 f(0) = 1 exactly, and minimax is minimal (checked against an independent
 linear-programming minimax on a grid)."""
+
 import numpy as np
 import pytest
 from scipy.optimize import linprog
-
-import pysmooth
-from pysmooth.design import minimax as LPM
-from pysmooth.design import ChebyshevDesign
-from pysmooth.design.minimax import SpecificationError, lowpass, meets
 from test_spectrum import mesh, operator
 
-SPECS = [dict(k_pb=0.1, k_stop=0.3, ripple=0.01, attenuation=0.01),
-         dict(k_pb=0.05, k_stop=0.2, ripple=0.02, attenuation=0.05),
-         dict(k_pb=0.3, k_stop=0.5, ripple=0.001, attenuation=0.001)]
+import pysmooth
+from pysmooth.design import ChebyshevDesign
+from pysmooth.design import minimax as LPM
+from pysmooth.design.minimax import SpecificationError, lowpass, meets
+
+SPECS = [
+    dict(k_pb=0.1, k_stop=0.3, ripple=0.01, attenuation=0.01),
+    dict(k_pb=0.05, k_stop=0.2, ripple=0.02, attenuation=0.05),
+    dict(k_pb=0.3, k_stop=0.5, ripple=0.001, attenuation=0.001),
+]
 
 
 def lp_minimax_error(N, k_pb, k_stop, ripple, attenuation, kmax=2.0):
@@ -27,9 +30,15 @@ def lp_minimax_error(N, k_pb, k_stop, ripple, attenuation, kmax=2.0):
     W = np.where(k <= k_pb, 1 / ripple, 1 / attenuation)
     one = np.ones((len(k), 1))
     A = np.vstack([np.hstack([W[:, None] * B, -one]), np.hstack([-W[:, None] * B, -one])])
-    res = linprog(np.r_[np.zeros(N + 1), 1.0], A_ub=A, b_ub=np.r_[W * D, -W * D],
-                  A_eq=np.r_[np.ones(N + 1), 0.0][None], b_eq=[1.0],
-                  bounds=[(None, None)] * (N + 2), method="highs")
+    res = linprog(
+        np.r_[np.zeros(N + 1), 1.0],
+        A_ub=A,
+        b_ub=np.r_[W * D, -W * D],
+        A_eq=np.r_[np.ones(N + 1), 0.0][None],
+        b_eq=[1.0],
+        bounds=[(None, None)] * (N + 2),
+        method="highs",
+    )
     assert res.success
     return res.x[-1]
 
@@ -49,11 +58,15 @@ def test_meets_spec_on_grid_and_dc(spec, method):
     # and the degree is the lowest for this method: one less fails
     if d.degree > 1:
         assert d.weighted_error <= 1
-        fewer = {"minimax": lambda N: LPM._remez(N, *LPM._grid(spec["k_pb"], spec["k_stop"], 2.0, 40 * N),
-                                               spec["ripple"], spec["attenuation"])[0],
-                 "lsq": lambda N: LPM._lsq(N, *LPM._grid(spec["k_pb"], spec["k_stop"], 2.0, 40 * N),
-                                           spec["ripple"], spec["attenuation"]),
-                 "window": lambda N: LPM._window(N, spec["k_pb"], spec["k_stop"], 2.0, "hamming")}
+        fewer = {
+            "minimax": lambda N: LPM._remez(
+                N, *LPM._grid(spec["k_pb"], spec["k_stop"], 2.0, 40 * N), spec["ripple"], spec["attenuation"]
+            )[0],
+            "lsq": lambda N: LPM._lsq(
+                N, *LPM._grid(spec["k_pb"], spec["k_stop"], 2.0, 40 * N), spec["ripple"], spec["attenuation"]
+            ),
+            "window": lambda N: LPM._window(N, spec["k_pb"], spec["k_stop"], 2.0, "hamming"),
+        }
         assert meets(fewer[method](d.degree - 1), **spec) > 1
 
 
@@ -99,6 +112,7 @@ def test_lanczos_interval_needs_lower_degree():
     L, spec_ = operator("bone", "uniform")
     kl = pysmooth.estimate_kmax(L)
     from pysmooth import estimate_kmax
+
     kl = estimate_kmax(L)
     spec = SPECS[0]
     d2 = lowpass(kmax=2.0, **spec)

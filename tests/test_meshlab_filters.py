@@ -1,15 +1,16 @@
 """pysmooth.meshlab: filters on a real pymeshlab.MeshSet behave like MeshLab
 filters (new layer, input untouched, attributes kept) and compute exactly
 what pysmooth.filter computes on the same arrays."""
+
 import inspect
 
 import numpy as np
 import pymeshlab
 import pytest
+from conftest import load_sample
 
 import pysmooth
 from pysmooth import meshlab as psm
-from conftest import load_sample
 
 
 def diag(V):
@@ -124,8 +125,9 @@ def test_inplace_changes_current_layer_only():
     psm.apply_coord_lambda_mu_smoothing(ms, inplace=True)
     assert ms.mesh_number() == 1
     L = pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab")
-    assert np.array_equal(ms.current_mesh().vertex_matrix(),
-                          pysmooth.filter(L, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=10)))
+    assert np.array_equal(
+        ms.current_mesh().vertex_matrix(), pysmooth.filter(L, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=10))
+    )
     # twice in place works (fresh attribute names)
     psm.apply_coord_lambda_mu_smoothing(ms, inplace=True, stepsmoothnum=1)
     assert ms.mesh_number() == 1
@@ -144,8 +146,8 @@ def test_color_and_quality_versions():
     want = np.clip(want, 0, 1)
     assert np.abs(out.vertex_color_matrix() - want).max() <= 0.5 / 255 + 1e-12
     assert not np.allclose(out.vertex_color_matrix(), C)
-    assert np.array_equal(out.vertex_matrix(), V)          # geometry kept
-    assert np.array_equal(out.vertex_scalar_array(), Q)    # quality kept
+    assert np.array_equal(out.vertex_matrix(), V)  # geometry kept
+    assert np.array_equal(out.vertex_scalar_array(), Q)  # quality kept
     assert np.array_equal(ms.mesh(0).vertex_color_matrix(), C)
 
     ms.set_current_mesh(0)
@@ -153,7 +155,7 @@ def test_color_and_quality_versions():
     out = ms.current_mesh()
     want = pysmooth.filter(L, Q, pysmooth.taubin(lam=0.5, mu=-0.53, steps=5))
     assert np.array_equal(out.vertex_scalar_array(), want)
-    assert np.array_equal(out.vertex_color_matrix(), C)     # colours kept
+    assert np.array_equal(out.vertex_color_matrix(), C)  # colours kept
     assert np.array_equal(out.vertex_matrix(), V)
 
     ms.set_current_mesh(0)

@@ -1,11 +1,12 @@
 """boundary="meshlab" + taubin(lam, mu, steps) reproduces pymeshlab's
 apply_coord_taubin_smoothing on real meshes, to 1e-9 of the bounding-box
 diagonal (docs/design.md, "MeshLab's Taubin")."""
+
 import numpy as np
 import pytest
+from conftest import created, load_sample
 
 import pysmooth
-from conftest import created, load_sample
 
 
 def meshlab_taubin(ms, lam, mu, steps):
@@ -23,8 +24,10 @@ def referenced(V, F):
     return used
 
 
-@pytest.mark.parametrize("name", ["bunny.obj", "bunny10k_textured.obj", "rangemaps/face000.ply",
-                                  "airplane.obj", "bone.ply", "cow.obj"])
+@pytest.mark.parametrize(
+    "name",
+    ["bunny.obj", "bunny10k_textured.obj", "rangemaps/face000.ply", "airplane.obj", "bone.ply", "cow.obj"],
+)
 def test_matches_pymeshlab(name):
     ms, V, F = load_sample(name)
     lam, mu, steps = 0.5, -0.53, 10
@@ -58,6 +61,7 @@ def test_float32_rounding_of_lambda_mu_matters():
     V = V + np.random.default_rng(3).normal(scale=0.01, size=V.shape)
     m = ms.current_mesh()
     import pymeshlab
+
     ms2 = pymeshlab.MeshSet()
     ms2.add_mesh(pymeshlab.Mesh(V, m.face_matrix()))
     lam, mu, steps = 0.63, -0.6701, 50
@@ -72,6 +76,7 @@ def test_float32_rounding_of_lambda_mu_matters():
 
 def _meshlab_on_arrays(V, F, lam, mu, steps):
     import pymeshlab
+
     ms = pymeshlab.MeshSet()
     ms.add_mesh(pymeshlab.Mesh(V, F))
     return meshlab_taubin(ms, lam, mu, steps)
@@ -111,6 +116,7 @@ def test_polygon_free_open_strip_matches_pymeshlab():
         F += [[i, i + 1, 6 + i], [i + 1, 7 + i, 6 + i]]
     F = np.array(F, dtype=np.int32)
     want = _meshlab_on_arrays(V, F, 0.6, -0.62, 4)
-    got = pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab"), V,
-                          pysmooth.taubin(lam=0.6, mu=-0.62, steps=4))
+    got = pysmooth.filter(
+        pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab"), V, pysmooth.taubin(lam=0.6, mu=-0.62, steps=4)
+    )
     assert np.abs(got - want).max() / bbox_diagonal(V) < 1e-9

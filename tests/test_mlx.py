@@ -1,6 +1,7 @@
 """meshlab_scripts/*.mlx: each loads and applies with pymeshlab, does what
 the corresponding pymeshlab filter does with the report's parameters, and
 holds exactly the parameters the report uses."""
+
 import os
 import xml.etree.ElementTree as ET
 

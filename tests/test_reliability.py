@@ -55,8 +55,7 @@ def test_out_of_the_wrong_shape_is_refused(grid):
     V, F = grid
     L = pysmooth.Laplacian.from_mesh(V, F)
     with pytest.raises(ValueError, match="shape"):
-        pysmooth.filter(L, V, pysmooth.taubin(steps=1, lam=0.5, mu=-0.53),
-                        out=np.empty((3, V.shape[0])))
+        pysmooth.filter(L, V, pysmooth.taubin(steps=1, lam=0.5, mu=-0.53), out=np.empty((3, V.shape[0])))
     out = np.empty_like(V)
     got = pysmooth.filter(L, V, pysmooth.taubin(steps=1, lam=0.5, mu=-0.53), out=out)
     assert got is out
@@ -110,8 +109,7 @@ def test_float32_overflow_is_named_as_such():
         pysmooth.filter(L, X, pysmooth.taubin(steps=1, lam=0.5, mu=-0.53), dtype=np.float32)
 
 
-@pytest.mark.parametrize("clone", [copy.deepcopy, copy.copy,
-                                   lambda L: pickle.loads(pickle.dumps(L))])
+@pytest.mark.parametrize("clone", [copy.deepcopy, copy.copy, lambda L: pickle.loads(pickle.dumps(L))])
 def test_operators_pickle_and_copy(grid, clone):
     V, F = grid
     L = pysmooth.Laplacian.from_mesh(V, F, weights="cotangent", reorder=True)

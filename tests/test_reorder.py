@@ -1,10 +1,11 @@
 """The internal breadth-first renumbering is invisible: bitwise equal
 results, every array in vertex order."""
+
 import numpy as np
 import pytest
+from conftest import created, load_sample
 
 import pysmooth
-from conftest import created, load_sample
 
 
 @pytest.fixture(scope="module")
@@ -23,13 +24,17 @@ def test_reordering_is_bitwise_invisible(shuffled_bunny, boundary):
     a = pysmooth.Laplacian.from_mesh(V, F, boundary=boundary, reorder=False)
     b = pysmooth.Laplacian.from_mesh(V, F, boundary=boundary)  # auto
     assert b.reordered and not a.reordered
-    for d in (pysmooth.taubin(lam=0.5, mu=-0.53, steps=4),
-              pysmooth.window(k_pb=0.1, degree=12, sigma="auto")):
+    for d in (
+        pysmooth.taubin(lam=0.5, mu=-0.53, steps=4),
+        pysmooth.window(k_pb=0.1, degree=12, sigma="auto"),
+    ):
         assert np.array_equal(pysmooth.filter(a, V, d), pysmooth.filter(b, V, d))
         assert np.array_equal(pysmooth.filter(a, V[:, 1], d), pysmooth.filter(b, V[:, 1], d))
     assert np.array_equal(a.matvec(V), b.matvec(V))
-    assert np.array_equal(pysmooth.filter(a, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=2), dtype=np.float32),
-                          pysmooth.filter(b, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=2), dtype=np.float32))
+    assert np.array_equal(
+        pysmooth.filter(a, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=2), dtype=np.float32),
+        pysmooth.filter(b, V, pysmooth.taubin(lam=0.5, mu=-0.53, steps=2), dtype=np.float32),
+    )
     assert (a.to_scipy() != b.to_scipy()).nnz == 0
     assert np.array_equal(a.boundary_vertices, b.boundary_vertices)
     assert np.array_equal(a.fixed_vertices, b.fixed_vertices)
@@ -42,10 +47,15 @@ def test_auto_keeps_a_well_ordered_mesh(shuffled_bunny):
     bunny, whose vertex order joins a fifth of its neighbours across far
     parts of memory, is renumbered; reorder=True and False force it."""
     from pysmooth.grids.gridmesh import grid_faces
-    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 200, endpoint=False),
-                       np.linspace(0, 2 * np.pi, 200, endpoint=False), indexing="ij")
-    T = np.column_stack([((2 + np.cos(v)) * np.cos(u)).ravel(), ((2 + np.cos(v)) * np.sin(u)).ravel(),
-                         np.sin(v).ravel()])
+
+    u, v = np.meshgrid(
+        np.linspace(0, 2 * np.pi, 200, endpoint=False),
+        np.linspace(0, 2 * np.pi, 200, endpoint=False),
+        indexing="ij",
+    )
+    T = np.column_stack(
+        [((2 + np.cos(v)) * np.cos(u)).ravel(), ((2 + np.cos(v)) * np.sin(u)).ravel(), np.sin(v).ravel()]
+    )
     G = grid_faces(200, 200, wrap_u=True, wrap_v=True)
     assert not pysmooth.Laplacian.from_mesh(T, G).reordered
     assert pysmooth.Laplacian.from_mesh(T, G, reorder=True).reordered
@@ -85,8 +95,9 @@ def test_thread_count_does_not_change_results():
         pysmooth.set_num_threads(0)
 
 
-@pytest.mark.parametrize("boundary,weights", [("meshlab", "uniform"), ("graph", "cotangent"),
-                                              ("fixed", "inverse_length")])
+@pytest.mark.parametrize(
+    "boundary,weights", [("meshlab", "uniform"), ("graph", "cotangent"), ("fixed", "inverse_length")]
+)
 def test_operator_build_is_the_same_on_any_thread_count(boundary, weights):
     """The threaded build (faces split between threads, rows merged in
     parallel) gives bitwise the same operator as the serial one, on a
@@ -99,12 +110,13 @@ def test_operator_build_is_the_same_on_any_thread_count(boundary, weights):
     V, F = V[p], inv[F].astype(np.int32)
     F = np.vstack([F, F[:50]])  # repeated faces: multiplicities cross thread chunks
     if boundary == "fixed":
-        F = F[len(F) // 10:]  # an open mesh: boundary vertices to fix
+        F = F[len(F) // 10 :]  # an open mesh: boundary vertices to fix
     built = []
     for threads in (1, 2, 3):
         with pysmooth.num_threads(threads):
-            built.append(pysmooth.Laplacian.from_mesh(V, F, boundary=boundary, weights=weights,
-                                                      reorder=False))
+            built.append(
+                pysmooth.Laplacian.from_mesh(V, F, boundary=boundary, weights=weights, reorder=False)
+            )
     for L in built[1:]:
         assert np.array_equal(L._rowptr, built[0]._rowptr)
         assert np.array_equal(L._col, built[0]._col)

@@ -1,6 +1,7 @@
 """pysmooth compare: the real command on two pymeshlab sample meshes writes
 report.html, PNGs, CSV and JSON whose numbers agree with pymeshlab's own
 measures; errors leave no report."""
+
 import csv
 import json
 import os
@@ -10,25 +11,42 @@ import sys
 import numpy as np
 import pymeshlab
 import pytest
+from conftest import sample_path
 
 import pysmooth
 from pysmooth import report
 from pysmooth.report import comparison as report_compare
-from conftest import sample_path
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
 def run(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "pysmooth", *map(str, args)], cwd=cwd,
-                          capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "pysmooth", *map(str, args)],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 @pytest.fixture(scope="module")
 def compared(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("compare")
-    r = run("compare", sample_path("bone.ply"), sample_path("cow.obj"), "--out", "rep",
-            "--noise", "0.002", "--seed", "7", "--render-faces", "1500", cwd=tmp)
+    r = run(
+        "compare",
+        sample_path("bone.ply"),
+        sample_path("cow.obj"),
+        "--out",
+        "rep",
+        "--noise",
+        "0.002",
+        "--seed",
+        "7",
+        "--render-faces",
+        "1500",
+        cwd=tmp,
+    )
     return tmp / "rep", r
 
 
@@ -36,8 +54,14 @@ def test_compare_writes_all_files(compared):
     out, r = compared
     assert r.returncode == 0, r.stderr
     names = sorted(os.listdir(out))
-    assert names == ["bone_render.png", "cow_render.png", "report.html", "results.csv",
-                     "results.json", "transfer_functions.png"]
+    assert names == [
+        "bone_render.png",
+        "cow_render.png",
+        "report.html",
+        "results.csv",
+        "results.json",
+        "transfer_functions.png",
+    ]
     for n in names:
         if n.endswith(".png"):
             assert (out / n).read_bytes()[:8] == PNG
@@ -45,8 +69,14 @@ def test_compare_writes_all_files(compared):
     assert html.count("data:image/png;base64,") == 3  # self-contained
     assert "How parameters were mapped" in html and "same number of mat-vecs" in html
     assert "same stop-band attenuation" in html and "Where MeshLab" in html
-    for method in ("MeshLab Taubin", "MeshLab Laplacian", "MeshLab HC Laplacian", "MeshLab two-step",
-                   "pysmooth lambda|mu", "pysmooth Hamming N=20"):
+    for method in (
+        "MeshLab Taubin",
+        "MeshLab Laplacian",
+        "MeshLab HC Laplacian",
+        "MeshLab two-step",
+        "pysmooth lambda|mu",
+        "pysmooth Hamming N=20",
+    ):
         assert method in html
     assert "report.html" in r.stdout
 
@@ -96,7 +126,9 @@ def test_distances_agree_with_pymeshlab():
     g0 = ms.get_geometric_measures()
     ms.set_current_mesh(1)
     g1 = ms.get_geometric_measures()
-    assert row["volume_change_pct"] == pytest.approx(100 * (g1["mesh_volume"] - g0["mesh_volume"]) / abs(g0["mesh_volume"]), rel=1e-6)
+    assert row["volume_change_pct"] == pytest.approx(
+        100 * (g1["mesh_volume"] - g0["mesh_volume"]) / abs(g0["mesh_volume"]), rel=1e-6
+    )
 
 
 def test_mapping_is_as_stated():
@@ -132,10 +164,12 @@ def test_hc_and_laplacian_models_hold_on_a_closed_mesh():
 def test_compare_errors_leave_no_report(tmp_path, case):
     (tmp_path / "corrupt.obj").write_text("v 1 2\nf 1 2 3 4 5\nnonsense\n")
     (tmp_path / "afile").write_text("x")
-    args = {"missing": ["compare", "nothere.ply", "--out", "rep"],
-            "corrupt": ["compare", "corrupt.obj", "--out", "rep"],
-            "bad-noise": ["compare", sample_path("bone.ply"), "--out", "rep", "--noise", "-1"],
-            "out-is-file": ["compare", sample_path("bone.ply"), "--out", "afile"]}[case]
+    args = {
+        "missing": ["compare", "nothere.ply", "--out", "rep"],
+        "corrupt": ["compare", "corrupt.obj", "--out", "rep"],
+        "bad-noise": ["compare", sample_path("bone.ply"), "--out", "rep", "--noise", "-1"],
+        "out-is-file": ["compare", sample_path("bone.ply"), "--out", "afile"],
+    }[case]
     r = run(*args, cwd=tmp_path)
     assert r.returncode == 1, r
     lines = r.stderr.strip().splitlines()
@@ -145,11 +179,16 @@ def test_compare_errors_leave_no_report(tmp_path, case):
 
 
 def test_named_comparison_script(tmp_path):
-    script = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
-                          "meshlab_scripts", "compare.py")
+    script = os.path.join(
+        os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "meshlab_scripts", "compare.py"
+    )
     r = subprocess.run([sys.executable, script, "--list"], capture_output=True, text=True)
     assert r.returncode == 0 and "denoise" in r.stdout
-    r = subprocess.run([sys.executable, script, "defaults", sample_path("bone.ply"), "--out",
-                        str(tmp_path / "r")], capture_output=True, text=True, timeout=300)
+    r = subprocess.run(
+        [sys.executable, script, "defaults", sample_path("bone.ply"), "--out", str(tmp_path / "r")],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 0, r.stderr
     assert (tmp_path / "r" / "report.html").exists() and (tmp_path / "r" / "bone_render.png").exists()

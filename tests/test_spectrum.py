@@ -1,22 +1,22 @@
 """Power spectrum estimates against a dense eigendecomposition: band
 energies (moments and filter bank), Parseval, the Lanczos bound and the
 pass-band choice (paper sections 7-8)."""
+
 import functools
 
 import numpy as np
 import pytest
+from _oracle import DenseSpectrum
+from conftest import created, load_sample
 
 import pysmooth
 import pysmooth.analysis as S
 from pysmooth.report import plot_spectrum
-from _oracle import DenseSpectrum
-from conftest import created, load_sample
-
 
 _trapz = getattr(np, "trapezoid", None) or np.trapz
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def mesh(name):
     if name == "sphere":
         return created("create_sphere", subdiv=3)[1:]
@@ -27,14 +27,14 @@ def mesh(name):
     raise KeyError(name)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def operator(name, weights):
     V, F = mesh(name)
     L = pysmooth.Laplacian.from_mesh(V, F, weights=weights)
     return L, DenseSpectrum(L.to_scipy(), L.mass)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def signals(name):
     V = mesh(name)[0]
     rng = np.random.default_rng(7)
@@ -50,7 +50,7 @@ def exact_bands(spec, X, edges):
     nb = len(edges) - 1
     idx = np.clip(np.searchsorted(edges, spec.k, side="right") - 1, 0, nb - 1)
     out = np.zeros((nb, xh.shape[1]))
-    np.add.at(out, idx, xh ** 2)
+    np.add.at(out, idx, xh**2)
     return out
 
 
@@ -73,8 +73,8 @@ def test_band_energies_match_eigendecomposition(name, weights, nb, kind):
     assert np.array_equal(e_m, edges) and np.array_equal(e_b, edges)
     err_m = np.abs(got_m - want).max() / total
     err_b = np.abs(got_b - want).max() / total
-    assert err_b < 0.01, err_b              # the issue's tolerance for the bank
-    assert err_m < 0.008, err_m             # moments, same cost (usually tighter)
+    assert err_b < 0.01, err_b  # the issue's tolerance for the bank
+    assert err_m < 0.008, err_m  # moments, same cost (usually tighter)
     # a wrong inner product (Euclidean instead of M) is visibly off
     _, euclid = S.spectrum(L, X, bands=nb, degree=N, mass=np.ones(L.n))
     assert np.abs(euclid.sum() - total) / total > 0.05
@@ -117,7 +117,7 @@ def test_custom_edges_and_density():
     _, part = S.spectrum(L, X, bands=[0.2, 0.7, 1.2], degree=300)
     assert np.allclose(part, got[3:5], rtol=0, atol=1e-9 * want.sum())
     k, rho = S.spectral_density(L, X, degree=150)
-    assert rho.min() > -1e-9 * rho.max()    # Jackson damping: no negative lobes
+    assert rho.min() > -1e-9 * rho.max()  # Jackson damping: no negative lobes
     # the density integrates to the energy (it is smooth, trapezoid is enough)
     assert abs(_trapz(rho, k) - want.sum()) / want.sum() < 0.02
     # and its mass below 0.2 is the energy below 0.2
@@ -129,7 +129,7 @@ def test_theta_edges():
     e = S.theta_edges(32, 2.0)
     assert e.size == 33 and e[0] == 0 and e[-1] == 2.0
     w = np.diff(e)
-    assert w[0] < w[8] < w[16]        # finer at low frequency
+    assert w[0] < w[8] < w[16]  # finer at low frequency
 
 
 def test_not_self_adjoint_uses_euclidean_or_given_mass(cap):
@@ -138,7 +138,7 @@ def test_not_self_adjoint_uses_euclidean_or_given_mass(cap):
     assert L.mass is None
     X = V + 0.01 * np.random.default_rng(0).standard_normal(V.shape)
     _, e = S.spectrum(L, X, bands=8)
-    assert np.isclose(e.sum(), (X * X).sum(), rtol=1e-12)   # Euclidean Parseval
+    assert np.isclose(e.sum(), (X * X).sum(), rtol=1e-12)  # Euclidean Parseval
     m = pysmooth.Laplacian.from_mesh(V, F).mass
     _, em = S.spectrum(L, X, bands=8, mass=m)
     assert np.isclose(em.sum(), np.einsum("ij,i,ij->", X, m, X), rtol=1e-12)
@@ -151,7 +151,7 @@ def test_lanczos_bound(name, weights):
     top = spec.k.max()
     b = S.estimate_kmax(L, steps=40)
     assert top <= b <= L.kmax
-    assert b < top * 1.05              # much tighter than Gershgorin
+    assert b < top * 1.05  # much tighter than Gershgorin
     assert L.kmax > top * 1.2 or weights == "cotangent"
     # spectrum on the Lanczos interval still matches the oracle's Parseval
     X = mesh(name)[0]

@@ -1,6 +1,7 @@
 """B-spline interpolation against exact values (Table 1), the interpolation
 conditions, and scipy (ndimage.spline_filter1d / map_coordinates,
 interpolate.make_interp_spline) as oracles."""
+
 from fractions import Fraction
 
 import numpy as np
@@ -11,15 +12,27 @@ from scipy.interpolate import make_interp_spline
 from pysmooth.grids import spline as sp
 
 # Table 1 of the paper, as printed
-TABLE1 = {2: "2.0", 3: "3.0", 4: "4.8", 5: "7.5", 6: "11.803", 7: "18.530", 8: "29.112",
-          9: "45.726", 10: "71.828", 11: "112.826", 12: "177.226", 13: "278.386"}
+TABLE1 = {
+    2: "2.0",
+    3: "3.0",
+    4: "4.8",
+    5: "7.5",
+    6: "11.803",
+    7: "18.530",
+    8: "29.112",
+    9: "45.726",
+    10: "71.828",
+    11: "112.826",
+    12: "177.226",
+    13: "278.386",
+}
 
 
 def test_table1_within_one_unit_and_the_three_rounded_rows():
     off = []
     for n, printed in TABLE1.items():
         digits = len(printed.split(".")[1])
-        unit = 10.0 ** -digits
+        unit = 10.0**-digits
         kappa = sp.condition_number(n)
         assert abs(kappa - float(printed)) <= unit * (1 + 1e-9), n
         if round(kappa, digits) != float(printed):
@@ -42,17 +55,14 @@ def test_symbol_samples_and_poles():
         seq[0] = s[0]
         for k in range(1, len(s)):
             seq[k] = seq[-k] = s[k]
-        np.testing.assert_allclose(np.fft.fft(seq).real, sp.symbol(n, np.arange(64) / 64),
-                                   atol=1e-15)
+        np.testing.assert_allclose(np.fft.fft(seq).real, sp.symbol(n, np.arange(64) / 64), atol=1e-15)
         assert sp.symbol(n, [0.0])[0] == pytest.approx(1.0, abs=1e-15)
     np.testing.assert_allclose(sp.poles(3), [np.sqrt(3) - 2], rtol=1e-15)
-    np.testing.assert_allclose(sp.poles(5), [-0.430575347099973, -0.0430962882032647],
-                               rtol=1e-13)
+    np.testing.assert_allclose(sp.poles(5), [-0.430575347099973, -0.0430962882032647], rtol=1e-13)
 
 
 def interp_residual(c, f, degree, boundary, axes=None):
-    back = sp.knot_values(c, degree=degree, boundary=boundary, ndim=c.ndim if axes is None
-                          else len(axes))
+    back = sp.knot_values(c, degree=degree, boundary=boundary, ndim=c.ndim if axes is None else len(axes))
     return np.max(np.abs(back - f)) / np.max(np.abs(f))
 
 
@@ -94,7 +104,7 @@ def test_2d_3d_reproduce_data(degree):
     rng = np.random.default_rng(degree)
     for shape in [(17, 19, 23), (32, 20)]:
         f = rng.standard_normal(shape)
-        for boundary in ["periodic", "mirror", ("periodic", "mirror", "periodic")[:len(shape)]]:
+        for boundary in ["periodic", "mirror", ("periodic", "mirror", "periodic")[: len(shape)]]:
             cf = sp.interpolate(f, degree=degree, boundary=boundary, method="fft")
             cr = sp.interpolate(f, degree=degree, boundary=boundary, method="recursive")
             assert interp_residual(cf, f, degree, boundary) < 1e-12
@@ -119,8 +129,9 @@ def test_against_scipy_spline_filter(order):
         pts = rng.uniform(-5, 45, size=(2, 50))
         c2 = sp.interpolate(img, degree=order, boundary=ours)
         ref_v = ndimage.map_coordinates(c2, pts, order=order, mode=mode, prefilter=False)
-        np.testing.assert_allclose(sp.evaluate(c2, pts.T, degree=order, boundary=ours), ref_v,
-                                   atol=1e-10 * np.abs(ref_v).max())
+        np.testing.assert_allclose(
+            sp.evaluate(c2, pts.T, degree=order, boundary=ours), ref_v, atol=1e-10 * np.abs(ref_v).max()
+        )
 
 
 @pytest.mark.parametrize("degree", [1, 3, 5, 7])
@@ -128,16 +139,18 @@ def test_against_make_interp_spline_periodic(degree):
     rng = np.random.default_rng(degree)
     n = 60
     f = rng.standard_normal(n)
-    ref = make_interp_spline(np.arange(n + 1), np.append(f, f[0]), k=degree,
-                             bc_type="periodic" if degree > 1 else None)
+    ref = make_interp_spline(
+        np.arange(n + 1), np.append(f, f[0]), k=degree, bc_type="periodic" if degree > 1 else None
+    )
     u = rng.uniform(0, n, 200)
     for method in ("fft", "recursive"):
         c = sp.interpolate(f, degree=degree, boundary="periodic", method=method)
         np.testing.assert_allclose(sp.evaluate(c, u, degree=degree), ref(u), atol=1e-10)
     # a curve in the plane: trailing channel axis
     xy = rng.standard_normal((n, 2))
-    ref2 = make_interp_spline(np.arange(n + 1), np.vstack([xy, xy[:1]]), k=degree,
-                              bc_type="periodic" if degree > 1 else None)
+    ref2 = make_interp_spline(
+        np.arange(n + 1), np.vstack([xy, xy[:1]]), k=degree, bc_type="periodic" if degree > 1 else None
+    )
     c = sp.interpolate(xy, degree=degree, axes=0)
     np.testing.assert_allclose(sp.evaluate(c, u, degree=degree), ref2(u), atol=1e-10)
 
@@ -177,8 +190,7 @@ def test_resample_and_grid():
     np.testing.assert_allclose(r[::2, ::2], img, atol=1e-12)
     pts = np.column_stack([np.linspace(0, 11, 9), np.linspace(0, 14, 9)])
     grid = sp.evaluate_grid(c2, [pts[:, 0], pts[:, 1]], degree=3, boundary="mirror")
-    np.testing.assert_allclose(np.diag(grid), sp.evaluate(c2, pts, degree=3, boundary="mirror"),
-                               atol=1e-13)
+    np.testing.assert_allclose(np.diag(grid), sp.evaluate(c2, pts, degree=3, boundary="mirror"), atol=1e-13)
 
 
 def test_bad_input():
@@ -212,37 +224,51 @@ def test_bad_input():
 
 # ------------------------------------------------------------ command line
 
+
 def _cli(argv):
     from pysmooth.cli import main
+
     return main(argv)
 
 
 def test_cli_spline_fit_and_warp(tmp_path):
     from pysmooth.cli import warp
     from pysmooth.grids import wiener
+
     rng = np.random.default_rng(0)
     grid = np.add.outer(np.sin(np.linspace(0, 3, 40)), np.cos(np.linspace(0, 2, 30)))
     noisy = grid + 0.05 * rng.standard_normal(grid.shape)
     np.save(tmp_path / "in.npy", noisy)
     assert _cli(["spline-fit", str(tmp_path / "in.npy"), str(tmp_path / "c.npy")]) == 0
     np.testing.assert_allclose(np.load(tmp_path / "c.npy"), wiener.fit(noisy).coeffs)
-    assert _cli(["spline-fit", str(tmp_path / "in.npy"), str(tmp_path / "i.npy"),
-                 "--mode", "interpolate", "--boundary", "periodic", "--degree", "5"]) == 0
-    np.testing.assert_allclose(np.load(tmp_path / "i.npy"),
-                               sp.interpolate(noisy, degree=5), atol=1e-12)
+    assert (
+        _cli(
+            [
+                "spline-fit",
+                str(tmp_path / "in.npy"),
+                str(tmp_path / "i.npy"),
+                "--mode",
+                "interpolate",
+                "--boundary",
+                "periodic",
+                "--degree",
+                "5",
+            ]
+        )
+        == 0
+    )
+    np.testing.assert_allclose(np.load(tmp_path / "i.npy"), sp.interpolate(noisy, degree=5), atol=1e-12)
     # a bad value is the documented one-line error: "pysmooth: error: ...", exit 1
-    assert _cli(["spline-fit", str(tmp_path / "in.npy"), str(tmp_path / "x.npy"),
-                 "--degree", "0"]) == 1
+    assert _cli(["spline-fit", str(tmp_path / "in.npy"), str(tmp_path / "x.npy"), "--degree", "0"]) == 1
     # image warp: the identity grid leaves the image (nearly) unchanged
     img = np.clip(np.add.outer(np.linspace(0, 1, 48), np.linspace(0, 0.5, 64)), 0, 1)
-    rgb = np.dstack([img, 1 - img, img ** 2])
+    rgb = np.dstack([img, 1 - img, img**2])
     import matplotlib.image as mpimg
+
     mpimg.imsave(tmp_path / "img.png", rgb)
     ident = warp.warp_image(rgb, warp.preset_grid("identity", 6, 6, 48, 64))
     assert np.abs(ident - rgb).max() < 1e-12
-    assert _cli(["warp", str(tmp_path / "img.png"), str(tmp_path / "w.png"),
-                 "--grid", "twist"]) == 0
+    assert _cli(["warp", str(tmp_path / "img.png"), str(tmp_path / "w.png"), "--grid", "twist"]) == 0
     out = mpimg.imread(tmp_path / "w.png")
     assert out.shape[:2] == (48, 64)
-    assert _cli(["warp", str(tmp_path / "img.png"), str(tmp_path / "w2.png"),
-                 "--grid", "nonsense"]) == 1
+    assert _cli(["warp", str(tmp_path / "img.png"), str(tmp_path / "w2.png"), "--grid", "nonsense"]) == 1

@@ -9,6 +9,7 @@ pysmooth/_build.py uses): every wrapper of a C function it generates is
 every call).  A timing test of that would be flaky on a shared machine, so
 test_kernels_release_the_gil checks the generated wrapper code instead.
 """
+
 import hashlib
 import os
 import re
@@ -32,8 +33,13 @@ def torus(n=40, m=30):
     the determinism test rebuilds it quickly)."""
     u, v = np.meshgrid(2 * np.pi * np.arange(n) / n, 2 * np.pi * np.arange(m) / m, indexing="ij")
     r = 1 + 0.02 * np.sin(7 * u) * np.cos(5 * v)  # a little high-frequency noise
-    V = np.column_stack([((2 + r * np.cos(v)) * np.cos(u)).ravel(),
-                         ((2 + r * np.cos(v)) * np.sin(u)).ravel(), (r * np.sin(v)).ravel()])
+    V = np.column_stack(
+        [
+            ((2 + r * np.cos(v)) * np.cos(u)).ravel(),
+            ((2 + r * np.cos(v)) * np.sin(u)).ravel(),
+            (r * np.sin(v)).ravel(),
+        ]
+    )
     return V, grid_faces(n, m, wrap_u=True, wrap_v=True)
 
 
@@ -91,7 +97,7 @@ def test_eight_threads_match_the_serial_run(serial):
             barrier.wait()
             # each thread runs every job, in its own rotated order, so that
             # different kernels overlap
-            order = js[t % len(js):] + js[:t % len(js)]
+            order = js[t % len(js) :] + js[: t % len(js)]
             out = {}
             for _ in range(2):
                 for name, fn in order:
@@ -126,8 +132,9 @@ def test_progress_callbacks_of_concurrent_calls_do_not_mix():
 
     def worker(t):
         barrier.wait()
-        outs[t] = pysmooth.filter(L, V, designs[t], chunk=1,
-                                  progress=lambda done, total: logs[t].append((done, total)))
+        outs[t] = pysmooth.filter(
+            L, V, designs[t], chunk=1, progress=lambda done, total: logs[t].append((done, total))
+        )
 
     threads = [threading.Thread(target=worker, args=(t,)) for t in range(NTHREADS)]
     for th in threads:
@@ -145,17 +152,25 @@ def test_progress_callbacks_of_concurrent_calls_do_not_mix():
 def test_bitwise_equal_across_processes(serial):
     """A fresh interpreter computes the same bits."""
     _, expected = serial
-    code = ("import sys; sys.path.insert(0, %r); import test_threads as t; "
-            "print(t.digest({n: f() for n, f in t.jobs()}))" % os.path.dirname(__file__))
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                          cwd=ROOT, timeout=120)
+    code = (
+        "import sys; sys.path.insert(0, %r); import test_threads as t; "
+        "print(t.digest({n: f() for n, f in t.jobs()}))" % os.path.dirname(__file__)
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == digest(expected)
 
 
-KERNELS = ["ps_filter_product", "ps_filter_chebyshev", "ps_filter_product_f32",
-           "ps_filter_chebyshev_f32", "ps_matvec", "ps_laplacian_from_faces",
-           "ps_laplacian_from_edges", "ps_operator_check"]
+KERNELS = [
+    "ps_filter_product",
+    "ps_filter_chebyshev",
+    "ps_filter_product_f32",
+    "ps_filter_chebyshev_f32",
+    "ps_matvec",
+    "ps_laplacian_from_faces",
+    "ps_laplacian_from_edges",
+    "ps_operator_check",
+]
 
 
 def test_kernels_release_the_gil(tmp_path):
@@ -167,8 +182,7 @@ def test_kernels_release_the_gil(tmp_path):
     _build.ffibuilder.emit_c_code(str(source))
     text = source.read_text()
     for name in KERNELS:
-        m = re.search(r"\n_cffi_f_%s\(PyObject \*self, PyObject \*\w+\)\n\{(.*?)\n\}\n" % name,
-                      text, re.S)
+        m = re.search(r"\n_cffi_f_%s\(PyObject \*self, PyObject \*\w+\)\n\{(.*?)\n\}\n" % name, text, re.S)
         assert m, f"no cffi wrapper for {name}"
         body = m.group(1)
         begin = body.find("Py_BEGIN_ALLOW_THREADS")
@@ -177,5 +191,6 @@ def test_kernels_release_the_gil(tmp_path):
         assert 0 <= begin < call < end, f"{name} is called with the GIL held"
     # and the module in use is that compiled API-mode extension, not ABI mode
     from pysmooth import _kernels
+
     assert _kernels.__file__.endswith((".so", ".pyd"))
     assert type(_kernels.lib).__name__ == "Lib"

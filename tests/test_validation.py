@@ -1,5 +1,6 @@
 """Bad input gives a clear ValueError / TypeError naming the problem and
 changes nothing."""
+
 import numpy as np
 import pytest
 
@@ -88,8 +89,10 @@ def test_inputs_are_never_changed(tet):
     assert not np.shares_memory(y, Vr)
     # non-contiguous and integer-typed inputs are accepted (copied)
     Vn = np.asfortranarray(V)
-    assert np.allclose(pysmooth.filter(L, Vn, D.taubin(lam=0.5, mu=-0.53)),
-                       pysmooth.filter(L, V, D.taubin(lam=0.5, mu=-0.53)))
+    assert np.allclose(
+        pysmooth.filter(L, Vn, D.taubin(lam=0.5, mu=-0.53)),
+        pysmooth.filter(L, V, D.taubin(lam=0.5, mu=-0.53)),
+    )
 
 
 def test_polygons_degenerate_and_unreferenced():
@@ -148,8 +151,11 @@ def test_fixed_vertices_keep_their_values_bit_for_bit():
     V = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0.3], [0.5, 0.5, 1], [9, 9, 9.0]])
     F = np.array([[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]])
     L = pysmooth.Laplacian.from_mesh(V, F, fixed=[0, 2])
-    for d in (D.window(k_pb=0.1, degree=17, window="blackman", sigma="auto"),
-              D.window(k_pb=0.3, degree=9, power=3), D.taubin(lam=0.5, mu=-0.53, steps=4)):
+    for d in (
+        D.window(k_pb=0.1, degree=17, window="blackman", sigma="auto"),
+        D.window(k_pb=0.3, degree=9, power=3),
+        D.taubin(lam=0.5, mu=-0.53, steps=4),
+    ):
         y = pysmooth.filter(L, V * np.pi, d)
         assert np.array_equal(y[[0, 2, 5]], (V * np.pi)[[0, 2, 5]])
         assert not np.array_equal(y[4], (V * np.pi)[4])

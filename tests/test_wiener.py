@@ -1,8 +1,10 @@
 """Wiener splines and metrics on seeded synthetic data (the Table 3 setting)."""
+
 import numpy as np
 import pytest
 
-from pysmooth.grids import metrics, spline, wiener as W
+from pysmooth.grids import metrics, spline
+from pysmooth.grids import wiener as W
 
 LEVELS = [0.11, 0.25, 0.5, 1.0]
 
@@ -14,7 +16,7 @@ def terrain(n=100, seed=1, fc=0.06):
     m = 2 * n
     f = np.fft.fftfreq(m)
     rho = np.hypot(f[:, None], f[None, :])
-    amp = (rho ** 2 + (2 / m) ** 2) ** -0.75 * np.exp(-0.5 * (rho / fc) ** 2)
+    amp = (rho**2 + (2 / m) ** 2) ** -0.75 * np.exp(-0.5 * (rho / fc) ** 2)
     z = np.fft.ifft2(amp * (rng.standard_normal((m, m)) + 1j * rng.standard_normal((m, m))))
     z = z.real[:n, :n]
     return 10 * z / z.std()
@@ -26,8 +28,10 @@ def clean():
 
 
 def best_lowpass_db(noisy, clean):
-    return max(metrics.snr_db(W.ideal_lowpass(noisy, cutoff=c, fitted=True)[1], clean)
-               for c in np.linspace(0.05, 0.6, 23))
+    return max(
+        metrics.snr_db(W.ideal_lowpass(noisy, cutoff=c, fitted=True)[1], clean)
+        for c in np.linspace(0.05, 0.6, 23)
+    )
 
 
 @pytest.mark.parametrize("level", LEVELS)
@@ -55,7 +59,7 @@ def test_raw_bin_gain_falls_short(clean):
 
 def test_mirror_extension_beats_periodic_on_open_data(clean):
     rng = np.random.default_rng(5)
-    ramp = clean + np.linspace(0, 30, 100)[:, None]   # strongly non-periodic
+    ramp = clean + np.linspace(0, 30, 100)[:, None]  # strongly non-periodic
     noisy = ramp + 0.5 * rng.standard_normal(ramp.shape)
     m = W.fit(noisy, boundary="mirror")
     p = W.fit(noisy, boundary="periodic")
@@ -67,7 +71,7 @@ def test_zero_crossing_noise_estimate_for_oversampled_periodic_splines():
     rng = np.random.default_rng(11)
     knots, r = 25, 4
     c = rng.standard_normal((knots, knots))
-    clean = spline.resample(c, (knots * r, knots * r), degree=3)   # 4 samples per knot
+    clean = spline.resample(c, (knots * r, knots * r), degree=3)  # 4 samples per knot
     sigma = 0.05
     noisy = clean + sigma * rng.standard_normal(clean.shape)
     fit = W.fit(noisy, noise="zeros", knot_spacing=r, boundary="periodic")
@@ -94,10 +98,10 @@ def test_curve_channels_and_known_noise():
 def test_lowpass_limits():
     rng = np.random.default_rng(3)
     x = rng.standard_normal((20, 30))
-    c = W.ideal_lowpass(x, cutoff=1.0)   # keeps every frequency: interpolation
+    c = W.ideal_lowpass(x, cutoff=1.0)  # keeps every frequency: interpolation
     np.testing.assert_allclose(c, spline.interpolate(x, boundary="mirror"), atol=1e-10)
-    c, v = W.ideal_lowpass(x, cutoff=1e-6, fitted=True)   # only the mean survives,
-    w0 = np.r_[0.5, np.ones(18), 0.5]                  # of the mirrored data
+    c, v = W.ideal_lowpass(x, cutoff=1e-6, fitted=True)  # only the mean survives,
+    w0 = np.r_[0.5, np.ones(18), 0.5]  # of the mirrored data
     w1 = np.r_[0.5, np.ones(28), 0.5]
     np.testing.assert_allclose(v, w0 @ x @ w1 / (w0.sum() * w1.sum()), atol=1e-12)
 

@@ -18,7 +18,9 @@ OUT=${OUT:-$CSRC/build/fuzz}
 FUZZ_TIME=${FUZZ_TIME:-60}
 command -v "$CLANG" >/dev/null || { echo "fuzz.sh: $CLANG not found (apt-get install clang)"; exit 2; }
 mkdir -p "$OUT/artifacts"
-FLAGS="-std=c99 -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -Wall -Wextra -pedantic -Werror"
+# the flag list of every build (csrc/cflags.txt) with -Werror; -O1 -g win
+PS_CFLAGS=$(grep -v '^[[:space:]]*#' "$CSRC/cflags.txt" | tr '\n' ' ')
+FLAGS="$PS_CFLAGS -Werror -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
 if [ $# -gt 0 ]; then
     TARGETS=("$@")
 else

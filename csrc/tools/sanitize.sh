@@ -14,6 +14,8 @@ ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 OUT=${OUT:-$(mktemp -d "${TMPDIR:-/tmp}/pysmooth-sanitize.XXXXXX")}
 CC=${CC:-gcc}
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# the flag list of every build (csrc/cflags.txt); -O1 -g given later wins
+PS_CFLAGS=$(grep -v '^[[:space:]]*#' "$ROOT/csrc/cflags.txt" | tr '\n' ' ')
 export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 echo "sanitize: building in $OUT"
@@ -22,7 +24,7 @@ if [ "${SKIP_C:-0}" != 1 ]; then
     echo "== C tests with $SAN"
     make -C "$ROOT/csrc" BUILD="$OUT/c" CC="$CC" CFLAGS="-O1 -g $SAN" ${OPENMP+OPENMP="$OPENMP"} test
     # the example program on a small mesh, and one of its error paths
-    "$CC" -std=c99 -Wall -Wextra -pedantic -Werror -O1 -g $SAN -I"$ROOT/csrc/include" \
+    "$CC" $PS_CFLAGS -Werror -O1 -g $SAN -I"$ROOT/csrc/include" \
         "$ROOT/csrc/examples/ps_smooth.c" "$OUT/c/libpysmooth.a" -lm ${OPENMP--fopenmp} -o "$OUT/c/ps_smooth"
     printf 'OFF\n5 4 0\n0 0 0\n1 0 0\n0 1 0\n-1 0 0\n0 -1 0.5\n3 0 1 2\n3 0 2 3\n3 0 3 4\n3 0 4 1\n' \
         > "$OUT/c/fan.off"
@@ -40,8 +42,10 @@ if [ "${SKIP_PY:-0}" != 1 ]; then
     rm -rf "$SRC/csrc/build"
     cp -r "$ROOT/pysmooth" "$SRC/pysmooth"
     rm -f "$SRC"/pysmooth/_kernels*.so "$SRC"/pysmooth/_kernels.c
-    (cd "$SRC" && CC="$CC" CFLAGS="-O1 -g $SAN" LDFLAGS="$SAN" \
-        python -c "import runpy; ns = runpy.run_path('pysmooth/_build.py'); ns['ffibuilder'].compile(verbose=False)" \
+    # the setuptools commands pip runs (build_clib + build_ext, flags from
+    # csrc/cflags.txt), in place; PYSMOOTH_WERROR=1 from the environment
+    # makes warnings errors (CI sets it)
+    (cd "$SRC" && CC="$CC" CFLAGS="-O1 -g $SAN" LDFLAGS="$SAN" python pysmooth/_build.py \
         > "$OUT/py_build.log" 2>&1) || { cat "$OUT/py_build.log"; exit 1; }
     ls "$SRC"/pysmooth/_kernels*.so >/dev/null
     # libstdc++ too: C++ extensions (matplotlib, pymeshlab) throw exceptions,

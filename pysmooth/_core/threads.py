@@ -16,6 +16,7 @@ machine.  When the cores are busy with other work, spinning threads steal
 time from the working ones: then use ``num_threads(1)`` or set the
 environment variable OMP_WAIT_POLICY=PASSIVE before Python starts.
 """
+
 import contextlib
 
 from .errors import check

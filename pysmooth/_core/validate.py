@@ -1,5 +1,6 @@
 """Argument checks at the Python boundary: numpy arrays in, clear
 ValueError / TypeError messages out, caller's arrays never modified."""
+
 import numbers
 
 import numpy as np
@@ -45,7 +46,11 @@ def vertices(v, name="vertices", convert=True):
 def _index_array(idx, name, n):
     arr = np.asarray(idx)
     if arr.size and not np.issubdtype(arr.dtype, np.integer):
-        if np.issubdtype(arr.dtype, np.floating) and np.all(np.isfinite(arr)) and np.all(arr == np.round(arr)):
+        if (
+            np.issubdtype(arr.dtype, np.floating)
+            and np.all(np.isfinite(arr))
+            and np.all(arr == np.round(arr))
+        ):
             pass  # whole numbers stored as floats (as some loaders give) are fine
         else:
             raise TypeError(f"{name} must hold integer vertex indices, got dtype {arr.dtype}")
@@ -66,8 +71,10 @@ def faces(f, n):
     if isinstance(f, np.ndarray) and f.dtype != object:
         arr = f
         if arr.ndim != 2 or (arr.shape[0] and arr.shape[1] < 3):
-            raise ValueError(f"faces must have shape (m, k) with k >= 3 (triangles: (m, 3)), got "
-                             f"{arr.shape}; for edges use Laplacian.from_edges")
+            raise ValueError(
+                f"faces must have shape (m, k) with k >= 3 (triangles: (m, 3)), got "
+                f"{arr.shape}; for edges use Laplacian.from_edges"
+            )
         return None, _index_array(arr.reshape(-1), "faces", n), arr.shape[1]
     try:
         polys = [np.asarray(p).reshape(-1) for p in f]
@@ -105,9 +112,11 @@ def mask(fixed, n, name="fixed"):
     if arr.size and not np.issubdtype(arr.dtype, np.integer):
         raise TypeError(f"{name} must be a boolean mask or an array of vertex indices, got dtype {arr.dtype}")
     if n >= 2 and arr.shape == (n,) and np.all((arr == 0) | (arr == 1)):
-        raise TypeError(f"{name} is an integer array of {n} zeros and ones: a 0/1 mask or vertex "
-                        f"indices? Pass a boolean mask ({name}.astype(bool)) or indices "
-                        f"(np.flatnonzero({name}))")
+        raise TypeError(
+            f"{name} is an integer array of {n} zeros and ones: a 0/1 mask or vertex "
+            f"indices? Pass a boolean mask ({name}.astype(bool)) or indices "
+            f"(np.flatnonzero({name}))"
+        )
     idx = _index_array(arr.reshape(-1), name, n)
     flags = np.zeros(n, dtype=np.uint8)
     flags[idx] = 1
@@ -133,8 +142,10 @@ def signal(x, n, dtype=np.float64, name="signal", reorder=None):
             out = reorder(np.ascontiguousarray(arr.reshape(n, -1), dtype=dtype))
     if not np.all(np.isfinite(out)):
         if np.all(np.isfinite(arr)):
-            raise ValueError(f"{name} holds values beyond the range of {np.dtype(dtype).name} "
-                             f"(largest magnitude {float(np.max(np.abs(arr))):.4g})")
+            raise ValueError(
+                f"{name} holds values beyond the range of {np.dtype(dtype).name} "
+                f"(largest magnitude {float(np.max(np.abs(arr))):.4g})"
+            )
         raise ValueError(f"{name} holds NaN or infinite values")
     return out, arr.ndim == 1
 

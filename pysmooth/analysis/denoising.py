@@ -25,6 +25,7 @@ the mesh operator K).
 One gain is used for all columns (rotating the coordinates rotates the
 result) unless ``per_column=True``.
 """
+
 import numpy as np
 
 from .._core import validate as check
@@ -52,7 +53,7 @@ def estimate_noise(E, w, d):
     w = np.asarray(w, float)
     valid = w > 1e-3 * w.max()
     idx = np.flatnonzero(valid)
-    upper = idx[idx.size // 2:]
+    upper = idx[idx.size // 2 :]
     r = E[upper] / (d * w[upper])
     r = np.sort(r)
     q = r[: max(2, r.size // 4)]
@@ -62,7 +63,7 @@ def estimate_noise(E, w, d):
 def wiener_gain(E, w, sigma, d):
     """G_j = max(0, 1 - sigma^2 d w_j / E_j) per band."""
     with np.errstate(divide="ignore", invalid="ignore"):
-        G = 1.0 - (sigma ** 2) * d * np.asarray(w) / np.asarray(E)
+        G = 1.0 - (sigma**2) * d * np.asarray(w) / np.asarray(E)
     w = np.asarray(w, float)
     # bands holding no eigenvalues (above the top of the spectrum): cut
     G = np.where((np.asarray(E) > 0) & (w > 1e-3 * w.max()), G, 0.0)
@@ -85,8 +86,21 @@ def gain_design(edges, G, kmax, degree):
     return ChebyshevDesign(c, kmax=kmax, name=f"wiener(bands={len(G)}, N={degree})")
 
 
-def denoise(L, X, *, noise=None, bands=32, degree=256, filter_degree=None, per_column=False,
-            kmax=None, mass=None, probes=16, seed=0, return_info=False):
+def denoise(
+    L,
+    X,
+    *,
+    noise=None,
+    bands=32,
+    degree=256,
+    filter_degree=None,
+    per_column=False,
+    kmax=None,
+    mass=None,
+    probes=16,
+    seed=0,
+    return_info=False,
+):
     """Spectral Wiener denoising of X on the operator L.
 
     L : pysmooth.Laplacian (build it from the noisy mesh; uniform
@@ -114,7 +128,7 @@ def denoise(L, X, *, noise=None, bands=32, degree=256, filter_degree=None, per_c
     kint = chebyshev_interval(L, kmax)
     edges = theta_edges(nb, kint)
     mu, _ = chebyshev_moments(L, x, degree, kmax=kint, mass=mass, per_column=True)
-    E = band_energies(mu, edges, kint)             # (bands, d)
+    E = band_energies(mu, edges, kint)  # (bands, d)
     w = noise_shape(L, edges, degree=degree, kmax=kint, probes=probes, seed=seed, mass=mass)
     if noise is None:
         sigma = estimate_noise(E.sum(axis=1), w, d)

@@ -63,8 +63,8 @@ def estimate_kmax(L, *, steps=40, mass=None, seed=0, margin=0.01, return_ritz=Fa
         w = r * K_times(q / r)
         a = float(q @ w)
         w = w - a * q - (b * Q[j - 1] if j else 0.0)
-        w -= Q[:j + 1].T @ (Q[:j + 1] @ w)  # full reorthogonalisation
-        w -= Q[:j + 1].T @ (Q[:j + 1] @ w)
+        w -= Q[: j + 1].T @ (Q[: j + 1] @ w)  # full reorthogonalisation
+        w -= Q[: j + 1].T @ (Q[: j + 1] @ w)
         alpha.append(a)
         b = float(np.linalg.norm(w))
         beta.append(b)
@@ -75,6 +75,5 @@ def estimate_kmax(L, *, steps=40, mass=None, seed=0, margin=0.01, return_ritz=Fa
     ritz, Z = np.linalg.eigh(T)
     # residual of the top Ritz pair: ||S z - theta z|| = beta_m |s_m|
     resid = abs(beta[-1] * Z[-1, -1])
-    bound = min(float(ritz[-1] + max(resid, 1e-12 * abs(ritz[-1])) + margin * abs(ritz[-1])),
-                float(L.kmax))
+    bound = min(float(ritz[-1] + max(resid, 1e-12 * abs(ritz[-1])) + margin * abs(ritz[-1])), float(L.kmax))
     return (bound, ritz) if return_ritz else bound

@@ -65,8 +65,7 @@ def band_edges(bands, kmax):
         return np.linspace(0.0, kmax, m + 1)
     e = np.asarray(bands, dtype=np.float64).ravel()
     if e.size < 2 or not np.all(np.isfinite(e)) or np.any(np.diff(e) <= 0) or e[0] < 0:
-        raise ValueError("bands must be a count or an increasing array of >= 2 edges, "
-                         "starting at 0 or above")
+        raise ValueError("bands must be a count or an increasing array of >= 2 edges, starting at 0 or above")
     return e
 
 
@@ -118,8 +117,12 @@ def chebyshev_moments(L, X, degree, *, kmax=None, mass=None, per_column=False):
     work = np.empty(max(-(-work_bytes // 8), 1))
     for j in range(1, N):
         # v0 <- v2 = 2 (v1 - a K v1) - v0, dots = (<v2, v1>_M, <v2, v2>_M)
-        check_code(lib.ps_chebyshev_moment_step(kernel.op, d, a, ptr(v1), ptr(v0), ptr(m),
-                                                ptr(dots), ptr(work), work_bytes), "moments")
+        check_code(
+            lib.ps_chebyshev_moment_step(
+                kernel.op, d, a, ptr(v1), ptr(v0), ptr(m), ptr(dots), ptr(work), work_bytes
+            ),
+            "moments",
+        )
         mu[2 * j + 1] = 2.0 * dots[:d] - mu[1]
         mu[2 * j + 2] = 2.0 * dots[d:] - mu[0]
         v0, v1 = v1, v0

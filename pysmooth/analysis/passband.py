@@ -18,8 +18,7 @@ def cumulative_energy(L, X, k, *, degree=200, kmax=None, mass=None):
     return (C * g) @ mu, mu[0]
 
 
-def choose_passband(L, X, *, eps=1e-3, bands=None, degree=400, kmax=None, mass=None,
-                    grid=2048):
+def choose_passband(L, X, *, eps=1e-3, bands=None, degree=400, kmax=None, mass=None, grid=2048):
     """The smallest pass-band frequency k_pb such that the band ``[0, k_pb]``
     holds at least ``(1 - eps)`` of the energy of X (section 7).
 

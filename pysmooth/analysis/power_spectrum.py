@@ -33,6 +33,7 @@ product ``x^T y``.  The moments remain exact quadratic forms
 but a band's estimate is no longer the energy of an orthogonal projection
 (it may even be slightly negative).
 """
+
 import numpy as np
 
 from .._core import validate as check
@@ -77,8 +78,11 @@ def _complementary_bank(edges, kint, N, alpha=3.0):
     C = np.empty((nb, N + 1))
     for j in range(nb):
         lo = np.ones(M) if th[j] <= 0 else np.sin(0.5 * np.pi * _smoothstep((nodes - th[j]) / w[j] + 0.5))
-        hi = np.ones(M) if th[j + 1] >= np.pi else np.cos(
-            0.5 * np.pi * _smoothstep((nodes - th[j + 1]) / w[j + 1] + 0.5))
+        hi = (
+            np.ones(M)
+            if th[j + 1] >= np.pi
+            else np.cos(0.5 * np.pi * _smoothstep((nodes - th[j + 1]) / w[j + 1] + 0.5))
+        )
         C[j] = np.polynomial.chebyshev.chebfit(np.cos(nodes), lo * hi, N)
     return C
 
@@ -112,8 +116,18 @@ def bank_coefficients(edges, *, kmax, degree, window="complementary"):
     return _bank_coefficients(np.asarray(edges, float), float(kmax), int(degree), window)
 
 
-def spectrum(L, X, *, bands=16, degree=None, method="moments", per_column=False,
-             kmax=None, mass=None, window="complementary"):
+def spectrum(
+    L,
+    X,
+    *,
+    bands=16,
+    degree=None,
+    method="moments",
+    per_column=False,
+    kmax=None,
+    mass=None,
+    window="complementary",
+):
     """Energy of X per band of eigenvalues of K (sections 7-8).
 
     L : ``pysmooth.Laplacian``.
@@ -152,9 +166,11 @@ def spectrum(L, X, *, bands=16, degree=None, method="moments", per_column=False,
     if nb * (2 * N + 1) > MAX_TABLE:
         # the band-by-moment table (or the bank's coefficients) would need
         # more than 512 MB: refuse before any mat-vec
-        raise ValueError(f"{nb} bands with {N} mat-vecs need a table of {nb} x {2 * N + 1} "
-                         f"coefficients; at most {MAX_TABLE} entries (e.g. 1024 bands at the "
-                         "default degree) are supported")
+        raise ValueError(
+            f"{nb} bands with {N} mat-vecs need a table of {nb} x {2 * N + 1} "
+            f"coefficients; at most {MAX_TABLE} entries (e.g. 1024 bands at the "
+            "default degree) are supported"
+        )
     if method == "moments":
         mu, _ = chebyshev_moments(L, X, N, kmax=kint, mass=mass, per_column=True)
         energy = band_energies(mu, edges, kint)

@@ -8,6 +8,7 @@ one line ``pysmooth: error: ...`` on stderr and exit
 with status 1 (2 for a bad command line); output files are written
 atomically and an input file is never overwritten without ``--force``.
 """
+
 import argparse
 import importlib
 import os
@@ -23,8 +24,11 @@ COMMANDS = ("demo", "smooth", "design", "compare", "spline_fit", "warp", "spectr
 # ------------------------------------------------------------------ parser
 def build_parser():
     """The ``pysmooth`` parser with every sub-command."""
-    parser = Parser(prog="pysmooth", description=__doc__.split("\n\n")[0],
-                    formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = Parser(
+        prog="pysmooth",
+        description=__doc__.split("\n\n")[0],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
 
     for name in COMMANDS:

@@ -1,6 +1,7 @@
 """The main job: smooth a mesh (default: the Stanford bunny that ships with
 pymeshlab) with pysmooth and with MeshLab's own Taubin filter, and print what
 each did: time, volume change, distance moved, and how far apart they are."""
+
 import time
 
 import numpy as np
@@ -52,9 +53,11 @@ def run(path=None, *, lam=0.5, mu=-0.53, steps=10, out=print):
     out("")
     out("(moves are fractions of the bounding-box diagonal)")
     gap = np.abs(V_ps - V_meshlab).max() / diag
-    out(f"pysmooth vs MeshLab Taubin: max difference {gap:.2e} of the diagonal; "
+    out(
+        f"pysmooth vs MeshLab Taubin: max difference {gap:.2e} of the diagonal; "
         f"pysmooth took {t_build * 1e3:.1f} ms to build the operator and "
-        f"{t_filter * 1e3:.1f} ms for {d.degree} mat-vecs: {t_meshlab / (t_build + t_filter):.1f}x faster")
+        f"{t_filter * 1e3:.1f} ms for {d.degree} mat-vecs: {t_meshlab / (t_build + t_filter):.1f}x faster"
+    )
     return 0
 
 
@@ -65,8 +68,11 @@ def _demo(args):
 def register(subparsers):
     """Add ``pysmooth demo``."""
     sub = subparsers
-    demo = sub.add_parser("demo", help="smooth a mesh (default: pymeshlab's bunny) with pysmooth "
-                                       "and MeshLab's Taubin filter and compare")
+    demo = sub.add_parser(
+        "demo",
+        help="smooth a mesh (default: pymeshlab's bunny) with pysmooth "
+        "and MeshLab's Taubin filter and compare",
+    )
     demo.add_argument("mesh", nargs="?", help="mesh file (default: the bunny shipped with pymeshlab)")
     demo.add_argument("--lam", type=float, default=0.5)
     demo.add_argument("--mu", type=float, default=-0.53)

@@ -22,8 +22,10 @@ def run(args):
     Y, sigma = denoise(L, V, noise=noise)
     save_mesh_like(ms, Y, args.output, force=args.force, source=args.mesh)
     diag = bbox_diagonal(V)
-    print(f"noise level {'estimated' if noise is None else 'given'}: {sigma:.6g} "
-          f"({100 * sigma / diag:.4g} % of the bounding-box diagonal); wrote {args.output}")
+    print(
+        f"noise level {'estimated' if noise is None else 'given'}: {sigma:.6g} "
+        f"({100 * sigma / diag:.4g} % of the bounding-box diagonal); wrote {args.output}"
+    )
     return 0
 
 
@@ -32,10 +34,12 @@ def register(subparsers):
     dn = subparsers.add_parser("denoise", help="parameter-free spectral Wiener denoising")
     dn.add_argument("mesh", help="input mesh file")
     dn.add_argument("output", help="output mesh file (written atomically)")
-    dn.add_argument("--noise", type=float, default=None,
-                    help="known noise standard deviation (default: estimated)")
-    dn.add_argument("--relative", action="store_true",
-                    help="--noise is a fraction of the bounding-box diagonal")
+    dn.add_argument(
+        "--noise", type=float, default=None, help="known noise standard deviation (default: estimated)"
+    )
+    dn.add_argument(
+        "--relative", action="store_true", help="--noise is a fraction of the bounding-box diagonal"
+    )
     dn.add_argument("--weights", choices=("uniform", "cotangent"), default="uniform")
     dn.add_argument("--force", action="store_true", help="allow overwriting the input")
     dn.set_defaults(func=run)

@@ -13,8 +13,12 @@ def design_summary(d, k_sb=None):
 
     kmax = float(getattr(d, "kmax", 2.0))
     k_pb = getattr(d, "k_pb", None)
-    out = {"name": getattr(d, "name", repr(d)), "degree": int(d.degree), "kmax": kmax,
-           "k_pb": None if k_pb is None else float(k_pb)}
+    out = {
+        "name": getattr(d, "name", repr(d)),
+        "degree": int(d.degree),
+        "kmax": kmax,
+        "k_pb": None if k_pb is None else float(k_pb),
+    }
     grid = [0.0, 0.05, 0.1, 0.2, 0.5, 1.0, 1.5, 2.0]
     if k_pb is not None:
         grid = sorted(set(grid + [float(k_pb), min(2 * float(k_pb), kmax)]))
@@ -52,8 +56,12 @@ def run(args):
             print(f"k_pb     {s['k_pb']:.6g}")
             print(f"pass band [0, k_pb]: max |f - 1| = {s['passband_max_deviation']:.3e}")
             att = s["stopband_attenuation_db"]
-            print(f"stop band [{s['k_sb']:.4g}, {s['kmax']:g}]: max |f| = {s['stopband_max_abs']:.3e}"
-                  f" ({att:.1f} dB)" if math.isfinite(att) else " (exact zero)")
+            print(
+                f"stop band [{s['k_sb']:.4g}, {s['kmax']:g}]: max |f| = {s['stopband_max_abs']:.3e}"
+                f" ({att:.1f} dB)"
+                if math.isfinite(att)
+                else " (exact zero)"
+            )
         print("   k       f(k)")
         for k, v in s["response"].items():
             print(f"{float(k):6.4g}  {v:+.6e}")
@@ -61,8 +69,14 @@ def run(args):
         marks = [] if s["k_pb"] is None else [(s["k_pb"], "k_pb")]
         from ..report.plots import plot_designs
 
-        plot_designs([(s["name"], d, {"lw": 1.6})], args.plot, kmax=max(2.0, min(s["kmax"], 4.0)),
-                     db=args.db, title="transfer function", marks=marks)
+        plot_designs(
+            [(s["name"], d, {"lw": 1.6})],
+            args.plot,
+            kmax=max(2.0, min(s["kmax"], 4.0)),
+            db=args.db,
+            title="transfer function",
+            marks=marks,
+        )
         if not args.json:
             print(f"plot     {args.plot}")
     return 0

@@ -6,6 +6,7 @@ import pathlib
 
 import numpy as np
 
+from .._core.optional import require
 
 MESH_SUFFIXES = (".ply", ".obj", ".off", ".stl")
 
@@ -21,10 +22,13 @@ def load_grid(path):
     if path.suffix.lower() == ".npy":
         return np.load(path), False
     if path.suffix.lower() == ".png":
-        import matplotlib.image as mpimg
+        mpimg = require("matplotlib.image", "plot")
+
         return np.asarray(mpimg.imread(path), dtype=np.float64), True
-    raise ValueError(f"{path}: unsupported input type (accepted: .npy grids, .png images, "
-                     f"range-map meshes {', '.join(MESH_SUFFIXES)})")
+    raise ValueError(
+        f"{path}: unsupported input type (accepted: .npy grids, .png images, "
+        f"range-map meshes {', '.join(MESH_SUFFIXES)})"
+    )
 
 
 def save_grid(path, arr):
@@ -32,10 +36,12 @@ def save_grid(path, arr):
     if path.suffix.lower() == ".npy":
         np.save(path, arr)
     elif path.suffix.lower() == ".png":
-        import matplotlib.image as mpimg
+        mpimg = require("matplotlib.image", "plot")
+
         a = np.clip(arr, 0.0, 1.0)
-        mpimg.imsave(path, a if a.ndim == 3 else a, cmap=None if a.ndim == 3 else "gray",
-                     vmin=0.0, vmax=1.0)
+        mpimg.imsave(path, a if a.ndim == 3 else a, cmap=None if a.ndim == 3 else "gray", vmin=0.0, vmax=1.0)
     else:
-        raise ValueError(f"{path}: unsupported output type (accepted: .npy, .png, and "
-                         f"{', '.join(MESH_SUFFIXES)} for range-map input)")
+        raise ValueError(
+            f"{path}: unsupported output type (accepted: .npy, .png, and "
+            f"{', '.join(MESH_SUFFIXES)} for range-map input)"
+        )

@@ -5,6 +5,7 @@ messages on stderr."""
 import argparse
 import sys
 
+from .._core.optional import require
 
 FILTERS = ("taubin", "schedule", "window")
 
@@ -25,7 +26,7 @@ def number_list(text):
     try:
         return [float(t) for t in text.split(",") if t.strip()]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
 
 
 def sigma_arg(text):
@@ -34,7 +35,7 @@ def sigma_arg(text):
     try:
         return float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number or 'auto', got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected a number or 'auto', got {text!r}") from None
 
 
 def progress_bar(args, desc):
@@ -42,7 +43,7 @@ def progress_bar(args, desc):
     (with --quiet, or when stderr is not a terminal)."""
     if getattr(args, "quiet", False) or not sys.stderr.isatty():
         return None, lambda: None
-    from tqdm import tqdm
+    tqdm = require("tqdm", "cli").tqdm
 
     bar = tqdm(total=None, desc=desc, unit="matvec", leave=False, file=sys.stderr)
 
@@ -64,25 +65,48 @@ def say(args, text):
 
 def add_design_options(p, *, default_filter="taubin"):
     g = p.add_argument_group("filter design")
-    g.add_argument("--filter", choices=FILTERS, default=default_filter,
-                   help="taubin: lambda|mu pairs; schedule: staged lambda|mu at one k_pb "
-                        "(--lams); window: windowed Chebyshev design (default: %(default)s)")
+    g.add_argument(
+        "--filter",
+        choices=FILTERS,
+        default=default_filter,
+        help="taubin: lambda|mu pairs; schedule: staged lambda|mu at one k_pb "
+        "(--lams); window: windowed Chebyshev design (default: %(default)s)",
+    )
     g.add_argument("--lam", type=float, default=None, help="lambda > 0 (taubin; default 0.5)")
     g.add_argument("--mu", type=float, default=None, help="mu < 0 (taubin; default -0.53 unless --k-pb)")
-    g.add_argument("--k-pb", type=float, default=None,
-                   help="pass-band frequency (window: default 0.1; taubin: with --lam sets mu)")
+    g.add_argument(
+        "--k-pb",
+        type=float,
+        default=None,
+        help="pass-band frequency (window: default 0.1; taubin: with --lam sets mu)",
+    )
     g.add_argument("--steps", type=int, default=10, help="lambda|mu pairs per stage (default 10)")
-    g.add_argument("--lams", type=number_list, default=None,
-                   help="schedule: comma-separated increasing lambdas, e.g. 0.5,0.6,0.66")
+    g.add_argument(
+        "--lams",
+        type=number_list,
+        default=None,
+        help="schedule: comma-separated increasing lambdas, e.g. 0.5,0.6,0.66",
+    )
     g.add_argument("--degree", type=int, default=20, help="window: Chebyshev order N (default 20)")
-    g.add_argument("--window", default="hamming",
-                   choices=("rectangular", "hanning", "hamming", "blackman"),
-                   help="window: taper (default hamming)")
-    g.add_argument("--sigma", type=sigma_arg, default="auto",
-                   help="window: cut-off shift in radians or 'auto' (f(k_pb) = 1; default)")
+    g.add_argument(
+        "--window",
+        default="hamming",
+        choices=("rectangular", "hanning", "hamming", "blackman"),
+        help="window: taper (default hamming)",
+    )
+    g.add_argument(
+        "--sigma",
+        type=sigma_arg,
+        default="auto",
+        help="window: cut-off shift in radians or 'auto' (f(k_pb) = 1; default)",
+    )
     g.add_argument("--power", type=int, default=1, help="window: apply the design M times")
-    g.add_argument("--interval", choices=("spectrum", "paper"), default="spectrum",
-                   help="window: [0, kmax] (default) or the paper's T_n(1 - k/2)")
+    g.add_argument(
+        "--interval",
+        choices=("spectrum", "paper"),
+        default="spectrum",
+        help="window: [0, kmax] (default) or the paper's T_n(1 - k/2)",
+    )
 
 
 def lam_mu_args(args):
@@ -107,8 +131,15 @@ def make_design(args, kmax=2.0):
     if args.filter == "schedule":
         if not args.lams:
             raise ValueError("--filter schedule needs --lams, e.g. --lams 0.5,0.6,0.66")
-        return design.taubin_schedule(k_pb=0.1 if args.k_pb is None else args.k_pb, lams=args.lams,
-                                      steps=args.steps, kmax=kmax)
-    return design.window(k_pb=0.1 if args.k_pb is None else args.k_pb, degree=args.degree,
-                         window=args.window, sigma=args.sigma, power=args.power,
-                         interval=args.interval, kmax=kmax)
+        return design.taubin_schedule(
+            k_pb=0.1 if args.k_pb is None else args.k_pb, lams=args.lams, steps=args.steps, kmax=kmax
+        )
+    return design.window(
+        k_pb=0.1 if args.k_pb is None else args.k_pb,
+        degree=args.degree,
+        window=args.window,
+        sigma=args.sigma,
+        power=args.power,
+        interval=args.interval,
+        kmax=kmax,
+    )

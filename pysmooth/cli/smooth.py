@@ -3,6 +3,7 @@ file with one of pysmooth's designs and write the result."""
 
 import os
 
+from .._core.optional import require
 from .options import UsageError, add_design_options, lam_mu_args, make_design, progress_bar, say
 
 SIGNALS = {"coord": "coord", "color": "color", "quality": "scalar"}
@@ -20,13 +21,17 @@ def run(args):
     else:
         src, dst = None, args.paths[0]
         if os.path.exists(dst) and not args.force:
-            raise ValueError(f"{dst} exists and only one path was given (it would be replaced by the "
-                             "smoothed bunny); give IN OUT, or --force")
+            raise ValueError(
+                f"{dst} exists and only one path was given (it would be replaced by the "
+                "smoothed bunny); give IN OUT, or --force"
+            )
     src = src or sample_mesh_path("bunny.obj")
     out = check_output_path(dst, inputs=[src], force=args.force)
     if args.selected and args.fixed_selected:
-        raise ValueError("--selected (smooth only the selection) and --fixed-selected (keep the "
-                         "selection fixed) exclude each other")
+        raise ValueError(
+            "--selected (smooth only the selection) and --fixed-selected (keep the "
+            "selection fixed) exclude each other"
+        )
     if args.boundary is None:
         args.boundary = "meshlab" if args.filter == "taubin" and args.weights == "uniform" else "graph"
     signal = SIGNALS[args.signal]
@@ -36,7 +41,7 @@ def run(args):
     ms = load_meshset(src)
     mesh = ms.current_mesh()
     if args.select is not None:
-        import pymeshlab
+        pymeshlab = require("pymeshlab", "meshlab")
 
         try:
             ms.compute_selection_by_condition_per_vertex(condselect=args.select)
@@ -47,22 +52,43 @@ def run(args):
     if args.fixed_selected:
         fixed = mesh.vertex_selection_array().astype(bool)
     progress, close = progress_bar(args, "smoothing")
-    common = dict(weights=args.weights, boundary=args.boundary, selected=args.selected,
-                  fixed=fixed, inplace=True, progress=progress)
+    common = dict(
+        weights=args.weights,
+        boundary=args.boundary,
+        selected=args.selected,
+        fixed=fixed,
+        inplace=True,
+        progress=progress,
+    )
     try:
         if args.filter == "taubin":
             lam, mu, _ = lam_mu_args(args)
-            info = getattr(psm, {"coord": "apply_coord_lambda_mu_smoothing",
-                                 "color": "apply_color_lambda_mu_smoothing_per_vertex",
-                                 "scalar": "apply_scalar_lambda_mu_smoothing_per_vertex"}[signal])(
-                ms, lam=lam, mu=mu, stepsmoothnum=args.steps, **common)
+            info = getattr(
+                psm,
+                {
+                    "coord": "apply_coord_lambda_mu_smoothing",
+                    "color": "apply_color_lambda_mu_smoothing_per_vertex",
+                    "scalar": "apply_scalar_lambda_mu_smoothing_per_vertex",
+                }[signal],
+            )(ms, lam=lam, mu=mu, stepsmoothnum=args.steps, **common)
         elif args.filter == "window":
-            info = getattr(psm, {"coord": "apply_coord_chebyshev_smoothing",
-                                 "color": "apply_color_chebyshev_smoothing_per_vertex",
-                                 "scalar": "apply_scalar_chebyshev_smoothing_per_vertex"}[signal])(
-                ms, k_pb=0.1 if args.k_pb is None else args.k_pb, degree=args.degree,
-                window=args.window, sigma=args.sigma, power=args.power, interval=args.interval,
-                **common)
+            info = getattr(
+                psm,
+                {
+                    "coord": "apply_coord_chebyshev_smoothing",
+                    "color": "apply_color_chebyshev_smoothing_per_vertex",
+                    "scalar": "apply_scalar_chebyshev_smoothing_per_vertex",
+                }[signal],
+            )(
+                ms,
+                k_pb=0.1 if args.k_pb is None else args.k_pb,
+                degree=args.degree,
+                window=args.window,
+                sigma=args.sigma,
+                power=args.power,
+                interval=args.interval,
+                **common,
+            )
         else:
             info = psm.apply_design(ms, make_design(args), signal, **common)
     finally:
@@ -70,28 +96,50 @@ def run(args):
     save_mesh_atomic(ms, out)
     d = info["design"]
     k_pb = "" if info["k_pb"] is None else f", k_pb={info['k_pb']:.4g}"
-    say(args, f"{os.path.basename(src)} -> {dst}: {d.name} ({d.degree} mat-vecs{k_pb}), "
-                f"{mesh.vertex_number()} vertices, boundary={args.boundary}, weights={args.weights}")
+    say(
+        args,
+        f"{os.path.basename(src)} -> {dst}: {d.name} ({d.degree} mat-vecs{k_pb}), "
+        f"{mesh.vertex_number()} vertices, boundary={args.boundary}, weights={args.weights}",
+    )
     return 0
 
 
 def register(subparsers):
     """Add ``pysmooth smooth``."""
     sub = subparsers
-    sm = sub.add_parser("smooth", help="smooth a mesh file and write the result",
-                        description="Smooth IN (default: pymeshlab's bunny) and write OUT. "
-                                    "The input is never overwritten without --force.")
-    sm.add_argument("paths", nargs="+", metavar="IN OUT",
-                    help="input and output mesh files (with one path: the output; input is the bunny)")
+    sm = sub.add_parser(
+        "smooth",
+        help="smooth a mesh file and write the result",
+        description="Smooth IN (default: pymeshlab's bunny) and write OUT. "
+        "The input is never overwritten without --force.",
+    )
+    sm.add_argument(
+        "paths",
+        nargs="+",
+        metavar="IN OUT",
+        help="input and output mesh files (with one path: the output; input is the bunny)",
+    )
     add_design_options(sm)
     g = sm.add_argument_group("operator and signal")
-    g.add_argument("--signal", choices=tuple(SIGNALS), default="coord",
-                   help="what to smooth: coordinates, per-vertex colour or quality (default coord)")
+    g.add_argument(
+        "--signal",
+        choices=tuple(SIGNALS),
+        default="coord",
+        help="what to smooth: coordinates, per-vertex colour or quality (default coord)",
+    )
     g.add_argument("--weights", choices=("uniform", "cotangent", "inverse_length"), default="uniform")
-    g.add_argument("--boundary", choices=("graph", "fixed", "meshlab"), default=None,
-                   help="boundary rule (default: meshlab for taubin with uniform weights, else graph)")
-    g.add_argument("--select", metavar="EXPR", default=None,
-                   help="select vertices by a MeshLab condition first, e.g. 'y > 0'")
+    g.add_argument(
+        "--boundary",
+        choices=("graph", "fixed", "meshlab"),
+        default=None,
+        help="boundary rule (default: meshlab for taubin with uniform weights, else graph)",
+    )
+    g.add_argument(
+        "--select",
+        metavar="EXPR",
+        default=None,
+        help="select vertices by a MeshLab condition first, e.g. 'y > 0'",
+    )
     g.add_argument("--selected", action="store_true", help="smooth only the selected vertices")
     g.add_argument("--fixed-selected", action="store_true", help="keep the selected vertices fixed")
     sm.add_argument("--force", action="store_true", help="allow overwriting the input file")

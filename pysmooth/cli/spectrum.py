@@ -15,8 +15,7 @@ def run(args):
     _, V, F = load_mesh(args.mesh)
     L = Laplacian.from_mesh(V, F, weights=args.weights)
     kmax = "lanczos" if args.lanczos else None
-    edges, energy = spectrum(L, V, bands=args.bands, degree=args.degree, method=args.method,
-                             kmax=kmax)
+    edges, energy = spectrum(L, V, bands=args.bands, degree=args.degree, method=args.method, kmax=kmax)
     total = energy.sum()
     print(f"# {args.mesh}: n={L.n}, kmax={edges[-1]:.4g}, method={args.method}")
     print(f"{'band':>20s} {'energy':>12s} {'fraction':>10s}")
@@ -32,8 +31,9 @@ def run(args):
 
 def register(subparsers):
     """Add ``pysmooth spectrum``."""
-    sp = subparsers.add_parser("spectrum", help="power spectrum of a mesh's coordinates (bars per "
-                                                "band, like the paper's Fig. 10)")
+    sp = subparsers.add_parser(
+        "spectrum", help="power spectrum of a mesh's coordinates (bars per band, like the paper's Fig. 10)"
+    )
     sp.add_argument("mesh", help="mesh file")
     sp.add_argument("--plot", metavar="PNG", help="write a bar plot (log scale)")
     sp.add_argument("--bands", type=int, default=16)

@@ -10,8 +10,7 @@ from .gridfiles import load_grid, save_grid
 def preset_grid(name, rows, cols, height, width, strength=0.08):
     """Control grid (rows, cols, 2) of source positions (row, col) in pixels:
     "identity", "wave" (sinusoidal shear) or "twist" (swirl about the centre)."""
-    gy, gx = np.meshgrid(np.linspace(0, height - 1, rows), np.linspace(0, width - 1, cols),
-                         indexing="ij")
+    gy, gx = np.meshgrid(np.linspace(0, height - 1, rows), np.linspace(0, width - 1, cols), indexing="ij")
     if name == "identity":
         return np.stack([gy, gx], axis=-1)
     if name == "wave":
@@ -22,11 +21,13 @@ def preset_grid(name, rows, cols, height, width, strength=0.08):
         cy, cx = (height - 1) / 2, (width - 1) / 2
         ry, rx = gy - cy, gx - cx
         r = np.hypot(ry / height, rx / width)
-        ang = 8 * strength * np.pi * np.exp(-(r / 0.3) ** 2)
+        ang = 8 * strength * np.pi * np.exp(-((r / 0.3) ** 2))
         c, s = np.cos(ang), np.sin(ang)
         return np.stack([cy + c * ry - s * rx, cx + s * ry + c * rx], axis=-1)
-    raise ValueError(f"unknown warp grid {name!r}; accepted: identity, wave, twist, or a .npy "
-                     "file of shape (rows, cols, 2)")
+    raise ValueError(
+        f"unknown warp grid {name!r}; accepted: identity, wave, twist, or a .npy "
+        "file of shape (rows, cols, 2)"
+    )
 
 
 def warp_image(image, grid, out_shape=None, *, degree=3):
@@ -48,14 +49,15 @@ def warp_image(image, grid, out_shape=None, *, degree=3):
     # spline the displacement from the regular grid, so an identity grid is
     # reproduced exactly and the end conditions only act on the warp itself
     rows, cols = grid.shape[:2]
-    base = np.stack(np.meshgrid(np.linspace(0, h - 1, rows), np.linspace(0, w - 1, cols),
-                                indexing="ij"), axis=-1)
-    cg = spline.interpolate(grid - base, degree=gdeg, boundary="open", end_multiplicity=3,
-                            axes=(0, 1))
+    base = np.stack(
+        np.meshgrid(np.linspace(0, h - 1, rows), np.linspace(0, w - 1, cols), indexing="ij"), axis=-1
+    )
+    cg = spline.interpolate(grid - base, degree=gdeg, boundary="open", end_multiplicity=3, axes=(0, 1))
     pos = spline.resample(cg, out_shape, degree=gdeg, boundary="open", end_multiplicity=3)
-    pos = pos + np.stack(np.meshgrid(np.linspace(0, h - 1, out_shape[0]),
-                                     np.linspace(0, w - 1, out_shape[1]), indexing="ij"),
-                         axis=-1)
+    pos = pos + np.stack(
+        np.meshgrid(np.linspace(0, h - 1, out_shape[0]), np.linspace(0, w - 1, out_shape[1]), indexing="ij"),
+        axis=-1,
+    )
     ci = spline.interpolate(image, degree=degree, boundary="mirror", axes=(0, 1))
     pts = pos.reshape(-1, 2)
     inside = (pts[:, 0] >= 0) & (pts[:, 0] <= h - 1) & (pts[:, 1] >= 0) & (pts[:, 1] <= w - 1)
@@ -80,12 +82,16 @@ def _warp(args):
 
 def register(subparsers):
     """Add ``pysmooth warp``."""
-    q = subparsers.add_parser("warp", help="warp an image with a spline-interpolated grid",
-                              description="Section 5.4 of Wiener Splines (Fig. 11).")
+    q = subparsers.add_parser(
+        "warp",
+        help="warp an image with a spline-interpolated grid",
+        description="Section 5.4 of Wiener Splines (Fig. 11).",
+    )
     q.add_argument("image")
     q.add_argument("output")
-    q.add_argument("--grid", default="wave",
-                   help="identity, wave, twist or a .npy (rows, cols, 2) of source positions")
+    q.add_argument(
+        "--grid", default="wave", help="identity, wave, twist or a .npy (rows, cols, 2) of source positions"
+    )
     q.add_argument("--rows", type=int, default=6)
     q.add_argument("--cols", type=int, default=6)
     q.add_argument("--strength", type=float, default=0.06)

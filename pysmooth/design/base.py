@@ -135,8 +135,7 @@ class ChebyshevDesign(Design):
         return chebyshev_values(self.coeffs, 1.0 - self.alpha * _as_k(k)) ** self.power
 
     def __repr__(self):
-        return (f"ChebyshevDesign({self.name}, degree={self.degree}, kmax={self.kmax:g}, "
-                f"power={self.power})")
+        return f"ChebyshevDesign({self.name}, degree={self.degree}, kmax={self.kmax:g}, power={self.power})"
 
 
 class CompositeDesign(Design):

@@ -17,11 +17,16 @@ class TaubinDesign(ProductDesign):
     def __init__(self, lam, mu, steps, *, kmax=2.0, k_pb=None):
         if k_pb is None:
             k_pb = 1.0 / lam + 1.0 / mu
-        super().__init__(np.tile([lam, mu], steps), kmax=kmax, k_pb=k_pb,
-                         name=f"taubin(lam={lam:g}, mu={mu:g}, steps={steps})")
+        super().__init__(
+            np.tile([lam, mu], steps),
+            kmax=kmax,
+            k_pb=k_pb,
+            name=f"taubin(lam={lam:g}, mu={mu:g}, steps={steps})",
+        )
         self.lam = float(lam)
         self.mu = float(mu)
         self.steps = int(steps)
+
 
 def taubin_limit_lambda(k_pb, kmax=2.0):
     """Largest lambda for which ``(1 - lam k)(1 - mu k)`` with
@@ -57,8 +62,10 @@ def lam_mu(*, lam=None, mu=None, k_pb=None):
     else:
         k_pb = 1.0 / lam + 1.0 / mu
         if not k_pb > 0:
-            raise ValueError(f"lam = {lam} and mu = {mu} give k_pb = 1/lam + 1/mu = {k_pb:g}; "
-                             "a low-pass filter needs 0 < lam < -mu")
+            raise ValueError(
+                f"lam = {lam} and mu = {mu} give k_pb = 1/lam + 1/mu = {k_pb:g}; "
+                "a low-pass filter needs 0 < lam < -mu"
+            )
     return lam, mu, k_pb
 
 
@@ -70,8 +77,9 @@ def _warn_if_unstable(design, k_pb, kmax, what):
             f"{what} is unstable on [0, {kmax:g}]: |f(k)| reaches {peak:.4g} > 1 in the stop band "
             f"[{k_pb:g}, {kmax:g}] (eq. 4.1: for k_pb = {k_pb:g} keep lam below "
             f"{taubin_limit_lambda(k_pb, kmax):.4f})",
-            UnstableDesignWarning, stacklevel=3)
-
+            UnstableDesignWarning,
+            stacklevel=3,
+        )
 
 
 def taubin(*, lam=None, mu=None, k_pb=None, steps=10, kmax=2.0):
@@ -114,8 +122,12 @@ def taubin_schedule(*, k_pb, lams, steps, kmax=2.0):
     for lam, st in zip(lams, steps):
         lam, mu, _ = lam_mu(lam=lam, k_pb=k_pb)
         factors += [lam, mu] * check.count(int(st), "steps[i]")
-    design = ProductDesign(factors, kmax=kmax, k_pb=k_pb,
-                           name=f"taubin_schedule(k_pb={k_pb:g}, lams={lams}, steps={list(map(int, steps))})")
+    design = ProductDesign(
+        factors,
+        kmax=kmax,
+        k_pb=k_pb,
+        name=f"taubin_schedule(k_pb={k_pb:g}, lams={lams}, steps={list(map(int, steps))})",
+    )
     if factors:
         _warn_if_unstable(design, k_pb, kmax, "the schedule")
     return design

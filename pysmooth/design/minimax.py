@@ -17,6 +17,7 @@ Methods:
 Each method searches the smallest degree whose design meets the spec on a
 grid 8 times denser than the one it was designed on.
 """
+
 import numpy as np
 
 from .._core import validate as check
@@ -45,9 +46,11 @@ class LowpassDesign(ChebyshevDesign):
 
 def _grid(k_pb, k_stop, kmax, n):
     """Points dense in the Chebyshev angle on each band (t values)."""
+
     def band(a, b, m):
         ta, tb = np.arccos(1 - 2 * a / kmax), np.arccos(1 - 2 * b / kmax)
         return np.cos(np.linspace(ta, tb, m))
+
     th_pb = np.arccos(1 - 2 * k_pb / kmax)
     th_st = np.pi - np.arccos(1 - 2 * k_stop / kmax)
     share = th_pb / (th_pb + th_st)
@@ -59,7 +62,7 @@ def _grid(k_pb, k_stop, kmax, n):
 
 def _basis(t, N):
     V = np.polynomial.chebyshev.chebvander(t, N)  # T_0..T_N
-    return V[:, 1:] - 1.0                          # T_j - 1, j >= 1
+    return V[:, 1:] - 1.0  # T_j - 1, j >= 1
 
 
 def _coeffs(c1):
@@ -111,8 +114,9 @@ def _remez(N, tp, ts, ripple, attenuation, iters=60):
             for j in range(ii.size):
                 left = eb[j - 1] if j > 0 else -np.inf * np.sign(eb[j])
                 right = eb[j + 1] if j + 1 < ii.size else -np.inf * np.sign(eb[j])
-                if (eb[j] >= 0 and eb[j] >= left and eb[j] >= right) or \
-                        (eb[j] < 0 and eb[j] <= left and eb[j] <= right):
+                if (eb[j] >= 0 and eb[j] >= left and eb[j] >= right) or (
+                    eb[j] < 0 and eb[j] <= left and eb[j] <= right
+                ):
                     ext.append(ii[j])
         ext = np.array(sorted(set(ext)))
         # merge neighbours of one sign: keep the larger |e|
@@ -173,8 +177,17 @@ def meets(design_or_coeffs, *, k_pb, k_stop, ripple, attenuation, kmax=2.0, k=No
     return float(max(ep, es))
 
 
-def lowpass(*, k_pb, k_stop, ripple=0.01, attenuation=0.01, method="minimax", kmax=2.0,
-            window="hamming", max_degree=2000):
+def lowpass(
+    *,
+    k_pb,
+    k_stop,
+    ripple=0.01,
+    attenuation=0.01,
+    method="minimax",
+    kmax=2.0,
+    window="hamming",
+    max_degree=2000,
+):
     """The lowest-degree low-pass polynomial meeting a specification.
 
     k_pb, k_stop : pass-band and stop-band frequencies, ``0 < k_pb < k_stop
@@ -200,8 +213,9 @@ def lowpass(*, k_pb, k_stop, ripple=0.01, attenuation=0.01, method="minimax", km
     attenuation = check.positive_number(attenuation, "attenuation")
     check.choice(method, "method", METHODS)
     if not k_pb < k_stop <= kmax:
-        raise ValueError(f"need 0 < k_pb < k_stop <= kmax, got k_pb={k_pb:g}, "
-                         f"k_stop={k_stop:g}, kmax={kmax:g}")
+        raise ValueError(
+            f"need 0 < k_pb < k_stop <= kmax, got k_pb={k_pb:g}, k_stop={k_stop:g}, kmax={kmax:g}"
+        )
     if ripple >= 1 or attenuation >= 1:
         raise ValueError("ripple and attenuation must be below 1")
     spec = dict(k_pb=k_pb, k_stop=k_stop, ripple=ripple, attenuation=attenuation, kmax=kmax)
@@ -229,8 +243,7 @@ def lowpass(*, k_pb, k_stop, ripple=0.01, attenuation=0.01, method="minimax", km
     hi = 1
     while not ok(hi):
         if hi >= max_degree:
-            raise SpecificationError(
-                f"no {method} design of degree <= {max_degree} meets the spec {spec}")
+            raise SpecificationError(f"no {method} design of degree <= {max_degree} meets the spec {spec}")
         hi = min(2 * hi, max_degree)
     lo = hi // 2  # infeasible (or 0)
     while hi - lo > 1:
@@ -242,6 +255,11 @@ def lowpass(*, k_pb, k_stop, ripple=0.01, attenuation=0.01, method="minimax", km
     while hi > 1 and ok(hi - 1):
         hi -= 1
     c, err = design(hi)
-    return LowpassDesign(c, spec=spec, method=method, weighted_error=err,
-                         name=f"lowpass({method}, k_pb={k_pb:g}, k_stop={k_stop:g}, "
-                              f"ripple={ripple:g}, attenuation={attenuation:g}, N={hi})")
+    return LowpassDesign(
+        c,
+        spec=spec,
+        method=method,
+        weighted_error=err,
+        name=f"lowpass({method}, k_pb={k_pb:g}, k_stop={k_stop:g}, "
+        f"ripple={ripple:g}, attenuation={attenuation:g}, N={hi})",
+    )

@@ -18,6 +18,7 @@ class WindowDesign(ChebyshevDesign):
         self.window = window
         self.sigma = float(sigma)
 
+
 WINDOWS = ("rectangular", "hanning", "hamming", "blackman")
 # sigma="auto" solves f(k_pb) = 1 by root finding on the series, which takes
 # seconds at this order and minutes beyond; such designs are refused early.
@@ -73,11 +74,11 @@ def _solve_sigma(theta_pb, w, normalize):
     cos_n = np.cos(n * theta_pb)
     vals = np.empty(grid.size)
     for lo in range(0, grid.size, 256):
-        th = theta_pb + grid[lo:lo + 256, None]
+        th = theta_pb + grid[lo : lo + 256, None]
         c_n = w[1:] * 2.0 * np.sin(n * th) / (n * np.pi)
         c_0 = w[0] * th[:, 0] / np.pi
         f_pb = c_0 + c_n @ cos_n
-        vals[lo:lo + 256] = f_pb - ((c_0 + c_n.sum(axis=1)) if normalize else 1.0)
+        vals[lo : lo + 256] = f_pb - ((c_0 + c_n.sum(axis=1)) if normalize else 1.0)
     crossing = np.nonzero(vals >= 0)[0]
     crossing = crossing[crossing > 0]
     if crossing.size and not (g(grid[crossing[0] - 1]) < 0 <= g(grid[crossing[0]])):
@@ -95,8 +96,9 @@ def _interval(interval, kmax):
     return check.positive_number(kmax, "kmax")
 
 
-def window(*, k_pb, degree, window="hamming", sigma=0.0, power=1, interval="spectrum",
-           kmax=2.0, normalize=True):
+def window(
+    *, k_pb, degree, window="hamming", sigma=0.0, power=1, interval="spectrum", kmax=2.0, normalize=True
+):
     """A windowed Fourier-series low-pass design (section 5, eqs. 5.1-5.4).
 
     k_pb : pass-band frequency, in ``(0, kmax]``.
@@ -130,8 +132,15 @@ def window(*, k_pb, degree, window="hamming", sigma=0.0, power=1, interval="spec
         if dc == 0:
             raise ValueError("this design has f(0) = 0 and cannot be normalised")
         c = c / dc
-    return WindowDesign(c, kmax=ikmax, power=power, k_pb=k_pb, window=window, sigma=sigma,
-                        name=f"window({window}, k_pb={k_pb:g}, N={degree}, sigma={sigma:.4g})")
+    return WindowDesign(
+        c,
+        kmax=ikmax,
+        power=power,
+        k_pb=k_pb,
+        window=window,
+        sigma=sigma,
+        name=f"window({window}, k_pb={k_pb:g}, N={degree}, sigma={sigma:.4g})",
+    )
 
 
 def chebyshev(coeffs, *, kmax=2.0, power=1):
@@ -147,8 +156,7 @@ def _linear_design(window_kw, k_values, signs, constant, name):
     return ChebyshevDesign(c, kmax=parts[0].kmax, k_pb=None, name=name)
 
 
-def bandpass(*, k_low, k_high, degree, window="hamming", interval="spectrum", kmax=2.0,
-             normalize=True):
+def bandpass(*, k_low, k_high, degree, window="hamming", interval="spectrum", kmax=2.0, normalize=True):
     """Band-pass as the difference of two low-pass designs of one degree:
     ``f = lowpass(k_high) - lowpass(k_low)`` (section 5); ``f(0) = 0``
     exactly when normalised."""
@@ -157,8 +165,9 @@ def bandpass(*, k_low, k_high, degree, window="hamming", interval="spectrum", km
     if not k_low < k_high:
         raise ValueError(f"k_low = {k_low:g} must be below k_high = {k_high:g}")
     kw = dict(degree=degree, window=window, interval=interval, kmax=kmax, normalize=normalize)
-    return _linear_design(kw, (k_high, k_low), (1.0, -1.0), 0.0,
-                          f"bandpass({window}, [{k_low:g}, {k_high:g}], N={degree})")
+    return _linear_design(
+        kw, (k_high, k_low), (1.0, -1.0), 0.0, f"bandpass({window}, [{k_low:g}, {k_high:g}], N={degree})"
+    )
 
 
 def highpass(*, k_pb, degree, window="hamming", interval="spectrum", kmax=2.0, normalize=True):

@@ -56,7 +56,10 @@ def boundary_rules(boundary, count):
 
 
 def end_multiplicity_of(end_multiplicity):
-    if isinstance(end_multiplicity, bool) or not isinstance(end_multiplicity, (int, np.integer)) \
-            or end_multiplicity < 1:
+    if (
+        isinstance(end_multiplicity, bool)
+        or not isinstance(end_multiplicity, (int, np.integer))
+        or end_multiplicity < 1
+    ):
         raise ValueError(f"end_multiplicity must be an integer >= 1, got {end_multiplicity!r}")
     return int(end_multiplicity)

@@ -10,6 +10,7 @@ prime factors, never a zero padding that would change the period.
 Plans (twiddle tables) are made once per length and kept in a small cache;
 they are read-only, so the functions are thread-safe.
 """
+
 import functools
 import math
 
@@ -62,7 +63,7 @@ def _scale(norm, n, inverse):
 
 def _split(shape, axis):
     outer = math.prod(shape[:axis])
-    inner = math.prod(shape[axis + 1:])
+    inner = math.prod(shape[axis + 1 :])
     return outer, inner
 
 
@@ -83,16 +84,21 @@ def _c2c(x, axis, sign, norm):
     outer, inner = _split(a.shape, axis)
     w = p.work()
     scale = _scale(norm, n, sign > 0)
-    if a is x or not a.flags.writeable or (isinstance(x, np.ndarray)
-                                             and np.may_share_memory(a, x)):
+    if a is x or not a.flags.writeable or (isinstance(x, np.ndarray) and np.may_share_memory(a, x)):
         # out of place: the input is the caller's array (or a view of it)
         out = np.empty_like(a)
-        check(lib.ps_fft_c2c_out(p.ptr, outer, inner, n * inner, inner, 1, dptr(a),
-                                  dptr(out), sign, scale, dptr(w), w.nbytes), "fft")
+        check(
+            lib.ps_fft_c2c_out(
+                p.ptr, outer, inner, n * inner, inner, 1, dptr(a), dptr(out), sign, scale, dptr(w), w.nbytes
+            ),
+            "fft",
+        )
         return out
     # a is a fresh conversion of x: transform it in place
-    check(lib.ps_fft_c2c(p.ptr, outer, inner, n * inner, inner, 1, dptr(a), sign,
-                          scale, dptr(w), w.nbytes), "fft")
+    check(
+        lib.ps_fft_c2c(p.ptr, outer, inner, n * inner, inner, 1, dptr(a), sign, scale, dptr(w), w.nbytes),
+        "fft",
+    )
     return a
 
 
@@ -125,9 +131,25 @@ def rfft(x, axis=-1, norm="backward"):
     outer, inner = _split(a.shape, axis)
     w = p.work()
     m = n // 2 + 1
-    check(lib.ps_fft_r2c(p.ptr, outer, inner, n * inner, inner, 1, dptr(a),
-                          m * inner, inner, 1, dptr(out), _scale(norm, n, False),
-                          dptr(w), w.nbytes), "rfft")
+    check(
+        lib.ps_fft_r2c(
+            p.ptr,
+            outer,
+            inner,
+            n * inner,
+            inner,
+            1,
+            dptr(a),
+            m * inner,
+            inner,
+            1,
+            dptr(out),
+            _scale(norm, n, False),
+            dptr(w),
+            w.nbytes,
+        ),
+        "rfft",
+    )
     return out
 
 
@@ -143,12 +165,10 @@ def irfft(x, n=None, axis=-1, norm="backward"):
         n = 2 * (m - 1)
     n = int(n)
     if n < 1:
-        raise ValueError(f"irfft needs an output length n >= 1 (got n={n} from "
-                         f"{m} coefficients)")
+        raise ValueError(f"irfft needs an output length n >= 1 (got n={n} from {m} coefficients)")
     need = n // 2 + 1
     if m < need:
-        raise ValueError(f"irfft of length {n} needs {need} coefficients along axis "
-                         f"{axis}, got {m}")
+        raise ValueError(f"irfft of length {n} needs {need} coefficients along axis {axis}, got {m}")
     if m > need:
         a = np.ascontiguousarray(np.take(a, np.arange(need), axis=axis))
     shape = list(a.shape)
@@ -159,9 +179,25 @@ def irfft(x, n=None, axis=-1, norm="backward"):
     p = plan(n, real=True)
     outer, inner = _split(shape, axis)
     w = p.work()
-    check(lib.ps_fft_c2r(p.ptr, outer, inner, need * inner, inner, 1, dptr(a),
-                          n * inner, inner, 1, dptr(out), _scale(norm, n, True),
-                          dptr(w), w.nbytes), "irfft")
+    check(
+        lib.ps_fft_c2r(
+            p.ptr,
+            outer,
+            inner,
+            need * inner,
+            inner,
+            1,
+            dptr(a),
+            n * inner,
+            inner,
+            1,
+            dptr(out),
+            _scale(norm, n, True),
+            dptr(w),
+            w.nbytes,
+        ),
+        "irfft",
+    )
     return out
 
 
@@ -169,8 +205,7 @@ def _axes(a, axes):
     nd = np.ndim(a)
     if axes is None:
         return tuple(range(nd))
-    return tuple(int(ax) % nd if -nd <= int(ax) < nd else _axis(np.asarray(a), int(ax))
-                 for ax in axes)
+    return tuple(int(ax) % nd if -nd <= int(ax) < nd else _axis(np.asarray(a), int(ax)) for ax in axes)
 
 
 def fftn(x, axes=None, norm="backward"):

@@ -1,11 +1,23 @@
 """Grid surfaces to and from triangle meshes (pymeshlab), so spline results
 can be saved, viewed in MeshLab and compared with mesh filters."""
+
 from collections import namedtuple
 
 import numpy as np
 
-__all__ = ["grid_faces", "heightfield_to_mesh", "parametric_to_mesh", "RangeCamera",
-           "RangeGrid", "read_ply_camera", "rangemap_grid", "load_rangemap", "fill_missing"]
+from .._core.optional import require
+
+__all__ = [
+    "grid_faces",
+    "heightfield_to_mesh",
+    "parametric_to_mesh",
+    "RangeCamera",
+    "RangeGrid",
+    "read_ply_camera",
+    "rangemap_grid",
+    "load_rangemap",
+    "fill_missing",
+]
 
 
 def grid_faces(rows, cols, *, wrap_u=False, wrap_v=False):
@@ -22,14 +34,14 @@ def grid_faces(rows, cols, *, wrap_u=False, wrap_v=False):
     i1, j1 = (i + 1) % rows, (j + 1) % cols
     v00, v01 = i * cols + j, i * cols + j1
     v10, v11 = i1 * cols + j, i1 * cols + j1
-    return np.vstack([np.column_stack([v00, v10, v11]),
-                      np.column_stack([v00, v11, v01])]).astype(np.int32)
+    return np.vstack([np.column_stack([v00, v10, v11]), np.column_stack([v00, v11, v01])]).astype(np.int32)
 
 
 def heightfield_to_mesh(z, *, x=None, y=None):
     """A pymeshlab.Mesh of the height field ``z`` (rows, cols), vertices at
     (x[j], y[i], z[i, j]) (default x = column index, y = row index)."""
-    import pymeshlab
+    pymeshlab = require("pymeshlab", "meshlab")
+
     z = np.asarray(z, dtype=np.float64)
     if z.ndim != 2:
         raise ValueError(f"a height field is a 2-D array, got shape {z.shape}")
@@ -45,13 +57,13 @@ def heightfield_to_mesh(z, *, x=None, y=None):
 
 def parametric_to_mesh(xyz, *, wrap_u=False):
     """A pymeshlab.Mesh of a parametric grid surface ``xyz`` (U, V, 3)."""
-    import pymeshlab
+    pymeshlab = require("pymeshlab", "meshlab")
+
     xyz = np.asarray(xyz, dtype=np.float64)
     if xyz.ndim != 3 or xyz.shape[2] != 3:
         raise ValueError(f"a parametric grid is (U, V, 3), got shape {xyz.shape}")
     rows, cols, _ = xyz.shape
-    return pymeshlab.Mesh(vertex_matrix=xyz.reshape(-1, 3),
-                          face_matrix=grid_faces(rows, cols, wrap_u=wrap_u))
+    return pymeshlab.Mesh(vertex_matrix=xyz.reshape(-1, 3), face_matrix=grid_faces(rows, cols, wrap_u=wrap_u))
 
 
 # ------------------------------------------------------------ range maps
@@ -76,10 +88,24 @@ focal       focal length;  pixel_size  (2,) pixel size, same unit as focal;
 center      (2,) image centre in pixels;  viewport  (2,) image size (cols, rows).
 """
 
-_PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2",
-              "int16": "i2", "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4",
-              "uint": "u4", "uint32": "u4", "float": "f4", "float32": "f4",
-              "double": "f8", "float64": "f8"}
+_PLY_TYPES = {
+    "char": "i1",
+    "int8": "i1",
+    "uchar": "u1",
+    "uint8": "u1",
+    "short": "i2",
+    "int16": "i2",
+    "ushort": "u2",
+    "uint16": "u2",
+    "int": "i4",
+    "int32": "i4",
+    "uint": "u4",
+    "uint32": "u4",
+    "float": "f4",
+    "float32": "f4",
+    "double": "f8",
+    "float64": "f8",
+}
 
 
 def read_ply_camera(path):
@@ -129,10 +155,18 @@ def read_ply_camera(path):
     g = lambda *keys: np.array([values.get(k, 0.0) for k in keys])  # noqa: E731
     return RangeCamera(
         viewpoint=g("view_px", "view_py", "view_pz"),
-        axes=np.vstack([g("x_axisx", "x_axisy", "x_axisz"), g("y_axisx", "y_axisy", "y_axisz"),
-                        g("z_axisx", "z_axisy", "z_axisz")]),
-        focal=float(values.get("focal", 0.0)), pixel_size=g("scalex", "scaley"),
-        center=g("centerx", "centery"), viewport=g("viewportx", "viewporty").astype(int))
+        axes=np.vstack(
+            [
+                g("x_axisx", "x_axisy", "x_axisz"),
+                g("y_axisx", "y_axisy", "y_axisz"),
+                g("z_axisx", "z_axisy", "z_axisz"),
+            ]
+        ),
+        focal=float(values.get("focal", 0.0)),
+        pixel_size=g("scalex", "scaley"),
+        center=g("centerx", "centery"),
+        viewport=g("viewportx", "viewporty").astype(int),
+    )
 
 
 def _adjacent_steps(u, v):
@@ -152,6 +186,7 @@ def _image_coords(points, camera):
         u, v = points[:, 0].copy(), points[:, 1].copy()
     else:
         from scipy.optimize import minimize_scalar
+
         c = (points - camera.viewpoint) @ np.asarray(camera.axes).T
         if np.median(c[:, 2]) < 0:
             c[:, 2] = -c[:, 2]
@@ -173,13 +208,16 @@ def _image_coords(points, camera):
             s = _adjacent_steps(*proj(d))
             return s.std() / s.mean() if s.size > 8 else np.inf
 
-        d = minimize_scalar(spread, bounds=(-0.9 * zmin, 0.9 * zmin), method="bounded",
-                            options={"xatol": 1e-9 * zmin}).x
+        d = minimize_scalar(
+            spread, bounds=(-0.9 * zmin, 0.9 * zmin), method="bounded", options={"xatol": 1e-9 * zmin}
+        ).x
         u, v = proj(d)
     steps = _adjacent_steps(u, v)
     if steps.size < 8:
-        raise ValueError("cannot find neighbouring grid samples in the vertex order; "
-                         "is this a range map (vertices in scan-line order)?")
+        raise ValueError(
+            "cannot find neighbouring grid samples in the vertex order; "
+            "is this a range map (vertices in scan-line order)?"
+        )
     s = np.median(steps)
     return u / s, v / s
 
@@ -200,6 +238,7 @@ def fill_missing(values, mask):
     frequency energy to a spectrum.  Valid cells are returned unchanged."""
     import scipy.sparse as sp
     from scipy.sparse.linalg import spsolve
+
     values = np.array(values, dtype=np.float64)
     mask = np.asarray(mask, dtype=bool)
     if mask.shape != values.shape[:2]:
@@ -220,7 +259,7 @@ def fill_missing(values, mask):
     for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)):
         src = (slice(max(0, -di), rows - max(0, di)), slice(max(0, -dj), cols - max(0, dj)))
         dst = (slice(max(0, di), rows - max(0, -di)), slice(max(0, dj), cols - max(0, -dj)))
-        a, b = num[src], num[dst]          # a cell and its neighbour
+        a, b = num[src], num[dst]  # a cell and its neighbour
         m = a >= 0
         deg_add = np.bincount(a[m], minlength=nm)
         deg += deg_add
@@ -230,9 +269,13 @@ def fill_missing(values, mask):
         ii.append(a[unk])
         jj.append(b[unk])
         vv.append(-np.ones(int(unk.sum())))
-    A = sp.csr_matrix((np.concatenate(vv + [deg]),
-                       (np.concatenate(ii + [np.arange(nm)]),
-                        np.concatenate(jj + [np.arange(nm)]))), shape=(nm, nm))
+    A = sp.csr_matrix(
+        (
+            np.concatenate(vv + [deg]),
+            (np.concatenate(ii + [np.arange(nm)]), np.concatenate(jj + [np.arange(nm)])),
+        ),
+        shape=(nm, nm),
+    )
     sol = spsolve(A.tocsc(), rhs)
     flat[miss] = sol.reshape(nm, -1)
     return flat.reshape(values.shape)
@@ -293,11 +336,11 @@ class RangeGrid:
         (rows, cols, 3) grid such as a spline fit; default the scan's own),
         vertices in the source order.  ``faces="source"`` keeps the source
         mesh's triangles (when known), ``"grid"`` uses ``faces``."""
-        import pymeshlab
+        pymeshlab = require("pymeshlab", "meshlab")
+
         if faces not in ("source", "grid"):
             raise ValueError(f"faces must be 'source' or 'grid', got {faces!r}")
-        f = self.source_faces if faces == "source" and self.source_faces is not None \
-            else self.faces()
+        f = self.source_faces if faces == "source" and self.source_faces is not None else self.faces()
         return pymeshlab.Mesh(vertex_matrix=self.vertices(xyz), face_matrix=f)
 
 
@@ -336,9 +379,11 @@ def rangemap_grid(mesh, *, camera=None, fill=True, tol=0.3):
     row, rv = _lattice(v)
     residual = max(ru, rv)
     if residual > tol:
-        raise ValueError(f"the vertices are not on a regular grid: a vertex lies "
-                         f"{residual:.2f} spacings from the nearest lattice point (tol={tol})")
-    if row[0] > row[-1]:        # rows follow the vertex order
+        raise ValueError(
+            f"the vertices are not on a regular grid: a vertex lies "
+            f"{residual:.2f} spacings from the nearest lattice point (tol={tol})"
+        )
+    if row[0] > row[-1]:  # rows follow the vertex order
         row = -row
     r0, c0 = int(row.min()), int(col.min())
     row, col = row - r0, col - c0
@@ -359,7 +404,8 @@ def rangemap_grid(mesh, *, camera=None, fill=True, tol=0.3):
 def load_rangemap(path, *, camera=None, fill=True, tol=0.3):
     """``rangemap_grid`` of a mesh file (the PLY camera is used if the
     file has one and ``camera`` is not given)."""
-    import pymeshlab
+    pymeshlab = require("pymeshlab", "meshlab")
+
     path = str(path)
     if camera is None and path.lower().endswith(".ply"):
         camera = read_ply_camera(path)

@@ -1,4 +1,5 @@
 """Error norms of section 5.1 of *Wiener Splines*."""
+
 import numpy as np
 
 __all__ = ["snr_db", "l2_error", "linf_error"]

@@ -26,8 +26,9 @@ Boundaries (per axis, or one for all axes):
 Spline axes are the first ``len(axes)`` axes for evaluation; trailing axes
 are channels (coordinates, colours).
 """
-from fractions import Fraction
+
 import math
+from fractions import Fraction
 
 import numpy as np
 
@@ -43,8 +44,16 @@ from .args import (
 from .fft import plan as _fft_plan
 
 __all__ = [
-    "BOUNDARIES", "samples", "symbol", "condition_number", "poles", "interpolate",
-    "evaluate", "evaluate_grid", "resample", "knot_values",
+    "BOUNDARIES",
+    "samples",
+    "symbol",
+    "condition_number",
+    "poles",
+    "interpolate",
+    "evaluate",
+    "evaluate_grid",
+    "resample",
+    "knot_values",
 ]
 
 METHODS = ("fft", "recursive")
@@ -52,10 +61,11 @@ _CODE = {"periodic": lib.PS_SPLINE_PERIODIC, "mirror": lib.PS_SPLINE_MIRROR}
 
 
 def _split(shape, axis):
-    return math.prod(shape[:axis]), shape[axis], math.prod(shape[axis + 1:])
+    return math.prod(shape[:axis]), shape[axis], math.prod(shape[axis + 1 :])
 
 
 # ---------------------------------------------------------------- the symbol
+
 
 def samples(degree):
     """Exact samples ``beta^n(k)``, ``k = 0 .. degree//2``, as Fractions."""
@@ -96,22 +106,22 @@ def poles(degree):
 
 # -------------------------------------------------------------- prefilters
 
+
 def _prefilter_axis(a, axis, degree, rule, method):
     """In place on C-contiguous a, rule in ("periodic", "mirror")."""
     outer, n, inner = _split(a.shape, axis)
     if n < degree + 1:
-        raise ValueError(f"axis {axis} has {n} samples, too short for degree {degree} "
-                         f"(needs at least {degree + 1})")
+        raise ValueError(
+            f"axis {axis} has {n} samples, too short for degree {degree} (needs at least {degree + 1})"
+        )
     if method == "recursive" or degree == 1:
-        check(lib.ps_bspline_prefilter(degree, _CODE[rule], outer, n, inner, dptr(a)),
-               "interpolate")
+        check(lib.ps_bspline_prefilter(degree, _CODE[rule], outer, n, inner, dptr(a)), "interpolate")
         return a
     if rule == "mirror":
         # whole-sample symmetric extension to period 2n - 2, periodic, crop
         if n == 1:
             return a
-        ext = np.concatenate([a, np.flip(np.take(a, np.arange(1, n - 1), axis=axis), axis)],
-                             axis=axis)
+        ext = np.concatenate([a, np.flip(np.take(a, np.arange(1, n - 1), axis=axis), axis)], axis=axis)
         ext = np.ascontiguousarray(ext)
         _prefilter_axis(ext, axis, degree, "periodic", "fft")
         a[...] = np.take(ext, np.arange(n), axis=axis)
@@ -119,8 +129,7 @@ def _prefilter_axis(a, axis, degree, rule, method):
     p = _fft_plan(n, real=True)
     ws = int(lib.ps_bspline_prefilter_fft_work_size(p.ptr))  # bytes
     w = np.empty(max(-(-ws // 8), 1))
-    check(lib.ps_bspline_prefilter_fft(p.ptr, degree, outer, inner, dptr(a), dptr(w), ws),
-           "interpolate")
+    check(lib.ps_bspline_prefilter_fft(p.ptr, degree, outer, inner, dptr(a), dptr(w), ws), "interpolate")
     return a
 
 
@@ -133,8 +142,7 @@ def _pad_open(a, axis, m):
     return np.ascontiguousarray(np.concatenate([first, a, last], axis=axis))
 
 
-def interpolate(data, *, degree=3, boundary="periodic", end_multiplicity=1, axes=None,
-                method="fft"):
+def interpolate(data, *, degree=3, boundary="periodic", end_multiplicity=1, axes=None, method="fft"):
     """Coefficients (control points) of the interpolating cardinal spline.
 
     data : array; the spline runs along ``axes`` (default: all axes), the
@@ -152,13 +160,15 @@ def interpolate(data, *, degree=3, boundary="periodic", end_multiplicity=1, axes
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; accepted: {', '.join(METHODS)}")
     m = end_multiplicity_of(end_multiplicity)
-    a = real_array(data, check_finite=False)   # the C kernels check (PS_ENONFINITE)
+    a = real_array(data, check_finite=False)  # the C kernels check (PS_ENONFINITE)
     axes = axes_of(a.ndim, axes)
     rules = boundary_rules(boundary, len(axes))
     for ax, rule in zip(axes, rules):
         if a.shape[ax] < degree + 1:
-            raise ValueError(f"axis {ax} has {a.shape[ax]} samples, too short for degree "
-                             f"{degree} (needs at least {degree + 1})")
+            raise ValueError(
+                f"axis {ax} has {a.shape[ax]} samples, too short for degree "
+                f"{degree} (needs at least {degree + 1})"
+            )
         if rule == "open":
             a = _pad_open(a, ax, m)
             rule = "periodic"
@@ -168,6 +178,7 @@ def interpolate(data, *, degree=3, boundary="periodic", end_multiplicity=1, axes
 
 # --------------------------------------------------------------- evaluation
 
+
 def _eval_rules(coeffs_shape, ndim, degree, boundary, end_multiplicity):
     rules = boundary_rules(boundary, ndim)
     m = end_multiplicity_of(end_multiplicity)
@@ -176,14 +187,18 @@ def _eval_rules(coeffs_shape, ndim, degree, boundary, end_multiplicity):
         n = coeffs_shape[d]
         if rule == "open":
             if n - 2 * (m - 1) < degree + 1:
-                raise ValueError(f"axis {d}: {n} coefficients are too few for an open "
-                                 f"spline of degree {degree} with end_multiplicity {m}")
+                raise ValueError(
+                    f"axis {d}: {n} coefficients are too few for an open "
+                    f"spline of degree {degree} with end_multiplicity {m}"
+                )
             shifts.append(float(m - 1))
             codes.append(lib.PS_SPLINE_PERIODIC)
         else:
             if n < degree + 1:
-                raise ValueError(f"axis {d} has {n} coefficients, too short for degree "
-                                 f"{degree} (needs at least {degree + 1})")
+                raise ValueError(
+                    f"axis {d} has {n} coefficients, too short for degree "
+                    f"{degree} (needs at least {degree + 1})"
+                )
             shifts.append(0.0)
             codes.append(_CODE[rule])
     return rules, shifts, codes
@@ -209,8 +224,10 @@ def evaluate(coeffs, params, *, degree=3, boundary="periodic", end_multiplicity=
         raise ValueError("params contain NaN or infinite values")
     ndim = u.shape[1]
     if not 1 <= ndim <= min(4, c.ndim):
-        raise ValueError(f"params give {ndim} coordinates per point; coeffs have {c.ndim} "
-                         "axes (1 to 4 spline axes are supported)")
+        raise ValueError(
+            f"params give {ndim} coordinates per point; coeffs have {c.ndim} "
+            "axes (1 to 4 spline axes are supported)"
+        )
     _, shifts, codes = _eval_rules(c.shape, ndim, degree, boundary, end_multiplicity)
     u = np.ascontiguousarray(u + np.array(shifts))
     chan = c.shape[ndim:]
@@ -218,8 +235,10 @@ def evaluate(coeffs, params, *, degree=3, boundary="periodic", end_multiplicity=
     out = np.empty((u.shape[0], nchan))
     shape = ffi.new("int64_t[]", list(c.shape[:ndim]))
     bcodes = ffi.new("int[]", codes)
-    check(lib.ps_bspline_evaluate(degree, bcodes, ndim, shape, nchan, dptr(c), u.shape[0],
-                                   dptr(u), dptr(out)), "evaluate")
+    check(
+        lib.ps_bspline_evaluate(degree, bcodes, ndim, shape, nchan, dptr(c), u.shape[0], dptr(u), dptr(out)),
+        "evaluate",
+    )
     return out.reshape((u.shape[0],) + chan)
 
 
@@ -242,8 +261,10 @@ def evaluate_grid(coeffs, grids, *, degree=3, boundary="periodic", end_multiplic
         shape = list(c.shape)
         shape[d] = g.size
         out = np.empty(shape)
-        check(lib.ps_bspline_eval_axis(degree, codes[d], outer, n, inner, dptr(c), g.size,
-                                        dptr(g), dptr(out)), "evaluate_grid")
+        check(
+            lib.ps_bspline_eval_axis(degree, codes[d], outer, n, inner, dptr(c), g.size, dptr(g), dptr(out)),
+            "evaluate_grid",
+        )
         c = out
     return c
 
@@ -270,8 +291,7 @@ def resample(coeffs, shape, *, degree=3, boundary="periodic", end_multiplicity=1
             grids.append(np.arange(size) * (n / size))
         else:
             grids.append(np.linspace(0.0, n - 1.0, size))
-    return evaluate_grid(c, grids, degree=degree, boundary=rules,
-                         end_multiplicity=end_multiplicity)
+    return evaluate_grid(c, grids, degree=degree, boundary=rules, end_multiplicity=end_multiplicity)
 
 
 def knot_values(coeffs, *, degree=3, boundary="periodic", end_multiplicity=1, ndim=None):
@@ -282,5 +302,4 @@ def knot_values(coeffs, *, degree=3, boundary="periodic", end_multiplicity=1, nd
     rules = boundary_rules(boundary, ndim)
     m = end_multiplicity_of(end_multiplicity)
     grids = [np.arange(_data_length(c.shape[d], rules[d], m), dtype=float) for d in range(ndim)]
-    return evaluate_grid(c, grids, degree=degree, boundary=rules,
-                         end_multiplicity=end_multiplicity)
+    return evaluate_grid(c, grids, degree=degree, boundary=rules, end_multiplicity=end_multiplicity)

@@ -15,8 +15,9 @@ spectrum is averaged first (``smoothing="radial"`` over rings of equal
 frequency magnitude, ``"box"`` over neighbouring bins, ``"none"`` for the
 paper's raw gain), which brings the result close to the best ideal low-pass.
 """
-from collections import namedtuple
+
 import math
+from collections import namedtuple
 
 import numpy as np
 from scipy import ndimage
@@ -52,8 +53,8 @@ def _prepare(data, axes, boundary, default):
             raise ValueError(f"axis {ax} has {a.shape[ax]} sample(s); need at least 2")
     # spline axes first, channels flattened last
     moved = np.moveaxis(a, axes, range(len(axes)))
-    sshape = moved.shape[:len(axes)]
-    chans = moved.shape[len(axes):]
+    sshape = moved.shape[: len(axes)]
+    chans = moved.shape[len(axes) :]
     flat = moved.reshape(sshape + (math.prod(chans),))
     return a, axes, rules, flat, sshape, chans
 
@@ -97,8 +98,7 @@ def _smooth(power, rho, mode, shape, width):
     return (sums / np.maximum(counts, 1))[ring].reshape(power.shape)
 
 
-def noise_spectrum(power, shape, *, noise="regression", rho_fit=0.3, knot_spacing=None,
-                   rules=None):
+def noise_spectrum(power, shape, *, noise="regression", rho_fit=0.3, knot_spacing=None, rules=None):
     """Noise power N(f) on the FFT grid of ``shape`` from the normalised
     power spectrum ``power`` (|F|^2 / number of samples, so white noise of
     variance s^2 has N = s^2).
@@ -141,31 +141,43 @@ def noise_spectrum(power, shape, *, noise="regression", rho_fit=0.3, knot_spacin
             return np.maximum(level, 0.0)
         if noise == "zeros":
             if knot_spacing is None or int(knot_spacing) < 2:
-                raise ValueError("noise='zeros' needs knot_spacing, an integer >= 2 "
-                                 "(samples per knot)")
+                raise ValueError("noise='zeros' needs knot_spacing, an integer >= 2 (samples per knot)")
             if rules is not None and any(r != "periodic" for r in rules):
-                raise ValueError("noise='zeros' needs periodic axes: truncation cancels the "
-                                 "zero crossings (section 4.3); use noise='regression'")
+                raise ValueError(
+                    "noise='zeros' needs periodic axes: truncation cancels the "
+                    "zero crossings (section 4.3); use noise='regression'"
+                )
             r = int(knot_spacing)
             mask = np.zeros(shape, dtype=bool)
             for d, n in enumerate(shape):
                 if n % r:
-                    raise ValueError(f"axis of length {n} is not a multiple of "
-                                     f"knot_spacing={r}")
+                    raise ValueError(f"axis of length {n} is not a multiple of knot_spacing={r}")
                 p = np.arange(n)
                 hit = (p % (n // r) == 0) & (p != 0)
                 mask |= hit.reshape((-1,) + (1,) * (len(shape) - d - 1))
             return np.full(shape, power[mask].mean())
-        raise ValueError(f"unknown noise estimate {noise!r}; accepted: "
-                         f"{', '.join(NOISE_MODES)} or a float standard deviation")
+        raise ValueError(
+            f"unknown noise estimate {noise!r}; accepted: "
+            f"{', '.join(NOISE_MODES)} or a float standard deviation"
+        )
     sigma = float(noise)
     if not np.isfinite(sigma) or sigma < 0:
         raise ValueError(f"a known noise level must be a finite float >= 0, got {noise!r}")
     return np.full(shape, sigma * sigma)
 
 
-def fit(data, *, degree=3, noise="regression", boundary="mirror", axes=None,
-           smoothing="auto", width=2, rho_fit=0.3, knot_spacing=None):
+def fit(
+    data,
+    *,
+    degree=3,
+    noise="regression",
+    boundary="mirror",
+    axes=None,
+    smoothing="auto",
+    width=2,
+    rho_fit=0.3,
+    knot_spacing=None,
+):
     """Least-squares spline fit by Wiener filtering (eqs. 29-36).
 
     data : samples on a regular grid; the spline runs along ``axes`` (default
@@ -197,9 +209,10 @@ def fit(data, *, degree=3, noise="regression", boundary="mirror", axes=None,
         x = _extend(flat[..., c], rules)
         ext_shape = x.shape
         F = _fft.fftn(x)
-        power = (F.real ** 2 + F.imag ** 2) / x.size
-        N = noise_spectrum(power, ext_shape, noise=noise, rho_fit=rho_fit,
-                           knot_spacing=knot_spacing, rules=rules)
+        power = (F.real**2 + F.imag**2) / x.size
+        N = noise_spectrum(
+            power, ext_shape, noise=noise, rho_fit=rho_fit, knot_spacing=knot_spacing, rules=rules
+        )
         rho = _radius(ext_shape)
         P = _smooth(power, rho, smoothing, ext_shape, width)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -213,8 +226,7 @@ def fit(data, *, degree=3, noise="regression", boundary="mirror", axes=None,
     out_c = np.moveaxis(coeffs.reshape(sshape + chans), range(nd), axes)
     out_f = np.moveaxis(fitted.reshape(sshape + chans), range(nd), axes)
     noise_out = sigmas[0] if not chans else np.array(sigmas).reshape(chans)
-    return WienerFit(np.ascontiguousarray(out_c), np.ascontiguousarray(out_f), noise_out, gain,
-                     rules)
+    return WienerFit(np.ascontiguousarray(out_c), np.ascontiguousarray(out_f), noise_out, gain, rules)
 
 
 def ideal_lowpass(data, *, cutoff, degree=3, boundary="mirror", axes=None, fitted=False):
@@ -248,7 +260,10 @@ def __getattr__(name):
     if name in renamed:
         import warnings
 
-        warnings.warn(f"pysmooth.grids.wiener.{name} is deprecated; use "
-                      f"pysmooth.grids.wiener.{renamed[name]}", DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            f"pysmooth.grids.wiener.{name} is deprecated; use pysmooth.grids.wiener.{renamed[name]}",
+            DeprecationWarning,
+            stacklevel=2,
+        )
         return globals()[renamed[name]]
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

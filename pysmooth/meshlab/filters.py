@@ -3,7 +3,7 @@
 Each filter takes a ``pymeshlab.MeshSet`` and works on its current mesh the
 way MeshLab's own filters do, with names in pymeshlab's style::
 
-    import pymeshlab
+    pymeshlab = require("pymeshlab", "meshlab")
     from pysmooth import meshlab as psm
 
     ms = pymeshlab.MeshSet()
@@ -39,26 +39,34 @@ New values reach MeshLab exactly (see ``pysmooth.meshlab.layers``).
 ``filter_list`` and ``filter_parameter_values`` work like
 pymeshlab's ``filter_list`` / ``MeshSet.filter_parameter_values``.
 """
+
 import inspect
 
 import numpy as np
 
 from .. import design as _design
+from .._core.optional import require
 from ..apply import filter as _apply
-from .layers import SIGNALS
-from .layers import fixed_mask, mesh_operator, read_signal, write_signal
+from .layers import SIGNALS, fixed_mask, mesh_operator, read_signal, write_signal
 
 __all__ = [
-    "apply_coord_lambda_mu_smoothing", "apply_coord_chebyshev_smoothing",
-    "apply_color_lambda_mu_smoothing_per_vertex", "apply_color_chebyshev_smoothing_per_vertex",
-    "apply_scalar_lambda_mu_smoothing_per_vertex", "apply_scalar_chebyshev_smoothing_per_vertex",
+    "apply_coord_lambda_mu_smoothing",
+    "apply_coord_chebyshev_smoothing",
+    "apply_color_lambda_mu_smoothing_per_vertex",
+    "apply_color_chebyshev_smoothing_per_vertex",
+    "apply_scalar_lambda_mu_smoothing_per_vertex",
+    "apply_scalar_chebyshev_smoothing_per_vertex",
     "apply_coord_spectral_denoising",
-    "apply_design", "filter_list", "filter_parameter_values", "print_filter_parameter_list",
+    "apply_design",
+    "filter_list",
+    "filter_parameter_values",
+    "print_filter_parameter_list",
 ]
+
 
 # ------------------------------------------------------------------ helpers
 def _check_meshset(ms):
-    import pymeshlab
+    pymeshlab = require("pymeshlab", "meshlab")
 
     if not isinstance(ms, pymeshlab.MeshSet):
         raise TypeError(f"ms must be a pymeshlab.MeshSet, got {type(ms).__name__}")
@@ -83,8 +91,21 @@ def _kmax_for(L, kmax):
     return kmax
 
 
-def _run(ms, signal, make_design, *, weights, boundary, selected, fixed, inplace, progress,
-         label, kmax=None, transform=None):
+def _run(
+    ms,
+    signal,
+    make_design,
+    *,
+    weights,
+    boundary,
+    selected,
+    fixed,
+    inplace,
+    progress,
+    label,
+    kmax=None,
+    transform=None,
+):
     """The common body: design (validated first), copy layer, operator,
     filter, write back, label.  ``transform(L, X) -> Y`` replaces the fixed
     design for filters whose gain depends on the signal (make_design None)."""
@@ -130,21 +151,33 @@ def _run(ms, signal, make_design, *, weights, boundary, selected, fixed, inplace
             ms.delete_current_mesh()
             ms.set_current_mesh(source_id)
         raise
-    return {"layer_id": layer, "design": design,
-            "degree": design.degree if design is not None else None,
-            "k_pb": getattr(design, "k_pb", None)}
+    return {
+        "layer_id": layer,
+        "design": design,
+        "degree": design.degree if design is not None else None,
+        "k_pb": getattr(design, "k_pb", None),
+    }
 
 
 def _lambda_mu(lam, mu, stepsmoothnum):
     def make(_kmax):
         return _design.taubin(lam=lam, mu=mu, steps=stepsmoothnum)
+
     return make
 
 
 def _chebyshev(k_pb, degree, window, sigma, power, interval):
     def make(kmax):
-        return _design.window(k_pb=k_pb, degree=degree, window=window, sigma=sigma, power=power,
-                              interval=interval, kmax=2.0 if kmax is None else kmax)
+        return _design.window(
+            k_pb=k_pb,
+            degree=degree,
+            window=window,
+            sigma=sigma,
+            power=power,
+            interval=interval,
+            kmax=2.0 if kmax is None else kmax,
+        )
+
     return make
 
 
@@ -173,9 +206,18 @@ _COMMON_DOC = """
 
 
 # ------------------------------------------------------------------ filters
-def apply_coord_lambda_mu_smoothing(ms, lam=0.5, mu=-0.53, stepsmoothnum=10, boundary="meshlab",
-                                    weights="uniform", selected=False, fixed=None, inplace=False,
-                                    progress=None):
+def apply_coord_lambda_mu_smoothing(
+    ms,
+    lam=0.5,
+    mu=-0.53,
+    stepsmoothnum=10,
+    boundary="meshlab",
+    weights="uniform",
+    selected=False,
+    fixed=None,
+    inplace=False,
+    progress=None,
+):
     """Lambda|mu (Taubin) smoothing of the vertex coordinates.
 
     Applies ``((1 - lam k)(1 - mu k))^stepsmoothnum`` of the mesh Laplacian
@@ -198,9 +240,18 @@ def apply_coord_lambda_mu_smoothing(ms, lam=0.5, mu=-0.53, stepsmoothnum=10, bou
         and its boundary neighbours; uniform weights only), "graph" (plain
         neighbourhoods) or "fixed" (boundary vertices do not move).
     {common}"""
-    return _run(ms, "coord", _lambda_mu(lam, mu, stepsmoothnum), weights=weights, boundary=boundary,
-                selected=selected, fixed=fixed, inplace=inplace, progress=progress,
-                label=_lm_label(lam, mu, stepsmoothnum))
+    return _run(
+        ms,
+        "coord",
+        _lambda_mu(lam, mu, stepsmoothnum),
+        weights=weights,
+        boundary=boundary,
+        selected=selected,
+        fixed=fixed,
+        inplace=inplace,
+        progress=progress,
+        label=_lm_label(lam, mu, stepsmoothnum),
+    )
 
 
 _LM_DOC = """
@@ -239,10 +290,22 @@ _CHEB_DOC = """
 """
 
 
-def apply_coord_chebyshev_smoothing(ms, k_pb=0.1, degree=20, window="hamming", sigma="auto", power=1,
-                                    interval="spectrum", kmax="auto", boundary="graph",
-                                    weights="uniform", selected=False, fixed=None, inplace=False,
-                                    progress=None):
+def apply_coord_chebyshev_smoothing(
+    ms,
+    k_pb=0.1,
+    degree=20,
+    window="hamming",
+    sigma="auto",
+    power=1,
+    interval="spectrum",
+    kmax="auto",
+    boundary="graph",
+    weights="uniform",
+    selected=False,
+    fixed=None,
+    inplace=False,
+    progress=None,
+):
     """Windowed Chebyshev low-pass smoothing of the vertex coordinates.
 
     Applies the windowed Fourier-series design of the paper's section 5
@@ -251,15 +314,33 @@ def apply_coord_chebyshev_smoothing(ms, k_pb=0.1, degree=20, window="hamming", s
 
     Parameters
     ----------{cheb}{common}"""
-    return _run(ms, "coord", _chebyshev(k_pb, degree, window, sigma, power, interval),
-                weights=weights, boundary=boundary, selected=selected, fixed=fixed,
-                inplace=inplace, progress=progress, kmax=kmax,
-                label=_cheb_label(k_pb, degree, window, sigma, power))
+    return _run(
+        ms,
+        "coord",
+        _chebyshev(k_pb, degree, window, sigma, power, interval),
+        weights=weights,
+        boundary=boundary,
+        selected=selected,
+        fixed=fixed,
+        inplace=inplace,
+        progress=progress,
+        kmax=kmax,
+        label=_cheb_label(k_pb, degree, window, sigma, power),
+    )
 
 
-def apply_color_lambda_mu_smoothing_per_vertex(ms, lam=0.5, mu=-0.53, stepsmoothnum=10,
-                                               boundary="graph", weights="uniform", selected=False,
-                                               fixed=None, inplace=False, progress=None):
+def apply_color_lambda_mu_smoothing_per_vertex(
+    ms,
+    lam=0.5,
+    mu=-0.53,
+    stepsmoothnum=10,
+    boundary="graph",
+    weights="uniform",
+    selected=False,
+    fixed=None,
+    inplace=False,
+    progress=None,
+):
     """Lambda|mu smoothing of the per-vertex colour (RGBA, all four channels).
 
     The same filter as ``apply_coord_lambda_mu_smoothing`` applied to
@@ -269,16 +350,36 @@ def apply_color_lambda_mu_smoothing_per_vertex(ms, lam=0.5, mu=-0.53, stepsmooth
 
     Parameters
     ----------{lm}{common}"""
-    return _run(ms, "color", _lambda_mu(lam, mu, stepsmoothnum), weights=weights, boundary=boundary,
-                selected=selected, fixed=fixed, inplace=inplace, progress=progress,
-                label="color " + _lm_label(lam, mu, stepsmoothnum))
+    return _run(
+        ms,
+        "color",
+        _lambda_mu(lam, mu, stepsmoothnum),
+        weights=weights,
+        boundary=boundary,
+        selected=selected,
+        fixed=fixed,
+        inplace=inplace,
+        progress=progress,
+        label="color " + _lm_label(lam, mu, stepsmoothnum),
+    )
 
 
-def apply_color_chebyshev_smoothing_per_vertex(ms, k_pb=0.1, degree=20, window="hamming",
-                                               sigma="auto", power=1, interval="spectrum",
-                                               kmax="auto", boundary="graph", weights="uniform",
-                                               selected=False, fixed=None, inplace=False,
-                                               progress=None):
+def apply_color_chebyshev_smoothing_per_vertex(
+    ms,
+    k_pb=0.1,
+    degree=20,
+    window="hamming",
+    sigma="auto",
+    power=1,
+    interval="spectrum",
+    kmax="auto",
+    boundary="graph",
+    weights="uniform",
+    selected=False,
+    fixed=None,
+    inplace=False,
+    progress=None,
+):
     """Windowed Chebyshev low-pass smoothing of the per-vertex colour (RGBA).
 
     Results are clipped to [0, 1] and stored in MeshLab's 8 bits per
@@ -286,45 +387,103 @@ def apply_color_chebyshev_smoothing_per_vertex(ms, k_pb=0.1, degree=20, window="
 
     Parameters
     ----------{cheb}{common}"""
-    return _run(ms, "color", _chebyshev(k_pb, degree, window, sigma, power, interval),
-                weights=weights, boundary=boundary, selected=selected, fixed=fixed,
-                inplace=inplace, progress=progress, kmax=kmax,
-                label="color " + _cheb_label(k_pb, degree, window, sigma, power))
+    return _run(
+        ms,
+        "color",
+        _chebyshev(k_pb, degree, window, sigma, power, interval),
+        weights=weights,
+        boundary=boundary,
+        selected=selected,
+        fixed=fixed,
+        inplace=inplace,
+        progress=progress,
+        kmax=kmax,
+        label="color " + _cheb_label(k_pb, degree, window, sigma, power),
+    )
 
 
-def apply_scalar_lambda_mu_smoothing_per_vertex(ms, lam=0.5, mu=-0.53, stepsmoothnum=10,
-                                                boundary="graph", weights="uniform", selected=False,
-                                                fixed=None, inplace=False, progress=None):
+def apply_scalar_lambda_mu_smoothing_per_vertex(
+    ms,
+    lam=0.5,
+    mu=-0.53,
+    stepsmoothnum=10,
+    boundary="graph",
+    weights="uniform",
+    selected=False,
+    fixed=None,
+    inplace=False,
+    progress=None,
+):
     """Lambda|mu smoothing of the per-vertex quality (``vertex_scalar_array``).
 
     Quality is stored in double precision; coordinates are not changed.
 
     Parameters
     ----------{lm}{common}"""
-    return _run(ms, "scalar", _lambda_mu(lam, mu, stepsmoothnum), weights=weights, boundary=boundary,
-                selected=selected, fixed=fixed, inplace=inplace, progress=progress,
-                label="quality " + _lm_label(lam, mu, stepsmoothnum))
+    return _run(
+        ms,
+        "scalar",
+        _lambda_mu(lam, mu, stepsmoothnum),
+        weights=weights,
+        boundary=boundary,
+        selected=selected,
+        fixed=fixed,
+        inplace=inplace,
+        progress=progress,
+        label="quality " + _lm_label(lam, mu, stepsmoothnum),
+    )
 
 
-def apply_scalar_chebyshev_smoothing_per_vertex(ms, k_pb=0.1, degree=20, window="hamming",
-                                                sigma="auto", power=1, interval="spectrum",
-                                                kmax="auto", boundary="graph", weights="uniform",
-                                                selected=False, fixed=None, inplace=False,
-                                                progress=None):
+def apply_scalar_chebyshev_smoothing_per_vertex(
+    ms,
+    k_pb=0.1,
+    degree=20,
+    window="hamming",
+    sigma="auto",
+    power=1,
+    interval="spectrum",
+    kmax="auto",
+    boundary="graph",
+    weights="uniform",
+    selected=False,
+    fixed=None,
+    inplace=False,
+    progress=None,
+):
     """Windowed Chebyshev low-pass smoothing of the per-vertex quality.
 
     Quality is stored in double precision; coordinates are not changed.
 
     Parameters
     ----------{cheb}{common}"""
-    return _run(ms, "scalar", _chebyshev(k_pb, degree, window, sigma, power, interval),
-                weights=weights, boundary=boundary, selected=selected, fixed=fixed,
-                inplace=inplace, progress=progress, kmax=kmax,
-                label="quality " + _cheb_label(k_pb, degree, window, sigma, power))
+    return _run(
+        ms,
+        "scalar",
+        _chebyshev(k_pb, degree, window, sigma, power, interval),
+        weights=weights,
+        boundary=boundary,
+        selected=selected,
+        fixed=fixed,
+        inplace=inplace,
+        progress=progress,
+        kmax=kmax,
+        label="quality " + _cheb_label(k_pb, degree, window, sigma, power),
+    )
 
 
-def apply_design(ms, design, signal="coord", *, boundary="graph", weights="uniform", selected=False,
-                 fixed=None, inplace=False, progress=None, label=None):
+def apply_design(
+    ms,
+    design,
+    signal="coord",
+    *,
+    boundary="graph",
+    weights="uniform",
+    selected=False,
+    fixed=None,
+    inplace=False,
+    progress=None,
+    label=None,
+):
     """Apply any ``pysmooth.design`` object (``taubin_schedule``,
     ``bandpass``, products ``a * b``, ...) to the current mesh's
     ``signal`` ("coord", "color" or "scalar"), with the conventions of the
@@ -332,17 +491,37 @@ def apply_design(ms, design, signal="coord", *, boundary="graph", weights="unifo
     Not listed by ``filter_list`` (it takes a design object, not
     plain parameters)."""
     if not isinstance(design, _design.Design):
-        raise TypeError(f"design must be a pysmooth design (taubin, window, ...), got {type(design).__name__}")
+        raise TypeError(
+            f"design must be a pysmooth design (taubin, window, ...), got {type(design).__name__}"
+        )
     if signal not in SIGNALS:
         raise ValueError(f"signal must be one of {', '.join(map(repr, SIGNALS))}; got {signal!r}")
-    return _run(ms, signal, lambda _kmax: design, weights=weights, boundary=boundary,
-                selected=selected, fixed=fixed, inplace=inplace, progress=progress,
-                label=label or getattr(design, "name", type(design).__name__))
+    return _run(
+        ms,
+        signal,
+        lambda _kmax: design,
+        weights=weights,
+        boundary=boundary,
+        selected=selected,
+        fixed=fixed,
+        inplace=inplace,
+        progress=progress,
+        label=label or getattr(design, "name", type(design).__name__),
+    )
 
 
 # ------------------------------------------------------------------ introspection
-def apply_coord_spectral_denoising(ms, noise=None, relative=False, bands=32, degree=256,
-                                   weights="uniform", selected=False, fixed=None, inplace=False):
+def apply_coord_spectral_denoising(
+    ms,
+    noise=None,
+    relative=False,
+    bands=32,
+    degree=256,
+    weights="uniform",
+    selected=False,
+    fixed=None,
+    inplace=False,
+):
     """Parameter-free spectral Wiener denoising of the vertex coordinates
     (``pysmooth.denoise``): the power spectrum of the mesh is
     estimated, the noise floor read off its high-frequency bands, and the
@@ -387,24 +566,44 @@ def apply_coord_spectral_denoising(ms, noise=None, relative=False, bands=32, deg
         return Y
 
     label = "spectral_denoising(" + ("auto" if noise is None else f"noise={noise:g}") + ")"
-    out = _run(ms, "coord", None, weights=weights, boundary="graph", selected=selected,
-               fixed=fixed, inplace=inplace, progress=None, label=label, transform=transform)
+    out = _run(
+        ms,
+        "coord",
+        None,
+        weights=weights,
+        boundary="graph",
+        selected=selected,
+        fixed=fixed,
+        inplace=inplace,
+        progress=None,
+        label=label,
+        transform=transform,
+    )
     out.update(found)
     return out
 
 
-_FILTERS = {f.__name__: f for f in (
-    apply_coord_lambda_mu_smoothing, apply_coord_chebyshev_smoothing,
-    apply_color_lambda_mu_smoothing_per_vertex, apply_color_chebyshev_smoothing_per_vertex,
-    apply_scalar_lambda_mu_smoothing_per_vertex, apply_scalar_chebyshev_smoothing_per_vertex,
-    apply_coord_spectral_denoising,
-)}
+_FILTERS = {
+    f.__name__: f
+    for f in (
+        apply_coord_lambda_mu_smoothing,
+        apply_coord_chebyshev_smoothing,
+        apply_color_lambda_mu_smoothing_per_vertex,
+        apply_color_chebyshev_smoothing_per_vertex,
+        apply_scalar_lambda_mu_smoothing_per_vertex,
+        apply_scalar_chebyshev_smoothing_per_vertex,
+        apply_coord_spectral_denoising,
+    )
+}
 
 
 for _f in _FILTERS.values():
-    _f.__doc__ = (_f.__doc__.replace("{cheb}", _CHEB_DOC).replace("{lm}", _LM_DOC)
-                  .replace("{common}", _COMMON_DOC))
-
+    _f.__doc__ = (
+        (_f.__doc__ or "")
+        .replace("{cheb}", _CHEB_DOC)
+        .replace("{lm}", _LM_DOC)
+        .replace("{common}", _COMMON_DOC)
+    )
 
 
 def filter_list():

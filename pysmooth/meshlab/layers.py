@@ -66,8 +66,9 @@ def write_signal(ms, Y, signal):
         names = free_attribute_names(mesh, ("r", "g", "b", "a"))
         for j, name in enumerate(names):
             mesh.add_vertex_custom_scalar_attribute(np.ascontiguousarray(c[:, j]), name)
-        ms.compute_color_by_function_per_vertex(x=names[0], y=names[1], z=names[2], a=names[3],
-                                                onselected=False)
+        ms.compute_color_by_function_per_vertex(
+            x=names[0], y=names[1], z=names[2], a=names[3], onselected=False
+        )
     else:
         (name,) = free_attribute_names(mesh, ("q",))
         mesh.add_vertex_custom_scalar_attribute(np.ascontiguousarray(Y, dtype=np.float64), name)
@@ -84,10 +85,11 @@ def mesh_operator(mesh, V, weights, boundary, fixed):
     if len(E):
         if boundary == "meshlab":
             boundary = "graph"  # MeshLab's rule is about faces; a polyline has none
-        return Laplacian.from_edges(len(V), E, weights=weights, vertices=V, boundary=boundary,
-                                    fixed=fixed)
-    raise ValueError("the current mesh has neither faces nor edges: nothing defines neighbours "
-                     "(a point cloud cannot be smoothed by a mesh Laplacian)")
+        return Laplacian.from_edges(len(V), E, weights=weights, vertices=V, boundary=boundary, fixed=fixed)
+    raise ValueError(
+        "the current mesh has neither faces nor edges: nothing defines neighbours "
+        "(a point cloud cannot be smoothed by a mesh Laplacian)"
+    )
 
 
 def fixed_mask(mesh, n, selected, fixed):

@@ -60,9 +60,7 @@ def faces_operator(vertices, faces, *, weights, boundary, fixed):
             'boundary="meshlab" reproduces MeshLab\'s uniform-weight rule; use weights="uniform"'
         )
     fstart, fvert, arity = valid.faces(faces, n)
-    if weights == "cotangent" and (
-        arity != 3 if fstart is None else np.any(np.diff(fstart) != 3)
-    ):
+    if weights == "cotangent" and (arity != 3 if fstart is None else np.any(np.diff(fstart) != 3)):
         raise ValueError('weights="cotangent" needs a triangle mesh (every face with 3 vertices)')
     flags = valid.mask(fixed, n)
     cfaces = ffi.new("ps_faces *")
@@ -179,9 +177,7 @@ def matrix_operator(W, *, mass):
     if not sp.issparse(W):
         arr = np.asarray(W)
         if arr.dtype == object or not np.issubdtype(arr.dtype, np.number):
-            raise TypeError(
-                f"W must be a scipy.sparse matrix or a numeric array, got {type(W).__name__}"
-            )
+            raise TypeError(f"W must be a scipy.sparse matrix or a numeric array, got {type(W).__name__}")
         W = sp.csr_matrix(arr)
     W = sp.csr_matrix(W, dtype=np.float64)
     if W.ndim != 2 or W.shape[0] != W.shape[1] or W.shape[0] == 0:

@@ -93,8 +93,21 @@ class Laplacian:
     array([-1.,  1., -1.])
     """
 
-    def __init__(self, n, rowptr, col, val, rowscale, diag, *, mass=None,
-                 boundary_vertices=None, weights="custom", boundary="graph", _trusted=False):
+    def __init__(
+        self,
+        n,
+        rowptr,
+        col,
+        val,
+        rowscale,
+        diag,
+        *,
+        mass=None,
+        boundary_vertices=None,
+        weights="custom",
+        boundary="graph",
+        _trusted=False,
+    ):
         # _trusted: the arrays come from pysmooth's own C builders, which
         # already guarantee what the checks below would verify again
         self.n = int(n)
@@ -111,8 +124,11 @@ class Laplacian:
         self._diag = np.ascontiguousarray(diag, dtype=np.float64)
         self.mass = None if mass is None else np.ascontiguousarray(mass, dtype=np.float64)
         # the C check reads these arrays at the sizes n implies: check them first
-        sizes = {"rowptr": (self._rowptr, self.n + 1), "rowscale": (self._rowscale, self.n),
-                 "diag": (self._diag, self.n)}
+        sizes = {
+            "rowptr": (self._rowptr, self.n + 1),
+            "rowscale": (self._rowscale, self.n),
+            "diag": (self._diag, self.n),
+        }
         for name, (arr, size) in sizes.items():
             if arr.shape != (size,):
                 raise ValueError(f"{name} must have shape ({size},), got {arr.shape}")
@@ -143,9 +159,19 @@ class Laplacian:
 
     @classmethod
     def _from_arrays(cls, a, reorder):
-        L = cls(a.n, a.rowptr, a.col, a.val, a.rowscale, a.diag, mass=a.mass,
-                boundary_vertices=a.boundary_vertices, weights=a.weights,
-                boundary=a.boundary, _trusted=a.trusted)
+        L = cls(
+            a.n,
+            a.rowptr,
+            a.col,
+            a.val,
+            a.rowscale,
+            a.diag,
+            mass=a.mass,
+            boundary_vertices=a.boundary_vertices,
+            weights=a.weights,
+            boundary=a.boundary,
+            _trusted=a.trusted,
+        )
         cls._reorder(L, reorder)  # the class's own method, on the new instance
         return L
 
@@ -180,9 +206,9 @@ class Laplacian:
             return
         if mode == "auto" and not poor_locality(self._rowptr, self._col, self.n):
             return
-        (self._order, self._inverse, self._rowptr, self._col, self._val, self._rowscale,
-         self._diag) = bfs_renumber(self.kernel.op, self._rowptr, self._col, self._val,
-                                    self._rowscale, self._diag)
+        (self._order, self._inverse, self._rowptr, self._col, self._val, self._rowscale, self._diag) = (
+            bfs_renumber(self.kernel.op, self._rowptr, self._col, self._val, self._rowscale, self._diag)
+        )
         self._make_kernel()
 
     @property
@@ -192,8 +218,7 @@ class Laplacian:
 
     # ------------------------------------------------------------ builders
     @classmethod
-    def from_mesh(cls, vertices, faces, *, weights="uniform", boundary="graph", fixed=None,
-                  reorder="auto"):
+    def from_mesh(cls, vertices, faces, *, weights="uniform", boundary="graph", fixed=None, reorder="auto"):
         """The Laplacian of a polygon mesh.
 
         Parameters
@@ -238,13 +263,13 @@ class Laplacian:
         >>> int(L.boundary_vertices.sum()), L.mass.tolist()
         (4, [2.0, 3.0, 3.0, 2.0])
         """
-        arrays = build.faces_operator(vertices, faces, weights=weights, boundary=boundary,
-                                      fixed=fixed)
+        arrays = build.faces_operator(vertices, faces, weights=weights, boundary=boundary, fixed=fixed)
         return cls._from_arrays(arrays, reorder)
 
     @classmethod
-    def from_edges(cls, n, edges, *, weights="uniform", vertices=None, boundary="graph", fixed=None,
-                   reorder="auto"):
+    def from_edges(
+        cls, n, edges, *, weights="uniform", vertices=None, boundary="graph", fixed=None, reorder="auto"
+    ):
         """The Laplacian of a graph or curve with n vertices and (m, 2) edges.
 
         weights : "uniform" or "inverse_length" (needs ``vertices`` (n, 3)).
@@ -253,8 +278,9 @@ class Laplacian:
         Duplicate edges and self-edges are ignored.  reorder: as in
         ``from_mesh``.
         """
-        arrays = build.edges_operator(n, edges, weights=weights, vertices=vertices,
-                                      boundary=boundary, fixed=fixed)
+        arrays = build.edges_operator(
+            n, edges, weights=weights, vertices=vertices, boundary=boundary, fixed=fixed
+        )
         return cls._from_arrays(arrays, reorder)
 
     @classmethod
@@ -298,8 +324,7 @@ class Laplacian:
         if self._scipy is None:
             import scipy.sparse as sp
 
-            W = sp.csr_matrix((self.weight_values(), self._col, self._rowptr),
-                              shape=(self.n, self.n))
+            W = sp.csr_matrix((self.weight_values(), self._col, self._rowptr), shape=(self.n, self.n))
             K = (sp.diags(self._diag) - W).tocsr()
             if self._inverse is not None:
                 K = K[self._inverse][:, self._inverse]
@@ -317,6 +342,8 @@ class Laplacian:
         return y.ravel() if was_1d else y
 
     def __repr__(self):
-        return (f"Laplacian(n={self.n}, nnz={self.nnz}, weights={self.weights!r}, "
-                f"boundary={self.boundary!r}, kmax={self.kmax:.4g}, "
-                f"self_adjoint={self.mass is not None})")
+        return (
+            f"Laplacian(n={self.n}, nnz={self.nnz}, weights={self.weights!r}, "
+            f"boundary={self.boundary!r}, kmax={self.kmax:.4g}, "
+            f"self_adjoint={self.mass is not None})"
+        )

@@ -11,11 +11,25 @@ import numpy as np
 from .._version import __version__
 from ..files import write_atomic
 
-
 # ------------------------------------------------------------------ output
-FIELDS = ["mesh", "method", "family", "parameters", "matvecs", "mapping", "time_s",
-          "volume_change_pct", "area_change_pct", "input_mean", "input_rms", "input_max",
-          "clean_mean", "clean_rms", "clean_max", "error"]
+FIELDS = [
+    "mesh",
+    "method",
+    "family",
+    "parameters",
+    "matvecs",
+    "mapping",
+    "time_s",
+    "volume_change_pct",
+    "area_change_pct",
+    "input_mean",
+    "input_rms",
+    "input_max",
+    "clean_mean",
+    "clean_rms",
+    "clean_max",
+    "error",
+]
 
 
 def write_csv(rows, path):
@@ -34,8 +48,9 @@ def _fmt(x, spec):
 
 
 def _best(rows, key, *, absolute=False):
-    vals = [(abs(r[key]) if absolute else r[key]) for r in rows if r.get(key) is not None
-            and np.isfinite(r[key])]
+    vals = [
+        (abs(r[key]) if absolute else r[key]) for r in rows if r.get(key) is not None and np.isfinite(r[key])
+    ]
     return min(vals) if vals else None
 
 
@@ -46,23 +61,27 @@ def meshlab_wins(res):
     ps = [r for r in rows if r["family"] == "pysmooth"]
     ml = [r for r in rows if r["family"] == "MeshLab"]
     out = []
-    checks = [("time_s", "wall time", False, "{:.3g} s"),
-              ("volume_change_pct", "volume change", True, "{:+.3g} %"),
-              ("area_change_pct", "area change", True, "{:+.3g} %"),
-              ("input_mean", "mean distance to the input (how little the shape changed)", False, "{:.3g}"),
-              ("clean_rms", "RMS distance to the clean mesh", False, "{:.3g}"),
-              ("clean_max", "max distance to the clean mesh", False, "{:.3g}")]
+    checks = [
+        ("time_s", "wall time", False, "{:.3g} s"),
+        ("volume_change_pct", "volume change", True, "{:+.3g} %"),
+        ("area_change_pct", "area change", True, "{:+.3g} %"),
+        ("input_mean", "mean distance to the input (how little the shape changed)", False, "{:.3g}"),
+        ("clean_rms", "RMS distance to the clean mesh", False, "{:.3g}"),
+        ("clean_max", "max distance to the clean mesh", False, "{:.3g}"),
+    ]
     for key, what, absolute, fmt in checks:
         if not rows or rows[0].get(key) is None:
             continue
         if key == "input_mean" and res["noise"]:
             continue  # moving little from a noisy input is not a virtue
-        val = (lambda r: abs(r[key])) if absolute else (lambda r: r[key])
+        val = (lambda r: abs(r[key])) if absolute else (lambda r: r[key])  # noqa: B023 (used in this iteration)
         best_ps = min(val(r) for r in ps)
         winners = [r for r in ml if val(r) < best_ps]
         for r in sorted(winners, key=val):
-            out.append(f"{r['method']}: {what} {fmt.format(r[key])} (best pysmooth: "
-                       f"{fmt.format(min(ps, key=val)[key])}, {min(ps, key=val)['method']})")
+            out.append(
+                f"{r['method']}: {what} {fmt.format(r[key])} (best pysmooth: "
+                f"{fmt.format(min(ps, key=val)[key])}, {min(ps, key=val)['method']})"
+            )
     return out
 
 
@@ -99,50 +118,74 @@ def _esc(s):
 
 def write_html(outdir, reports, mapping, meths, settings, pictures):
     p = []
-    p.append(f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
-             f"<title>pysmooth vs MeshLab smoothing</title><style>{CSS}</style></head><body>")
+    p.append(
+        f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
+        f"<title>pysmooth vs MeshLab smoothing</title><style>{CSS}</style></head><body>"
+    )
     p.append("<h1>pysmooth vs MeshLab's smoothing filters</h1>")
-    p.append(f"<p class='sub'>pysmooth {__version__}, pymeshlab {settings['pymeshlab']}, "
-             f"Python {platform.python_version()}, {os.cpu_count()} cores; "
-             f"{len(reports)} mesh(es); noise {settings['noise']:g} of the bounding-box diagonal"
-             f"{' (seed %d)' % settings['seed'] if settings['noise'] else ''}.</p>")
+    p.append(
+        f"<p class='sub'>pysmooth {__version__}, pymeshlab {settings['pymeshlab']}, "
+        f"Python {platform.python_version()}, {os.cpu_count()} cores; "
+        f"{len(reports)} mesh(es); noise {settings['noise']:g} of the bounding-box diagonal"
+        f"{' (seed {:d})'.format(settings['seed']) if settings['noise'] else ''}.</p>"
+    )
     p.append("<h2>How parameters were mapped</h2>")
-    p.append(f"<p>The pass-band is the one of MeshLab's Taubin filter, <code>k_pb = 1/lambda + 1/mu = "
-             f"{mapping['k_pb']:.4f}</code>, and its cost, <b>{mapping['budget']} mat-vecs</b>, is the "
-             f"budget. pysmooth's Hamming window runs at the same k_pb twice: with the <b>same number of "
-             f"mat-vecs</b>, and with the lowest degree that reaches the <b>same stop-band "
-             f"attenuation</b> as Taubin (max |f| on [{mapping['k_sb']:g}, 2] &le; "
-             f"{mapping['taubin_stopband']:.3g}). MeshLab's Laplacian, HC Laplacian and two-step "
-             f"filters have no pass-band parameter and run at MeshLab's defaults (the "
-             f"<code>meshlab_scripts/*.mlx</code> files).</p>")
-    p.append("<table><tr><th>method</th><th>parameters</th><th>mat-vecs</th><th>mapping</th>"
-             "<th>transfer function</th></tr>")
+    p.append(
+        f"<p>The pass-band is the one of MeshLab's Taubin filter, <code>k_pb = 1/lambda + 1/mu = "
+        f"{mapping['k_pb']:.4f}</code>, and its cost, <b>{mapping['budget']} mat-vecs</b>, is the "
+        f"budget. pysmooth's Hamming window runs at the same k_pb twice: with the <b>same number of "
+        f"mat-vecs</b>, and with the lowest degree that reaches the <b>same stop-band "
+        f"attenuation</b> as Taubin (max |f| on [{mapping['k_sb']:g}, 2] &le; "
+        f"{mapping['taubin_stopband']:.3g}). MeshLab's Laplacian, HC Laplacian and two-step "
+        f"filters have no pass-band parameter and run at MeshLab's defaults (the "
+        f"<code>meshlab_scripts/*.mlx</code> files).</p>"
+    )
+    p.append(
+        "<table><tr><th>method</th><th>parameters</th><th>mat-vecs</th><th>mapping</th>"
+        "<th>transfer function</th></tr>"
+    )
     for m in meths:
-        p.append(f"<tr class='{m.family}'><td class='l'>{_esc(m.label)}</td><td class='l'>{_esc(m.params)}</td>"
-                 f"<td>{'–' if m.matvecs is None else m.matvecs}</td><td class='l'>{_esc(m.mapping)}</td>"
-                 f"<td class='l'>{_esc(m.tf_note)}</td></tr>")
+        p.append(
+            f"<tr class='{m.family}'><td class='l'>{_esc(m.label)}</td><td class='l'>{_esc(m.params)}</td>"
+            f"<td>{'–' if m.matvecs is None else m.matvecs}</td><td class='l'>{_esc(m.mapping)}</td>"
+            f"<td class='l'>{_esc(m.tf_note)}</td></tr>"
+        )
     p.append("</table>")
     p.append("<h2>Transfer functions</h2>")
     p.append(_img(outdir, "transfer_functions.png", "transfer functions"))
-    p.append("<p class='note'>Curves marked <i>model</i> are derived for uniform (umbrella) weights "
-             "on a closed mesh and checked against pymeshlab on a sphere; MeshLab's Laplacian runs with "
-             "cotangent weights here, so its curve is indicative only. Two-step smoothing is non-linear "
-             "and has no transfer function.</p>")
+    p.append(
+        "<p class='note'>Curves marked <i>model</i> are derived for uniform (umbrella) weights "
+        "on a closed mesh and checked against pymeshlab on a sphere; MeshLab's Laplacian runs with "
+        "cotangent weights here, so its curve is indicative only. Two-step smoothing is non-linear "
+        "and has no transfer function.</p>"
+    )
     for res in reports:
         p.append(f"<h2>{_esc(res['name'])}</h2>")
-        p.append(f"<p class='sub'>{res['n_vertices']} vertices, {res['n_faces']} faces, "
-                 f"bounding-box diagonal {res['diag']:.4g}; pysmooth lambda|mu vs MeshLab Taubin: max "
-                 f"difference {res['lambda_mu_gap']:.1e} of the diagonal.</p>")
+        p.append(
+            f"<p class='sub'>{res['n_vertices']} vertices, {res['n_faces']} faces, "
+            f"bounding-box diagonal {res['diag']:.4g}; pysmooth lambda|mu vs MeshLab Taubin: max "
+            f"difference {res['lambda_mu_gap']:.1e} of the diagonal.</p>"
+        )
         noisy = res["noise"] > 0
-        cols = [("time_s", "time [s]", ".3f", False), ("volume_change_pct", "volume %", "+.3f", True),
-                ("area_change_pct", "area %", "+.3f", True),
-                ("input_mean", "to input: mean", ".3f", None), ("input_rms", "RMS", ".3f", None),
-                ("input_max", "max", ".3f", None)]
+        cols = [
+            ("time_s", "time [s]", ".3f", False),
+            ("volume_change_pct", "volume %", "+.3f", True),
+            ("area_change_pct", "area %", "+.3f", True),
+            ("input_mean", "to input: mean", ".3f", None),
+            ("input_rms", "RMS", ".3f", None),
+            ("input_max", "max", ".3f", None),
+        ]
         if noisy:
-            cols += [("clean_mean", "to clean: mean", ".3f", False), ("clean_rms", "RMS", ".3f", False),
-                     ("clean_max", "max", ".3f", False)]
-        p.append("<table><tr><th>method</th><th>mat-vecs</th>" +
-                 "".join(f"<th>{c[1]}</th>" for c in cols) + "</tr>")
+            cols += [
+                ("clean_mean", "to clean: mean", ".3f", False),
+                ("clean_rms", "RMS", ".3f", False),
+                ("clean_max", "max", ".3f", False),
+            ]
+        p.append(
+            "<table><tr><th>method</th><th>mat-vecs</th>"
+            + "".join(f"<th>{c[1]}</th>" for c in cols)
+            + "</tr>"
+        )
         scaled = []
         for r in res["rows"]:
             s = dict(r)
@@ -153,41 +196,57 @@ def write_html(outdir, reports, mapping, meths, settings, pictures):
         best = {c[0]: _best(scaled, c[0], absolute=c[3]) for c in cols if c[3] is not None}
         for s in scaled:
             if s.get("error"):
-                p.append(f"<tr class='{s['family']}'><td class='l'>{_esc(s['method'])}</td>"
-                         f"<td>{'–' if s['matvecs'] is None else s['matvecs']}</td>"
-                         f"<td class='l' colspan='{len(cols)}'>failed in pymeshlab: {_esc(s['error'])}</td></tr>")
+                p.append(
+                    f"<tr class='{s['family']}'><td class='l'>{_esc(s['method'])}</td>"
+                    f"<td>{'–' if s['matvecs'] is None else s['matvecs']}</td>"
+                    f"<td class='l' colspan='{len(cols)}'>failed in pymeshlab: {_esc(s['error'])}</td></tr>"
+                )
                 continue
             cells = []
             for key, _, spec, absolute in cols:
                 v = s.get(key)
-                mark = key in best and v is not None and best[key] is not None and \
-                    np.isclose(abs(v) if absolute else v, best[key], rtol=1e-9, atol=0)
+                mark = (
+                    key in best
+                    and v is not None
+                    and best[key] is not None
+                    and np.isclose(abs(v) if absolute else v, best[key], rtol=1e-9, atol=0)
+                )
                 cells.append(f"<td{' class=best' if mark else ''}>{_fmt(v, spec)}</td>")
-            p.append(f"<tr class='{s['family']}'><td class='l'>{_esc(s['method'])}</td>"
-                     f"<td>{'–' if s['matvecs'] is None else s['matvecs']}</td>{''.join(cells)}</tr>")
+            p.append(
+                f"<tr class='{s['family']}'><td class='l'>{_esc(s['method'])}</td>"
+                f"<td>{'–' if s['matvecs'] is None else s['matvecs']}</td>{''.join(cells)}</tr>"
+            )
         p.append("</table>")
-        p.append("<p><small>Distances are one-sided Hausdorff distances (pymeshlab "
-                 "<code>get_hausdorff_distance</code>, result vertices to the reference surface) in "
-                 "units of 10<sup>-3</sup> of the bounding-box diagonal. Volume and area from "
-                 "<code>get_geometric_measures</code>, relative to the "
-                 f"{'clean mesh (before noise)' if noisy else 'input'}. Time: MeshLab's filter call; pysmooth's "
-                 "operator build + filter (write-back to MeshLab excluded). Bold: best in column "
-                 "(for distances to the input, smaller is not better, so none is marked).</small></p>")
+        p.append(
+            "<p><small>Distances are one-sided Hausdorff distances (pymeshlab "
+            "<code>get_hausdorff_distance</code>, result vertices to the reference surface) in "
+            "units of 10<sup>-3</sup> of the bounding-box diagonal. Volume and area from "
+            "<code>get_geometric_measures</code>, relative to the "
+            f"{'clean mesh (before noise)' if noisy else 'input'}. Time: MeshLab's filter call; pysmooth's "
+            "operator build + filter (write-back to MeshLab excluded). Bold: best in column "
+            "(for distances to the input, smaller is not better, so none is marked).</small></p>"
+        )
         wins = meshlab_wins(res)
         p.append("<h3>Where MeshLab's filters win</h3>")
         if wins:
             p.append("<ul>" + "".join(f"<li>{_esc(w)}</li>" for w in wins) + "</ul>")
         else:
-            p.append("<p>On this mesh no MeshLab filter beats the best pysmooth method on time, volume, "
-                     "area or error.</p>")
-        p.append("<p class='note'>Not measured here but true: MeshLab's two-step filter is feature "
-                 "preserving (it keeps creases sharper than about 60 degrees), which no linear filter of "
-                 "the Laplacian does; HC Laplacian and Laplacian need no choice of pass-band.</p>")
+            p.append(
+                "<p>On this mesh no MeshLab filter beats the best pysmooth method on time, volume, "
+                "area or error.</p>"
+            )
+        p.append(
+            "<p class='note'>Not measured here but true: MeshLab's two-step filter is feature "
+            "preserving (it keeps creases sharper than about 60 degrees), which no linear filter of "
+            "the Laplacian does; HC Laplacian and Laplacian need no choice of pass-band.</p>"
+        )
         if res["name"] in pictures:
             p.append(_img(outdir, pictures[res["name"]], f"renderings of {res['name']}"))
-    p.append("<h2>Files</h2><ul><li><a href='results.csv'>results.csv</a> and "
-             "<a href='results.json'>results.json</a>: every number above, distances in mesh units</li>"
-             "<li>PNG plots beside this page (also embedded)</li></ul>")
+    p.append(
+        "<h2>Files</h2><ul><li><a href='results.csv'>results.csv</a> and "
+        "<a href='results.json'>results.json</a>: every number above, distances in mesh units</li>"
+        "<li>PNG plots beside this page (also embedded)</li></ul>"
+    )
     p.append("</body></html>")
     write_atomic(os.path.join(outdir, "report.html"), "\n".join(p))
 
@@ -200,8 +259,10 @@ def slug(text):
 def text_table(rows):
     """The numbers as a plain-text table (distances in 1e-3 of the bbox
     diagonal are in the HTML; here in mesh units)."""
-    head = f"{'mesh':10s} {'method':28s} {'mv':>4s} {'time s':>7s} {'vol %':>8s} {'area %':>8s} " \
-           f"{'in.mean':>9s} {'in.max':>9s}"
+    head = (
+        f"{'mesh':10s} {'method':28s} {'mv':>4s} {'time s':>7s} {'vol %':>8s} {'area %':>8s} "
+        f"{'in.mean':>9s} {'in.max':>9s}"
+    )
     noisy = rows and rows[0].get("clean_rms") is not None
     if noisy:
         head += f" {'cl.mean':>9s} {'cl.rms':>9s} {'cl.max':>9s}"
@@ -210,9 +271,11 @@ def text_table(rows):
         if r.get("error"):
             lines.append(f"{r['mesh'][:10]:10s} {r['method'][:28]:28s} failed: {r['error']}")
             continue
-        line = (f"{r['mesh'][:10]:10s} {r['method'][:28]:28s} {_fmt(r['matvecs'], 'd') if r['matvecs'] else '–':>4s} "
-                f"{r['time_s']:7.3f} {r['volume_change_pct']:+8.3f} {r['area_change_pct']:+8.3f} "
-                f"{r['input_mean']:9.2e} {r['input_max']:9.2e}")
+        line = (
+            f"{r['mesh'][:10]:10s} {r['method'][:28]:28s} {_fmt(r['matvecs'], 'd') if r['matvecs'] else '–':>4s} "
+            f"{r['time_s']:7.3f} {r['volume_change_pct']:+8.3f} {r['area_change_pct']:+8.3f} "
+            f"{r['input_mean']:9.2e} {r['input_max']:9.2e}"
+        )
         if noisy:
             line += f" {r['clean_mean']:9.2e} {r['clean_rms']:9.2e} {r['clean_max']:9.2e}"
         lines.append(line)

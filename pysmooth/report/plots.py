@@ -3,21 +3,27 @@ extra), written atomically."""
 
 import numpy as np
 
+from .._core.optional import require
+
 
 def plot_transfer_functions(meths, mapping, path):
-    import matplotlib
+    matplotlib = require("matplotlib", "plot")
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = require("matplotlib.pyplot", "plot")
 
     from ..files import savefig_atomic
 
     k = np.linspace(0, 2, 1001)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4), dpi=110)
-    styles = {"ml_taubin": dict(color="tab:red", lw=2.2), "ml_laplacian": dict(color="tab:orange", ls="--"),
-              "ml_hc": dict(color="tab:purple", ls="--"), "ps_lambda_mu": dict(color="k", ls=":", lw=1.2),
-              "ps_window_same_cost": dict(color="tab:blue", lw=1.8),
-              "ps_window_same_attenuation": dict(color="tab:green", lw=1.5)}
+    styles = {
+        "ml_taubin": dict(color="tab:red", lw=2.2),
+        "ml_laplacian": dict(color="tab:orange", ls="--"),
+        "ml_hc": dict(color="tab:purple", ls="--"),
+        "ps_lambda_mu": dict(color="k", ls=":", lw=1.2),
+        "ps_window_same_cost": dict(color="tab:blue", lw=1.8),
+        "ps_window_same_attenuation": dict(color="tab:green", lw=1.5),
+    }
     for ax, db in zip(axes, (False, True)):
         for m in meths:
             if m.response is None:
@@ -38,8 +44,9 @@ def plot_transfer_functions(meths, mapping, path):
         else:
             ax.set_ylim(-0.25, 1.1)
             ax.set_ylabel("f(k)")
-            ax.set_title(f"transfer functions (k_pb = {mapping['k_pb']:.4f}, k_sb = {mapping['k_sb']:g})",
-                         fontsize=10)
+            ax.set_title(
+                f"transfer functions (k_pb = {mapping['k_pb']:.4f}, k_sb = {mapping['k_sb']:g})", fontsize=10
+            )
             ax.legend(fontsize=7.5, loc="upper right")
     fig.tight_layout()
     savefig_atomic(fig, path)
@@ -50,11 +57,11 @@ def plot_spectrum(edges, energy, *, ax=None, path=None, title=None, log=True):
     """Bars of energy per band on a log scale, like the paper's Fig. 10.
     Draws on ``ax`` (or a new figure) and saves to ``path`` when given;
     returns the axes."""
-    import matplotlib
+    matplotlib = require("matplotlib", "plot")
 
     if ax is None and path is not None:
         matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    plt = require("matplotlib.pyplot", "plot")
 
     edges = np.asarray(edges, dtype=float)
     e = np.asarray(energy, dtype=float)
@@ -84,10 +91,10 @@ def plot_spectrum(edges, energy, *, ax=None, path=None, title=None, log=True):
 
 def plot_designs(designs, path, *, kmax=2.0, db=False, title=None, marks=()):
     """Plot transfer functions over [0, kmax] to a PNG (atomically)."""
-    import matplotlib
+    matplotlib = require("matplotlib", "plot")
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = require("matplotlib.pyplot", "plot")
     import numpy as np
 
     from ..files import savefig_atomic
@@ -99,8 +106,9 @@ def plot_designs(designs, path, *, kmax=2.0, db=False, title=None, marks=()):
         ax.plot(k, 20 * np.log10(np.maximum(np.abs(f), 1e-12)) if db else f, label=label, **style)
     for x, text in marks:
         ax.axvline(x, color="0.5", lw=0.8, ls=":")
-        ax.annotate(text, (x, ax.get_ylim()[1]), xytext=(3, -12), textcoords="offset points",
-                    fontsize=8, color="0.35")
+        ax.annotate(
+            text, (x, ax.get_ylim()[1]), xytext=(3, -12), textcoords="offset points", fontsize=8, color="0.35"
+        )
     ax.set_xlim(0, kmax)
     if not db:
         ax.axhline(0, color="0.7", lw=0.6)

@@ -2,7 +2,10 @@
 painter's-algorithm rasteriser of flat-shaded triangles coloured by a
 per-vertex scalar (e.g. displacement).  Large meshes are decimated for the
 picture only (``picture_topology``)."""
+
 import numpy as np
+
+from .._core.optional import require
 
 
 def picture_topology(ms, mesh_id, target_faces=6000):
@@ -23,9 +26,9 @@ def picture_topology(ms, mesh_id, target_faces=6000):
         return None, F
     ms.generate_copy_of_current_mesh()
     try:
-        ms.meshing_decimation_quadric_edge_collapse(targetfacenum=int(target_faces),
-                                                    optimalplacement=False, preservetopology=True,
-                                                    autoclean=True)
+        ms.meshing_decimation_quadric_edge_collapse(
+            targetfacenum=int(target_faces), optimalplacement=False, preservetopology=True, autoclean=True
+        )
         dec = ms.current_mesh()
         Vd, Fd = dec.vertex_matrix(), dec.face_matrix()
     finally:
@@ -48,8 +51,8 @@ def view_rotation(V):
 def draw_mesh(ax, V, F, values, *, vmax, cmap="viridis", rotation=None, center=None, scale=None):
     """Draw triangles (V, F) on a matplotlib axis, flat shaded, coloured by
     per-vertex ``values`` on [0, vmax]; back-to-front order."""
-    import matplotlib
-    from matplotlib.collections import PolyCollection
+    matplotlib = require("matplotlib", "plot")
+    PolyCollection = require("matplotlib.collections", "plot").PolyCollection
 
     R = view_rotation(V) if rotation is None else rotation
     c = V.mean(axis=0) if center is None else center
@@ -67,8 +70,7 @@ def draw_mesh(ax, V, F, values, *, vmax, cmap="viridis", rotation=None, center=N
         fv = values[F].mean(axis=1)
         colours = matplotlib.colormaps[cmap](np.clip(fv / (vmax if vmax > 0 else 1.0), 0.0, 1.0))
     colours[:, :3] *= shade[:, None]
-    pc = PolyCollection(tri[order, :, :2], facecolors=colours[order], edgecolors="none",
-                        antialiaseds=False)
+    pc = PolyCollection(tri[order, :, :2], facecolors=colours[order], edgecolors="none", antialiaseds=False)
     ax.add_collection(pc)
     s = scale if scale is not None else np.abs(P[:, :2]).max() * 1.05
     ax.set_xlim(-s, s)
@@ -80,17 +82,16 @@ def draw_mesh(ax, V, F, values, *, vmax, cmap="viridis", rotation=None, center=N
 def render_grid(panels, path, *, vmax, label="displacement", ncols=4, cmap="viridis", unit=""):
     """Write one PNG with a panel per (title, V, F, values); a shared colour
     scale [0, vmax] and one colour bar (values None: drawn grey)."""
-    import matplotlib
+    matplotlib = require("matplotlib", "plot")
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = require("matplotlib.pyplot", "plot")
 
     from ..files import savefig_atomic
 
     ncols = min(ncols, len(panels))
     nrows = -(-len(panels) // ncols)
-    fig, axes = plt.subplots(nrows, ncols, figsize=(2.6 * ncols, 2.75 * nrows + 0.5), dpi=110,
-                             squeeze=False)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(2.6 * ncols, 2.75 * nrows + 0.5), dpi=110, squeeze=False)
     V0 = panels[0][1]
     R = view_rotation(V0)
     center = V0.mean(axis=0)
@@ -98,7 +99,7 @@ def render_grid(panels, path, *, vmax, label="displacement", ncols=4, cmap="viri
     for ax, (title, V, F, values) in zip(axes.ravel(), panels):
         draw_mesh(ax, V, F, values, vmax=vmax, cmap=cmap, rotation=R, center=center, scale=scale)
         ax.set_title(title, fontsize=8)
-    for ax in axes.ravel()[len(panels):]:
+    for ax in axes.ravel()[len(panels) :]:
         ax.axis("off")
     sm = plt.cm.ScalarMappable(cmap=cmap, norm=plt.Normalize(0, vmax))
     fig.subplots_adjust(left=0.01, right=0.99, top=0.95, bottom=0.15, wspace=0.02, hspace=0.12)
@@ -125,5 +126,6 @@ def render_mesh_results(res, path, *, target_faces=6000):
         disp_all.append(disp)
         panels.append((m.label, take(Y), Fd, take(disp)))
     vmax = float(np.percentile(np.concatenate(disp_all), 99)) or 1.0
-    render_grid(panels, path, vmax=vmax, label="displacement from the input",
-                unit=" [10^-3 of bbox diagonal]")
+    render_grid(
+        panels, path, vmax=vmax, label="displacement from the input", unit=" [10^-3 of bbox diagonal]"
+    )
