@@ -113,7 +113,7 @@ def main(argv=None):
     # -- one Chebyshev degree on (n, 3) float64 against the bandwidth bound
     Lg = pysmooth.Laplacian.from_mesh(V, F)
     N = 20
-    w = pysmooth.window(k_pb=0.1, degree=N)
+    w = pysmooth.window(k_pb=0.1, degree=N, sigma=0.0)
     t_cheb = median_time(lambda: pysmooth.filter(Lg, V, w), repeats) / N
     nnz = Lg.nnz
     # the minimal traffic of one pass: row pointers, column indices, the

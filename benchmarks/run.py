@@ -639,7 +639,7 @@ def section_bound(ctx):
     n, R = len(V0), ctx.repeats
     bw = ctx.bandwidth
     taub = pysmooth.taubin(lam=LAM, mu=MU, steps=STEPS)
-    cheb = pysmooth.window(k_pb=0.1, degree=20)
+    cheb = pysmooth.window(k_pb=0.1, degree=20, sigma=0.0)
     res = {"mesh": ctx.main_mesh, "n": n, "copy_bandwidth": bw, "rows": []}
     orders = {"as generated": None}
     log("bound: RCM order")

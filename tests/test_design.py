@@ -83,7 +83,7 @@ def test_window_design_properties():
             assert d.degree == 20
             assert d.kmax == (4.0 if interval == "paper" else 2.0)
     # the paper's variable T_n(1 - k/2) is reproduced exactly
-    d = D.window(k_pb=0.1, degree=10, window="rectangular", interval="paper", normalize=False)
+    d = D.window(k_pb=0.1, degree=10, window="rectangular", interval="paper", normalize=False, sigma=0.0)
     theta = np.arccos(1 - 0.1 / 2)
     k = np.linspace(0, 2, 7)
     ref = theta / np.pi + sum(
@@ -91,9 +91,9 @@ def test_window_design_properties():
     )
     assert np.allclose(d.response(k), ref, atol=1e-13)
     # power iterates the filter
-    p = D.window(k_pb=0.1, degree=10, power=3)
+    p = D.window(k_pb=0.1, degree=10, power=3, sigma=0.0)
     assert p.degree == 30
-    assert np.allclose(p.response(k), D.window(k_pb=0.1, degree=10).response(k) ** 3)
+    assert np.allclose(p.response(k), D.window(k_pb=0.1, degree=10, sigma=0.0).response(k) ** 3)
 
 
 def test_spectrum_interval_is_sharper_than_the_papers():
@@ -113,8 +113,8 @@ def test_spectrum_interval_is_sharper_than_the_papers():
 
 
 def test_bandpass_and_highpass():
-    lo = D.window(k_pb=0.3, degree=40)
-    hi = D.window(k_pb=0.8, degree=40)
+    lo = D.window(k_pb=0.3, degree=40, sigma=0.0)
+    hi = D.window(k_pb=0.8, degree=40, sigma=0.0)
     bp = D.bandpass(k_low=0.3, k_high=0.8, degree=40)
     k = np.linspace(0, 2, 50)
     assert np.allclose(bp.response(k), hi.response(k) - lo.response(k), atol=1e-13)
@@ -128,7 +128,7 @@ def test_bandpass_and_highpass():
 
 def test_composition():
     a = D.taubin(lam=0.5, mu=-0.53, steps=3)
-    b = D.window(k_pb=0.2, degree=8)
+    b = D.window(k_pb=0.2, degree=8, sigma=0.0)
     c = a * b
     assert c.degree == a.degree + b.degree
     k = np.linspace(0, 2, 33)
@@ -140,16 +140,35 @@ def test_composition():
 
 def test_bad_design_arguments():
     with pytest.raises(ValueError, match="window"):
-        D.window(k_pb=0.1, degree=10, window="kaiser")
+        D.window(k_pb=0.1, degree=10, window="kaiser", sigma=0.0)
     with pytest.raises(ValueError, match="degree"):
-        D.window(k_pb=0.1, degree=-1)
+        D.window(k_pb=0.1, degree=-1, sigma=0.0)
     with pytest.raises(TypeError):
-        D.window(k_pb=0.1, degree=2.5)
+        D.window(k_pb=0.1, degree=2.5, sigma=0.0)
     with pytest.raises(ValueError, match="outside"):
-        D.window(k_pb=2.5, degree=10)
+        D.window(k_pb=2.5, degree=10, sigma=0.0)
     with pytest.raises(ValueError):
-        D.window(k_pb=0.0, degree=10)
+        D.window(k_pb=0.0, degree=10, sigma=0.0)
     with pytest.raises(ValueError, match="interval"):
-        D.window(k_pb=0.1, degree=10, interval="other")
+        D.window(k_pb=0.1, degree=10, interval="other", sigma=0.0)
     with pytest.raises(ValueError, match="sigma"):
         D.window(k_pb=0.1, degree=10, sigma="best")
+
+
+def test_one_default_for_window_sigma_everywhere():
+    """window's sigma defaults to "auto" in Python, on the command line and in
+    the pymeshlab filter, so the same words give the same filter and k_pb is
+    where the response is 1."""
+    import inspect
+
+    from pysmooth.cli import build_parser
+    from pysmooth.meshlab import apply_coord_chebyshev_smoothing
+
+    d = D.window(k_pb=0.1, degree=20)
+    assert d.sigma > 0 and abs(float(d.response(0.1)) - 1.0) < 1e-12
+    assert inspect.signature(D.window).parameters["sigma"].default == "auto"
+    assert inspect.signature(apply_coord_chebyshev_smoothing).parameters["sigma"].default == "auto"
+    args = build_parser().parse_args(["design", "--filter", "window"])
+    assert args.sigma == "auto"
+    plain = D.window(k_pb=0.1, degree=20, sigma=0.0)
+    assert abs(float(plain.response(0.1)) - 0.5) < 0.05  # the paper's series: about 1/2 at k_pb

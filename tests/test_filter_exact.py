@@ -126,14 +126,14 @@ def test_unit_dc_gain_keeps_the_centroid(sphere):
         c0 = (L.mass @ V) / L.mass.sum()
         c1 = (L.mass @ Y) / L.mass.sum()
         assert np.abs(c1 - c0).max() < 1e-12
-    unnormalised = D.window(k_pb=0.1, degree=20, normalize=False)
+    unnormalised = D.window(k_pb=0.1, degree=20, normalize=False, sigma=0.0)
     assert abs(unnormalised.response(0.0) - 1.0) > 1e-4  # windowing alone moves f(0)
 
 
 def test_float32_option(sphere):
     V, F = sphere
     L = pysmooth.Laplacian.from_mesh(V, F)
-    d = D.window(k_pb=0.1, degree=20)
+    d = D.window(k_pb=0.1, degree=20, sigma=0.0)
     y64 = pysmooth.filter(L, V, d)
     y32 = pysmooth.filter(L, V, d, dtype=np.float32)
     assert y32.dtype == np.float32
@@ -163,7 +163,7 @@ def test_any_signal_and_shapes(cap):
 def test_progress_and_cancel(sphere):
     V, F = sphere
     L = pysmooth.Laplacian.from_mesh(V, F)
-    d = D.window(k_pb=0.1, degree=40, power=2) * D.taubin(lam=0.5, mu=-0.53, steps=10)
+    d = D.window(k_pb=0.1, degree=40, power=2, sigma=0.0) * D.taubin(lam=0.5, mu=-0.53, steps=10)
     seen = []
     pysmooth.filter(L, V, d, progress=lambda done, total: seen.append((done, total)), chunk=5)
     assert seen[-1] == (d.degree, d.degree)
@@ -188,7 +188,10 @@ def test_every_signal_width(weights):
     K = L.to_scipy()
     rng = np.random.default_rng(5)
     kmax = max(2.0, L.kmax)
-    des = (D.taubin(lam=0.5, mu=-0.53, steps=3, kmax=kmax), D.window(k_pb=0.2, degree=8, kmax=kmax))
+    des = (
+        D.taubin(lam=0.5, mu=-0.53, steps=3, kmax=kmax),
+        D.window(k_pb=0.2, degree=8, kmax=kmax, sigma=0.0),
+    )
     for d in (1, 2, 3, 4, 5, 16, 40):
         X = rng.standard_normal((L.n, d))
         np.testing.assert_allclose(L.matvec(X), K @ X, rtol=0, atol=1e-12 * np.abs(X).max())

@@ -79,7 +79,7 @@ def test_non_finite_everywhere(tet, bad):
         pysmooth.filter,
         L,
         Vb[:, 2],
-        D.window(k_pb=0.1, degree=4),
+        D.window(k_pb=0.1, degree=4, sigma=0.0),
         dtype=np.float32,
     )
     raises(ValueError, "NaN or infinite", L.matvec, Vb)
@@ -88,9 +88,9 @@ def test_non_finite_everywhere(tet, bad):
     with pytest.raises(ValueError):
         D.taubin(lam=bad, mu=-0.53)
     with pytest.raises(ValueError):
-        D.window(k_pb=bad, degree=4)
+        D.window(k_pb=bad, degree=4, sigma=0.0)
     with pytest.raises(ValueError):
-        D.window(k_pb=0.1, degree=4, kmax=bad)
+        D.window(k_pb=0.1, degree=4, kmax=bad, sigma=0.0)
     raises(
         ValueError,
         "NaN or infinite",
@@ -248,7 +248,7 @@ def test_wrong_shapes_and_dtypes(tet):
 def test_out_argument(tet):
     V, F = tet
     L = pysmooth.Laplacian.from_mesh(V, F)
-    d = D.window(k_pb=0.2, degree=6)
+    d = D.window(k_pb=0.2, degree=6, sigma=0.0)
     want = pysmooth.filter(L, V, d)
     out = np.empty_like(V)
     assert pysmooth.filter(L, V, d, out=out) is out and np.array_equal(out, want)
@@ -272,7 +272,7 @@ def test_out_argument(tet):
 def test_strides_and_layouts_give_the_same_result(grid, layout):
     V, F = grid
     L = pysmooth.Laplacian.from_mesh(V, F, weights="cotangent")
-    d = D.window(k_pb=0.1, degree=10)
+    d = D.window(k_pb=0.1, degree=10, sigma=0.0)
     want = pysmooth.filter(L, V, d)
     if layout == "fortran":
         Vx, Fx = np.asfortranarray(V), np.asfortranarray(F)
@@ -308,7 +308,9 @@ def test_empty_inputs(tet):
         assert L.nnz == 0 and L.fixed_vertices.all()
         assert np.array_equal(pysmooth.filter(L, V, D.taubin(lam=0.5, mu=-0.53, steps=3)), V)
         # f(K) x = f(0) x = (sum c_j) x, 1 up to the rounding of the coefficients
-        assert np.allclose(pysmooth.filter(L, V, D.window(k_pb=0.1, degree=7)), V, rtol=1e-15, atol=0)
+        assert np.allclose(
+            pysmooth.filter(L, V, D.window(k_pb=0.1, degree=7, sigma=0.0)), V, rtol=1e-15, atol=0
+        )
     L = pysmooth.Laplacian.from_edges(3, np.zeros((0, 2), dtype=int))
     assert L.nnz == 0
     # a design of degree 0 is c0 * x; an empty taubin is the identity
@@ -328,7 +330,7 @@ def test_isolated_vertices_never_move(tet, weights):
     assert L.fixed_vertices[4:].all() and not L.fixed_vertices[:4].any()
     for d in (
         D.taubin(lam=0.6, mu=-0.64, steps=5),
-        D.window(k_pb=0.1, degree=12),
+        D.window(k_pb=0.1, degree=12, sigma=0.0),
         D.highpass(k_pb=0.5, degree=8),
     ):
         y = pysmooth.filter(L, V2, d)
@@ -394,7 +396,7 @@ def test_degenerate_faces():
     assert np.allclose(K.sum(axis=1), 0)
     assert K[2, 2] == 1 and K[2, 1] == K[2, 0] == -0.5  # vertex 2 is only in face 5
     assert K[3, 4] != 0 and K[4, 3] != 0
-    assert np.isfinite(pysmooth.filter(L, V, D.window(k_pb=0.2, degree=9))).all()
+    assert np.isfinite(pysmooth.filter(L, V, D.window(k_pb=0.2, degree=9, sigma=0.0))).all()
     # cotangent: the collinear triangle adds no weight (documented)
     Ft = np.array([[0, 1, 3], [1, 4, 3], [0, 1, 2]])
     Lc = pysmooth.Laplacian.from_mesh(V, Ft[:2], weights="cotangent")
@@ -459,7 +461,7 @@ def test_lambda_beyond_eq_4_1_warns_and_overflow_is_an_error(grid):
 def test_degree_1e5_on_a_small_mesh(tet):
     V, F = tet
     L = pysmooth.Laplacian.from_mesh(V, F)
-    d = D.window(k_pb=0.3, degree=100_000)
+    d = D.window(k_pb=0.3, degree=100_000, sigma=0.0)
     assert d.degree == 100_000
     y = pysmooth.filter(L, V, d)
     # exact check by the eigendecomposition of the 4 x 4 operator
@@ -506,5 +508,5 @@ def test_progress_exception_propagates_and_leaves_inputs(tet):
         raise KeyError("from the callback")
 
     with pytest.raises(KeyError, match="from the callback"):
-        pysmooth.filter(L, V, D.window(k_pb=0.1, degree=50), progress=boom, chunk=5)
+        pysmooth.filter(L, V, D.window(k_pb=0.1, degree=50, sigma=0.0), progress=boom, chunk=5)
     frozen.check()

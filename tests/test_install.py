@@ -90,7 +90,7 @@ def python_result(
 ):
     L = pysmooth.Laplacian.from_mesh(V, F, weights=weights, boundary=boundary)
     kmax = L.kmax if kmax == "auto" else kmax
-    d = pysmooth.window(k_pb=k_pb, degree=degree, window=window, kmax=kmax, power=power)
+    d = pysmooth.window(k_pb=k_pb, degree=degree, window=window, kmax=kmax, power=power, sigma=0.0)
     return pysmooth.filter(L, V, d)
 
 

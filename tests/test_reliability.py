@@ -114,6 +114,6 @@ def test_operators_pickle_and_copy(grid, clone):
     V, F = grid
     L = pysmooth.Laplacian.from_mesh(V, F, weights="cotangent", reorder=True)
     M = clone(L)
-    d = pysmooth.window(k_pb=0.2, degree=12, kmax=L.kmax)
+    d = pysmooth.window(k_pb=0.2, degree=12, kmax=L.kmax, sigma=0.0)
     assert np.array_equal(pysmooth.filter(M, V, d), pysmooth.filter(L, V, d))
     assert M.reordered and np.array_equal(M.mass, L.mass)

@@ -82,7 +82,7 @@ def test_thread_count_does_not_change_results():
     _, V, F = created("create_sphere", subdiv=7)
     V = V + np.random.default_rng(2).normal(scale=1e-3, size=V.shape)
     L = pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab")
-    d = pysmooth.window(k_pb=0.1, degree=10) * pysmooth.taubin(lam=0.5, mu=-0.53, steps=3)
+    d = pysmooth.window(k_pb=0.1, degree=10, sigma=0.0) * pysmooth.taubin(lam=0.5, mu=-0.53, steps=3)
     colours = np.random.default_rng(1).random((len(V), 5))
     with pysmooth.num_threads(1):
         assert pysmooth.get_num_threads() == 1
@@ -134,7 +134,7 @@ def test_reordering_with_geometric_weights(shuffled_bunny, weights):
     fixed = np.arange(0, len(V), 11)
     a = pysmooth.Laplacian.from_mesh(V, F, weights=weights, fixed=fixed, reorder=False)
     b = pysmooth.Laplacian.from_mesh(V, F, weights=weights, fixed=fixed, reorder=True)
-    d = pysmooth.window(k_pb=0.2, degree=8, kmax=max(2.0, a.kmax))
+    d = pysmooth.window(k_pb=0.2, degree=8, kmax=max(2.0, a.kmax), sigma=0.0)
     assert np.array_equal(pysmooth.filter(a, V, d), pysmooth.filter(b, V, d))
     assert (a.to_scipy() != b.to_scipy()).nnz == 0 and a.kmax == b.kmax
 

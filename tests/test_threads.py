@@ -51,8 +51,8 @@ def jobs():
     Lm = pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab")
     X5 = np.column_stack([V, V[:, :2] ** 2])  # a wider signal (d = 5)
     taubin = D.taubin(lam=0.6307, mu=-0.6732, steps=15)
-    win = D.window(k_pb=0.1, degree=25, window="hamming")
-    cot = D.window(k_pb=0.1, degree=20, kmax=Lc.kmax)
+    win = D.window(k_pb=0.1, degree=25, window="hamming", sigma=0.0)
+    cot = D.window(k_pb=0.1, degree=20, kmax=Lc.kmax, sigma=0.0)
     combo = win * D.taubin(lam=0.5, mu=-0.53, steps=3)
     return [
         ("taubin", lambda: pysmooth.filter(Lu, V, taubin)),
@@ -125,7 +125,7 @@ def test_eight_threads_match_the_serial_run(serial):
 def test_progress_callbacks_of_concurrent_calls_do_not_mix():
     V, F = torus()
     L = pysmooth.Laplacian.from_mesh(V, F)
-    designs = [D.window(k_pb=0.1, degree=10 + 7 * t) for t in range(NTHREADS)]
+    designs = [D.window(k_pb=0.1, degree=10 + 7 * t, sigma=0.0) for t in range(NTHREADS)]
     logs = [[] for _ in range(NTHREADS)]
     outs = [None] * NTHREADS
     barrier = threading.Barrier(NTHREADS)

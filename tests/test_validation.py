@@ -84,7 +84,7 @@ def test_inputs_are_never_changed(tet):
     L = pysmooth.Laplacian.from_mesh(V, F, weights="cotangent")
     Vr = V.copy()
     Vr.setflags(write=False)
-    y = pysmooth.filter(L, Vr, D.window(k_pb=0.2, degree=5))
+    y = pysmooth.filter(L, Vr, D.window(k_pb=0.2, degree=5, sigma=0.0))
     assert np.array_equal(V, V0) and np.array_equal(F, F0)
     assert not np.shares_memory(y, Vr)
     # non-contiguous and integer-typed inputs are accepted (copied)
@@ -153,7 +153,7 @@ def test_fixed_vertices_keep_their_values_bit_for_bit():
     L = pysmooth.Laplacian.from_mesh(V, F, fixed=[0, 2])
     for d in (
         D.window(k_pb=0.1, degree=17, window="blackman", sigma="auto"),
-        D.window(k_pb=0.3, degree=9, power=3),
+        D.window(k_pb=0.3, degree=9, power=3, sigma=0.0),
         D.taubin(lam=0.5, mu=-0.53, steps=4),
     ):
         y = pysmooth.filter(L, V * np.pi, d)

@@ -99,7 +99,7 @@ def _bank_coefficients(edges, kint, N, window):
             c = np.zeros(N + 1)
             c[0] = 1.0
             return c
-        return window_design(k_pb=k, degree=N, window=window, kmax=kint).coeffs
+        return window_design(k_pb=k, degree=N, window=window, sigma=0.0, kmax=kint).coeffs
 
     lows = [lowpass(e) for e in edges]
     return np.array([hi - lo for lo, hi in zip(lows[:-1], lows[1:])])

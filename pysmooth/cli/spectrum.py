@@ -21,8 +21,10 @@ def run(args):
     print(f"{'band':>20s} {'energy':>12s} {'fraction':>10s}")
     for a, b, e in zip(edges[:-1], edges[1:], energy):
         print(f"[{a:8.4f}, {b:8.4f}) {e:12.5g} {e / total:10.3e}")
-    k_pb = choose_passband(L, V, eps=args.eps, kmax=edges[-1])
-    print(f"k_pb holding 1 - {args.eps:g} of the energy: {k_pb:.5g}")
+    k_pb = choose_passband(L, V, kmax=edges[-1])
+    print(f"k_pb to smooth the noise at (signal power above twice the noise's below it): {k_pb:.5g}")
+    k_eps = choose_passband(L, V, eps=args.eps, kmax=edges[-1])
+    print(f"k_pb holding 1 - {args.eps:g} of the energy: {k_eps:.5g}")
     if args.plot:
         plot_spectrum(edges, energy, path=args.plot, title=os.path.basename(args.mesh))
         print(f"plot written to {args.plot}")

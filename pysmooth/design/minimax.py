@@ -152,7 +152,7 @@ def _lsq(N, tp, ts, ripple, attenuation):
 
 
 def _window(N, k_pb, k_stop, kmax, win):
-    d = window_design(k_pb=0.5 * (k_pb + k_stop), degree=N, window=win, kmax=kmax)
+    d = window_design(k_pb=0.5 * (k_pb + k_stop), degree=N, window=win, sigma=0.0, kmax=kmax)
     return _coeffs(d.coeffs[1:])
 
 

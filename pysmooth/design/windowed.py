@@ -97,7 +97,7 @@ def _interval(interval, kmax):
 
 
 def window(
-    *, k_pb, degree, window="hamming", sigma=0.0, power=1, interval="spectrum", kmax=2.0, normalize=True
+    *, k_pb, degree, window="hamming", sigma="auto", power=1, interval="spectrum", kmax=2.0, normalize=True
 ):
     """A windowed Fourier-series low-pass design (section 5, eqs. 5.1-5.4).
 
@@ -105,8 +105,12 @@ def window(
     degree : N, the order of the Chebyshev series (``power * N`` mat-vecs);
         at most ``MAX_AUTO_DEGREE`` (65536) with ``sigma="auto"``.
     window : "rectangular", "hanning", "hamming" or "blackman" (eq. 5.3).
-    sigma : a shift of the cut-off angle (eq. 5.4), or "auto": solved so
-        that ``f(k_pb) = 1`` (after normalisation when ``normalize``).
+    sigma : "auto" (default): the shift of the cut-off angle (eq. 5.4)
+        solved so that ``f(k_pb) = 1`` (after normalisation when
+        ``normalize``), which makes ``k_pb`` the pass-band edge its name
+        says -- the default of the command line and the pymeshlab filters
+        too; or a number (radians; 0 is the plain windowed series, whose
+        response at ``k_pb`` is about 1/2).
     power : M, the filter is iterated: ``f_N(k)^M``.
     interval : "spectrum" maps ``[0, kmax]`` onto ``[-1, 1]`` (default,
         ``kmax`` = 2); "paper" uses the paper's ``T_n(1 - k/2)`` exactly.
