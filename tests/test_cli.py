@@ -247,3 +247,28 @@ def test_every_command_module_is_registered():
 def test_no_command_prints_help(tmp_path):
     r = run(cwd=tmp_path)
     assert r.returncode == 2 and "smooth" in r.stdout and "compare" in r.stdout
+
+
+def test_lowpass_designs_on_the_command_line(tmp_path):
+    r = run("design", "--filter", "lowpass", "--k-pb", "0.1", "--k-stop", "0.25", "--json", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    want = pysmooth.lowpass(k_pb=0.1, k_stop=0.25, ripple=0.01, attenuation=0.01)
+    assert s["degree"] == want.degree and s["passband_max_deviation"] <= 0.01 + 1e-12
+    src = sample_path("bone.ply")
+    r = run("smooth", src, "out.ply", "--filter", "lowpass", "--k-pb", "0.1", "-q", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    got = pymeshlab.MeshSet()
+    got.load_new_mesh(str(tmp_path / "out.ply"))
+    ms = pymeshlab.MeshSet()
+    ms.load_new_mesh(src)
+    V, F = ms.current_mesh().vertex_matrix(), ms.current_mesh().face_matrix()
+    d = pysmooth.lowpass(k_pb=0.1, k_stop=0.2)
+    want_V = pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F), V, d)
+    assert np.allclose(got.current_mesh().vertex_matrix(), want_V, atol=1e-5)  # PLY stores float32
+
+
+@pytest.mark.parametrize("option", ["--degree", "--steps", "--power"])
+def test_zero_mat_vecs_are_refused(tmp_path, option):
+    r = run("design", "--filter", "window", option, "0", cwd=tmp_path)
+    assert r.returncode == 2 and "expected an integer >= 1" in r.stderr

@@ -229,3 +229,18 @@ def test_introspection():
         assert "{common}" not in doc and "default" in doc
     with pytest.raises(ValueError, match="unknown pysmooth filter"):
         psm.filter_parameter_values("apply_coord_taubin_smoothing")
+
+
+def test_no_steps_and_an_empty_selection_are_reported():
+    import warnings
+
+    ms = pymeshlab.MeshSet()
+    ms.create_sphere(subdiv=2)
+    with pytest.raises(ValueError, match="stepsmoothnum must be >= 1"):
+        psm.apply_coord_lambda_mu_smoothing(ms, stepsmoothnum=0)
+    assert ms.mesh_number() == 1  # nothing added
+    ms.set_selection_none()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        psm.apply_coord_lambda_mu_smoothing(ms, stepsmoothnum=2, selected=True)
+    assert any("no vertex of the current mesh is selected" in str(w.message) for w in caught)

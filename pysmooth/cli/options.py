@@ -7,7 +7,7 @@ import sys
 
 from .._core.optional import require
 
-FILTERS = ("taubin", "schedule", "window")
+FILTERS = ("taubin", "schedule", "window", "lowpass")
 
 
 class UsageError(Exception):
@@ -27,6 +27,17 @@ def number_list(text):
         return [float(t) for t in text.split(",") if t.strip()]
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
+
+
+def positive_int(text):
+    """An integer >= 1 (a design of no mat-vecs is refused, not a no-op)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected an integer >= 1, got {value}")
+    return value
 
 
 def sigma_arg(text):
@@ -70,7 +81,8 @@ def add_design_options(p, *, default_filter="taubin"):
         choices=FILTERS,
         default=default_filter,
         help="taubin: lambda|mu pairs; schedule: staged lambda|mu at one k_pb "
-        "(--lams); window: windowed Chebyshev design (default: %(default)s)",
+        "(--lams); window: windowed Chebyshev design; lowpass: the lowest-degree design "
+        "meeting --k-pb, --k-stop, --ripple, --attenuation (default: %(default)s)",
     )
     g.add_argument("--lam", type=float, default=None, help="lambda > 0 (taubin; default 0.5)")
     g.add_argument("--mu", type=float, default=None, help="mu < 0 (taubin; default -0.53 unless --k-pb)")
@@ -80,14 +92,14 @@ def add_design_options(p, *, default_filter="taubin"):
         default=None,
         help="pass-band frequency (window: default 0.1; taubin: with --lam sets mu)",
     )
-    g.add_argument("--steps", type=int, default=10, help="lambda|mu pairs per stage (default 10)")
+    g.add_argument("--steps", type=positive_int, default=10, help="lambda|mu pairs per stage (default 10)")
     g.add_argument(
         "--lams",
         type=number_list,
         default=None,
         help="schedule: comma-separated increasing lambdas, e.g. 0.5,0.6,0.66",
     )
-    g.add_argument("--degree", type=int, default=20, help="window: Chebyshev order N (default 20)")
+    g.add_argument("--degree", type=positive_int, default=20, help="window: Chebyshev order N (default 20)")
     g.add_argument(
         "--window",
         default="hamming",
@@ -100,7 +112,25 @@ def add_design_options(p, *, default_filter="taubin"):
         default="auto",
         help="window: cut-off shift in radians or 'auto' (f(k_pb) = 1; default)",
     )
-    g.add_argument("--power", type=int, default=1, help="window: apply the design M times")
+    g.add_argument("--power", type=positive_int, default=1, help="window: apply the design M times")
+    g.add_argument(
+        "--k-stop", type=float, default=None, help="lowpass: start of the stop band (default 2 k_pb)"
+    )
+    g.add_argument(
+        "--ripple", type=float, default=0.01, help="lowpass: largest |f - 1| on [0, k_pb] (default 0.01)"
+    )
+    g.add_argument(
+        "--attenuation",
+        type=float,
+        default=0.01,
+        help="lowpass: largest |f| on [k_stop, kmax] (default 0.01)",
+    )
+    g.add_argument(
+        "--method",
+        choices=("minimax", "lsq", "window"),
+        default="minimax",
+        help="lowpass: minimax (lowest degree; default), lsq or window",
+    )
     g.add_argument(
         "--interval",
         choices=("spectrum", "paper"),
@@ -133,6 +163,17 @@ def make_design(args, kmax=2.0):
             raise ValueError("--filter schedule needs --lams, e.g. --lams 0.5,0.6,0.66")
         return design.taubin_schedule(
             k_pb=0.1 if args.k_pb is None else args.k_pb, lams=args.lams, steps=args.steps, kmax=kmax
+        )
+    if args.filter == "lowpass":
+        k_pb = 0.1 if args.k_pb is None else args.k_pb
+        return design.lowpass(
+            k_pb=k_pb,
+            k_stop=min(2 * k_pb, kmax) if args.k_stop is None else args.k_stop,
+            ripple=args.ripple,
+            attenuation=args.attenuation,
+            method=args.method,
+            window=args.window,
+            kmax=kmax,
         )
     return design.window(
         k_pb=0.1 if args.k_pb is None else args.k_pb,

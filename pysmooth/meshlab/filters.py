@@ -41,10 +41,12 @@ pymeshlab's ``filter_list`` / ``MeshSet.filter_parameter_values``.
 """
 
 import inspect
+import warnings
 
 import numpy as np
 
 from .. import design as _design
+from .._core import validate as check
 from .._core.optional import require
 from ..apply import filter as _apply
 from .layers import SIGNALS, fixed_mask, mesh_operator, read_signal, write_signal
@@ -133,6 +135,12 @@ def _run(
         X = read_signal(mesh, signal)
         V = mesh.vertex_matrix()
         mask = fixed_mask(mesh, len(V), selected, fixed)
+        if selected and mask.all():
+            warnings.warn(
+                "selected=True but no vertex of the current mesh is selected: nothing moves",
+                UserWarning,
+                stacklevel=3,
+            )
         L = mesh_operator(mesh, V, weights, boundary, mask if mask.any() else None)
         if kmax is not None and design is not None:
             interval = _kmax_for(L, kmax)
@@ -161,7 +169,9 @@ def _run(
 
 def _lambda_mu(lam, mu, stepsmoothnum):
     def make(_kmax):
-        return _design.taubin(lam=lam, mu=mu, steps=stepsmoothnum)
+        # a filter call of no steps is a mistake, not a copy of the layer
+        steps = check.count(stepsmoothnum, "stepsmoothnum", minimum=1)
+        return _design.taubin(lam=lam, mu=mu, steps=steps)
 
     return make
 
