@@ -29,6 +29,9 @@ def build_parser():
         description=__doc__.split("\n\n")[0],
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    from .._version import __version__
+
+    parser.add_argument("--version", action="version", version=f"pysmooth {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
 
     for name in COMMANDS:
