@@ -172,3 +172,21 @@ def test_one_default_for_window_sigma_everywhere():
     assert args.sigma == "auto"
     plain = D.window(k_pb=0.1, degree=20, sigma=0.0)
     assert abs(float(plain.response(0.1)) - 0.5) < 0.05  # the paper's series: about 1/2 at k_pb
+
+
+def test_designs_plot_and_show_themselves_in_notebooks(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    d = D.window(k_pb=0.1, degree=20)
+    ax = d.plot()
+    line = ax.get_lines()[0]
+    assert np.allclose(line.get_ydata(), d.response(line.get_xdata()))
+    assert any(t.get_text() == "k_pb" for t in ax.texts)
+    ax.figure.savefig(tmp_path / "tf.png")
+    html = d._repr_html_()
+    assert "WindowDesign" in html and "degree" in html and "20" in html
+    s = d.summary()
+    assert s["degree"] == 20 and abs(s["f(k_pb)"] - 1) < 1e-12
+    L = pysmooth.Laplacian.from_edges(3, [[0, 1], [1, 2]])
+    assert "<table>" in L._repr_html_() and "vertices" in L._repr_html_()

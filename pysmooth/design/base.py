@@ -47,8 +47,75 @@ class Design:
             return NotImplemented
         return CompositeDesign(other.stages() + self.stages())
 
+    def plot(self, ax=None, *, db=False, kmax=None, label=None):
+        """Draw the transfer function on ``[0, kmax]`` (default: the design's
+        interval) with the pass band ``k_pb`` marked, on ``ax`` or a new
+        figure (matplotlib: the ``plot`` extra); returns the axes."""
+        from .._core.optional import require
+
+        plt = require("matplotlib.pyplot", "plot")
+        top = float(self.kmax if kmax is None else kmax)
+        if ax is None:
+            _, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
+        k = np.linspace(0.0, top, 1001)
+        f = np.asarray(self.response(k), dtype=float)
+        y = 20 * np.log10(np.maximum(np.abs(f), 1e-12)) if db else f
+        ax.plot(k, y, label=label or getattr(self, "name", repr(self)))
+        k_pb = getattr(self, "k_pb", None)
+        if k_pb is not None:
+            ax.axvline(k_pb, color="0.5", lw=0.8, ls=":")
+            # above the plotting area, where no curve can be
+            ax.annotate(
+                "k_pb",
+                (k_pb, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(0, 3),
+                textcoords="offset points",
+                ha="center",
+                va="bottom",
+                fontsize=8,
+                color="0.35",
+            )
+        ax.set_xlim(0.0, top)
+        ax.set_xlabel("k (eigenvalue of the Laplacian K)")
+        ax.set_ylabel("|f(k)| [dB]" if db else "f(k)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="best")
+        return ax
+
+    def summary(self):
+        """Key numbers as a dict: name, degree (mat-vecs), interval, k_pb,
+        f(k_pb), and max |f| beyond 2 k_pb (the stop band)."""
+        k_pb = getattr(self, "k_pb", None)
+        out = {
+            "name": getattr(self, "name", type(self).__name__),
+            "degree": int(self.degree),
+            "kmax": float(self.kmax),
+            "k_pb": None if k_pb is None else float(k_pb),
+        }
+        if k_pb is not None:
+            out["f(k_pb)"] = float(self.response(k_pb))
+            lo = min(2.0 * k_pb, float(self.kmax))
+            out["max |f| on [2 k_pb, kmax]"] = float(
+                np.max(np.abs(self.response(np.linspace(lo, float(self.kmax), 1001))))
+            )
+        return out
+
+    def _repr_html_(self):
+        rows = "".join(
+            f"<tr><th style='text-align:left'>{k}</th><td>{_fmt(v)}</td></tr>"
+            for k, v in self.summary().items()
+        )
+        return f"<table><caption>{type(self).__name__}</caption>{rows}</table>"
+
     def __call__(self, k):
         return self.response(k)
+
+
+def _fmt(v):
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return "&ndash;" if v is None else str(v)
 
 
 def _as_k(k):

@@ -341,6 +341,21 @@ class Laplacian:
         y = k.to_external(y)
         return y.ravel() if was_1d else y
 
+    def _repr_html_(self):
+        items = {
+            "vertices": self.n,
+            "entries": self.nnz,
+            "weights": self.weights,
+            "boundary": self.boundary,
+            "kmax (Gershgorin)": f"{self.kmax:.6g}",
+            "self-adjoint in mass": self.mass is not None,
+            "fixed or unreferenced vertices": int(self.fixed_vertices.sum()),
+            "boundary vertices": int(self.boundary_vertices.sum()),
+            "stored in breadth-first order": self.reordered,
+        }
+        rows = "".join(f"<tr><th style='text-align:left'>{k}</th><td>{v}</td></tr>" for k, v in items.items())
+        return f"<table><caption>Laplacian</caption>{rows}</table>"
+
     def __repr__(self):
         return (
             f"Laplacian(n={self.n}, nnz={self.nnz}, weights={self.weights!r}, "
