@@ -188,5 +188,7 @@ def test_designs_plot_and_show_themselves_in_notebooks(tmp_path):
     assert "WindowDesign" in html and "degree" in html and "20" in html
     s = d.summary()
     assert s["degree"] == 20 and abs(s["f(k_pb)"] - 1) < 1e-12
-    L = pysmooth.Laplacian.from_edges(3, [[0, 1], [1, 2]])
+    from pysmooth import Laplacian
+
+    L = Laplacian.from_edges(3, [[0, 1], [1, 2]])
     assert "<table>" in L._repr_html_() and "vertices" in L._repr_html_()
