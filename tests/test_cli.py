@@ -1,6 +1,7 @@
 """The real command line, run as ``python -m pysmooth`` in a temp dir."""
 
 import json
+import os
 import subprocess
 import sys
 
@@ -272,3 +273,49 @@ def test_lowpass_designs_on_the_command_line(tmp_path):
 def test_zero_mat_vecs_are_refused(tmp_path, option):
     r = run("design", "--filter", "window", option, "0", cwd=tmp_path)
     assert r.returncode == 2 and "expected an integer >= 1" in r.stderr
+
+
+@pytest.mark.parametrize(
+    "command, stages",
+    [
+        (["smooth", "bone.ply", "out.ply"], ["load", "build and filter", "save"]),
+        (["denoise", "bone.ply", "out.ply"], ["load", "build", "denoise", "save"]),
+        (["spectrum", "bone.ply", "--plot", "s.png"], ["load", "build", "spectrum", "pass band", "plot"]),
+    ],
+)
+def test_long_commands_show_their_stages_and_quiet_silences_them(tmp_path, command, stages):
+    argv = [sample_path(a) if a == "bone.ply" else a for a in command]
+    env = dict(os.environ, PYSMOOTH_PROGRESS="1")
+    r = subprocess.run(
+        [sys.executable, "-m", "pysmooth", *argv],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=env,
+    )
+    assert r.returncode == 0, r.stderr
+    for name in stages:
+        assert f"{command[0]}: {name}" in r.stderr
+    if command[0] == "smooth":
+        assert "mat-vecs" in r.stderr
+    (tmp_path / "out.ply").unlink(missing_ok=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "pysmooth", *argv, "-q"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=env,
+    )
+    assert r.returncode == 0 and f"{command[0]}: load" not in r.stderr
+
+
+def test_bad_output_paths_fail_before_any_work(tmp_path):
+    for argv in (
+        ["spectrum", sample_path("bone.ply"), "--plot", str(tmp_path / "missing" / "x.png")],
+        ["denoise", sample_path("bone.ply"), str(tmp_path / "missing" / "x.ply")],
+    ):
+        r = run(*argv, cwd=tmp_path)
+        assert r.returncode == 1 and r.stderr.startswith("pysmooth: error: ")
+        assert "Traceback" not in r.stderr and not (tmp_path / "missing").exists()

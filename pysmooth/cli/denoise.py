@@ -3,24 +3,32 @@ file's coordinates."""
 
 import os
 
+from .options import Stages
+
 
 def run(args):
     """``pysmooth denoise``."""
     from ..analysis import bbox_diagonal, denoise
-    from ..files import load_mesh, save_mesh_like
+    from ..files import check_output_path, load_mesh, save_mesh_like
     from ..operator import Laplacian
 
     if args.noise is not None and args.noise < 0:
         raise ValueError("--noise must be >= 0")
     if os.path.exists(args.output) and os.path.samefile(args.output, args.mesh) and not args.force:
         raise ValueError(f"refusing to overwrite the input {args.mesh} (use --force)")
-    ms, V, F = load_mesh(args.mesh)
-    L = Laplacian.from_mesh(V, F, weights=args.weights)
-    noise = None
-    if args.noise is not None:
-        noise = args.noise * bbox_diagonal(V) if args.relative else args.noise
-    Y, sigma = denoise(L, V, noise=noise)
-    save_mesh_like(ms, Y, args.output, force=args.force, source=args.mesh)
+    check_output_path(args.output, inputs=[args.mesh], force=args.force)  # before any work
+    with Stages(args, "denoise", ("load", "build", "denoise", "save")) as stages:
+        with stages.stage("load"):
+            ms, V, F = load_mesh(args.mesh)
+        with stages.stage("build"):
+            L = Laplacian.from_mesh(V, F, weights=args.weights)
+        noise = None
+        if args.noise is not None:
+            noise = args.noise * bbox_diagonal(V) if args.relative else args.noise
+        with stages.stage("denoise"):
+            Y, sigma = denoise(L, V, noise=noise)
+        with stages.stage("save"):
+            save_mesh_like(ms, Y, args.output, force=args.force, source=args.mesh)
     diag = bbox_diagonal(V)
     print(
         f"noise level {'estimated' if noise is None else 'given'}: {sigma:.6g} "
@@ -42,4 +50,5 @@ def register(subparsers):
     )
     dn.add_argument("--weights", choices=("uniform", "cotangent"), default="uniform")
     dn.add_argument("--force", action="store_true", help="allow overwriting the input")
+    dn.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     dn.set_defaults(func=run)

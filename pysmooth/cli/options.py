@@ -49,23 +49,75 @@ def sigma_arg(text):
         raise argparse.ArgumentTypeError(f"expected a number or 'auto', got {text!r}") from None
 
 
-def progress_bar(args, desc):
-    """A progress(done, total) callable drawing a tqdm bar on stderr, or None
-    (with --quiet, or when stderr is not a terminal)."""
-    if getattr(args, "quiet", False) or not sys.stderr.isatty():
-        return None, lambda: None
-    tqdm = require("tqdm", "cli").tqdm
+def _bars_wanted(args):
+    """Progress bars go to a terminal, unless --quiet; PYSMOOTH_PROGRESS=1
+    draws them on any stderr (for logs and tests), =0 never."""
+    import os
 
-    bar = tqdm(total=None, desc=desc, unit="matvec", leave=False, file=sys.stderr)
+    if getattr(args, "quiet", False):
+        return False
+    forced = os.environ.get("PYSMOOTH_PROGRESS")
+    if forced is not None:
+        return forced not in ("", "0")
+    return sys.stderr.isatty()
 
-    def progress(done, total):
-        if bar.total != total:
-            bar.total = total
-        bar.n = done
-        bar.refresh()
-        return True
 
-    return progress, bar.close
+class Stages:
+    """One progress bar on stderr over a command's stages (load, build,
+    filter, save, ...), naming the stage at work and, while filtering, the
+    mat-vecs done; nothing at all with --quiet or off a terminal.
+
+    ``with stages.stage("load"): ...`` runs one stage; ``stages.matvecs``
+    is a ``progress(done, total)`` callable for the filter kernels."""
+
+    def __init__(self, args, command, names):
+        self.command = command
+        self.bar = None
+        if _bars_wanted(args):
+            tqdm = require("tqdm", "cli").tqdm
+            self.bar = tqdm(
+                total=len(names),
+                desc=command,
+                unit="stage",
+                leave=False,
+                file=sys.stderr,
+                bar_format="{desc} {bar} {n_fmt}/{total_fmt} stages [{elapsed}] {postfix}",
+            )
+
+    def stage(self, name):
+        import contextlib
+
+        @contextlib.contextmanager
+        def run():
+            if self.bar is not None:
+                self.bar.set_description_str(f"{self.command}: {name}")
+                self.bar.set_postfix_str("")
+            yield
+            if self.bar is not None:
+                self.bar.update(1)
+
+        return run()
+
+    @property
+    def matvecs(self):
+        if self.bar is None:
+            return None
+
+        def progress(done, total):
+            self.bar.set_postfix_str(f"{done}/{total} mat-vecs")
+            return True
+
+        return progress
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
 
 
 def say(args, text):

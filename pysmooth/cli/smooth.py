@@ -4,7 +4,7 @@ file with one of pysmooth's designs and write the result."""
 import os
 
 from .._core.optional import require
-from .options import UsageError, add_design_options, lam_mu_args, make_design, progress_bar, say
+from .options import Stages, UsageError, add_design_options, lam_mu_args, make_design, say
 
 SIGNALS = {"coord": "coord", "color": "color", "quality": "scalar"}
 
@@ -38,62 +38,33 @@ def run(args):
     if args.filter != "window":
         make_design(args)  # fail on bad parameters before reading the mesh
 
-    ms = load_meshset(src)
-    mesh = ms.current_mesh()
-    if args.select is not None:
-        pymeshlab = require("pymeshlab", "meshlab")
-
-        try:
-            ms.compute_selection_by_condition_per_vertex(condselect=args.select)
-        except pymeshlab.PyMeshLabException as exc:
-            raise ValueError(f"--select {args.select!r}: {exc}") from exc
+    with Stages(args, "smooth", ("load", "build and filter", "save")) as stages:
+        with stages.stage("load"):
+            ms = load_meshset(src)
         mesh = ms.current_mesh()
-    fixed = None
-    if args.fixed_selected:
-        fixed = mesh.vertex_selection_array().astype(bool)
-    progress, close = progress_bar(args, "smoothing")
-    common = dict(
-        weights=args.weights,
-        boundary=args.boundary,
-        selected=args.selected,
-        fixed=fixed,
-        inplace=True,
-        progress=progress,
-    )
-    try:
-        if args.filter == "taubin":
-            lam, mu, _ = lam_mu_args(args)
-            info = getattr(
-                psm,
-                {
-                    "coord": "apply_coord_lambda_mu_smoothing",
-                    "color": "apply_color_lambda_mu_smoothing_per_vertex",
-                    "scalar": "apply_scalar_lambda_mu_smoothing_per_vertex",
-                }[signal],
-            )(ms, lam=lam, mu=mu, stepsmoothnum=args.steps, **common)
-        elif args.filter == "window":
-            info = getattr(
-                psm,
-                {
-                    "coord": "apply_coord_chebyshev_smoothing",
-                    "color": "apply_color_chebyshev_smoothing_per_vertex",
-                    "scalar": "apply_scalar_chebyshev_smoothing_per_vertex",
-                }[signal],
-            )(
-                ms,
-                k_pb=0.1 if args.k_pb is None else args.k_pb,
-                degree=args.degree,
-                window=args.window,
-                sigma=args.sigma,
-                power=args.power,
-                interval=args.interval,
-                **common,
-            )
-        else:
-            info = psm.apply_design(ms, make_design(args), signal, **common)
-    finally:
-        close()
-    save_mesh_atomic(ms, out)
+        if args.select is not None:
+            pymeshlab = require("pymeshlab", "meshlab")
+
+            try:
+                ms.compute_selection_by_condition_per_vertex(condselect=args.select)
+            except pymeshlab.PyMeshLabException as exc:
+                raise ValueError(f"--select {args.select!r}: {exc}") from exc
+            mesh = ms.current_mesh()
+        fixed = None
+        if args.fixed_selected:
+            fixed = mesh.vertex_selection_array().astype(bool)
+        common = dict(
+            weights=args.weights,
+            boundary=args.boundary,
+            selected=args.selected,
+            fixed=fixed,
+            inplace=True,
+            progress=stages.matvecs,
+        )
+        with stages.stage("build and filter"):
+            info = _apply(args, psm, ms, signal, common)
+        with stages.stage("save"):
+            save_mesh_atomic(ms, out)
     d = info["design"]
     k_pb = "" if info["k_pb"] is None else f", k_pb={info['k_pb']:.4g}"
     say(
@@ -102,6 +73,35 @@ def run(args):
         f"{mesh.vertex_number()} vertices, boundary={args.boundary}, weights={args.weights}",
     )
     return 0
+
+
+def _apply(args, psm, ms, signal, common):
+    """Run the pymeshlab filter of pysmooth that --filter and --signal name."""
+    if args.filter == "taubin":
+        lam, mu, _ = lam_mu_args(args)
+        name = {
+            "coord": "apply_coord_lambda_mu_smoothing",
+            "color": "apply_color_lambda_mu_smoothing_per_vertex",
+            "scalar": "apply_scalar_lambda_mu_smoothing_per_vertex",
+        }[signal]
+        return getattr(psm, name)(ms, lam=lam, mu=mu, stepsmoothnum=args.steps, **common)
+    if args.filter == "window":
+        name = {
+            "coord": "apply_coord_chebyshev_smoothing",
+            "color": "apply_color_chebyshev_smoothing_per_vertex",
+            "scalar": "apply_scalar_chebyshev_smoothing_per_vertex",
+        }[signal]
+        return getattr(psm, name)(
+            ms,
+            k_pb=0.1 if args.k_pb is None else args.k_pb,
+            degree=args.degree,
+            window=args.window,
+            sigma=args.sigma,
+            power=args.power,
+            interval=args.interval,
+            **common,
+        )
+    return psm.apply_design(ms, make_design(args), signal, **common)
 
 
 def register(subparsers):
