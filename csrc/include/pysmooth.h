@@ -17,6 +17,18 @@
  *    of double and int64_t).  (The filters' work is not such a scratch but
  *    a second signal, typed and shaped like x.)  No function keeps a
  *    pointer after it returns.
+ *  - Sizes: every array a function is given must fit in memory, i.e. its
+ *    byte count (the product of its counts and element size) is at most
+ *    PTRDIFF_MAX; counts or strides whose products exceed that are refused
+ *    with PS_EINVAL before any arithmetic on them could wrap.
+ *  - Aliasing: a buffer a function writes (an output or a scratch) must not
+ *    overlap another buffer of the call, read or written, except where the
+ *    comment allows it (such as "x may equal y", which means the same
+ *    array, not a shifted one).  This is checked, in O(1) from the
+ *    addresses and sizes, and refused with PS_EINVAL (for strided views the
+ *    range from the lowest to the highest element counts).
+ *  - Arguments are checked before anything is written: on an argument
+ *    error the outputs are left as they were (exceptions are named).
  *  - There is no global mutable state: every function is reentrant and
  *    thread-safe as long as two threads do not write the same buffer.
  *  - Signals are row-major (n, d) arrays of doubles: row i holds the d
@@ -113,9 +125,11 @@ typedef struct ps_faces {
 
 /*
  * Upper bound of the number of CSR entries ps_laplacian_from_faces may
- * write: twice the number of face edges.  Reads faces->fstart only.
+ * write: twice the number of face edges.  Reads faces->fstart only (all of
+ * it: O(nfaces)).
  * Errors: PS_ENULL (fvert, or fstart with arity < 1, missing for
- * nfaces > 0), PS_EINVAL (negative counts, fstart[0] != 0, overflow).
+ * nfaces > 0), PS_EINVAL (negative counts, fstart[0] != 0, a decreasing
+ * fstart, more indices than fit in memory).
  */
 int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound);
 
@@ -208,6 +222,8 @@ typedef struct ps_build_output {
  * work of work_bytes bytes (ps_laplacian_work_size).
  * Self-edges (repeated vertex in a face) are dropped; repeated faces count
  * as separate faces.  Vertices no face uses get empty rows.
+ * The outputs (col and val: as many entries as ps_faces_entry_bound) and
+ * the scratch must not overlap each other or the faces and options' arrays.
  * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX, PS_ENONFINITE, PS_ENOTTRI,
  * PS_ECAPACITY, PS_EDEGENERATE (zero-length edge with INVERSE_LENGTH, or a
  * cotangent row whose weights sum to <= 0 or cancel to <= 1e-6 of the sum of
@@ -254,7 +270,9 @@ int ps_operator_check(const ps_operator *K, void *work, size_t work_bytes);
  * with n vertices, for cache locality: order[new] = old and
  * inverse[old] = new (both n entries, written).  Components are numbered
  * one after the other, each from its lowest-numbered vertex.
- * Errors: PS_EINVAL (n out of range), PS_ENULL, PS_EINDEX.
+ * Errors: PS_EINVAL (n out of range, rowptr not starting at 0 or
+ * decreasing), PS_ENULL, PS_EINDEX (a column outside 0 .. n-1).  The graph
+ * is checked before order and inverse are written.
  */
 int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
                  int32_t *order, int32_t *inverse);
@@ -265,7 +283,12 @@ int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
  * entries kept in their order, so filters give bitwise equal results in
  * either numbering.  Outputs: rowptr (n + 1), col and val (K's entry count;
  * val must be NULL exactly when K->val is), rowscale (n), diag (n).
- * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX.
+ * order must be a permutation of 0 .. n-1 and inverse its inverse
+ * (inverse[order[r]] = r), checked in O(n); K's rowptr and columns are
+ * checked as by ps_bfs_order, all before anything is written.
+ * Errors: PS_ENULL, PS_EINVAL (n, val, rowptr, order not a permutation or
+ * inverse not its inverse), PS_EINDEX (an order entry or a column outside
+ * 0 .. n-1).
  */
 int ps_operator_permute(const ps_operator *K, const int32_t *order,
                         const int32_t *inverse, int64_t *rowptr, int32_t *col,
@@ -274,7 +297,8 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
 /*
  * ps_bfs_order and ps_operator_permute in one sweep over K: writes the
  * same order and inverse (n entries each) and the same renumbered operator
- * (outputs as ps_operator_permute), reading each row of K once.
+ * (outputs as ps_operator_permute), reading each row of K once (after a
+ * check of K's rowptr and columns as by ps_bfs_order).
  * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX.
  */
 int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
@@ -284,8 +308,9 @@ int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
 /*
  * y[r] = x[index[r]] for rows of row_bytes bytes, r = 0 .. n-1: moves a
  * signal between the vertex numbering and an operator's internal one.
- * x and y must not overlap.  Errors: PS_EINVAL, PS_ENULL, PS_EINDEX (an
- * index outside 0 .. n-1; y is then partly written).
+ * y must not overlap x (x == y included) or index.  Errors: PS_EINVAL (n,
+ * n * row_bytes beyond PTRDIFF_MAX, an overlap), PS_ENULL, PS_EINDEX (an
+ * index outside 0 .. n-1, found before y is written).
  */
 int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
                    const void *x, void *y);
@@ -297,10 +322,12 @@ int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
  * by the functions above or accepted once by ps_operator_check; only its
  * pointers and sizes are checked again).  K and the coefficients are only
  * read, so one operator may serve any number of threads at once; each call
- * needs its own y and work.  work must not overlap x or y.  x is never
- * written unless it is also y.  On an argument error (PS_ENULL, PS_EINVAL,
- * PS_ENONFINITE for a coefficient or alpha) nothing is written; the signal
- * values themselves are not checked (NaN in, NaN out).
+ * needs its own y and work.  work must not overlap x or y, and y and work
+ * must not overlap the arrays of K (PS_EINVAL); y may equal x but not
+ * overlap it otherwise.  x is never written unless it is also y.  On an
+ * argument error (PS_ENULL, PS_EINVAL, PS_ENONFINITE for a coefficient or
+ * alpha) nothing is written; the signal values themselves are not checked
+ * (NaN in, NaN out).
  *
  * Empty rows: a row with no entries and diag 0 (a fixed vertex, a vertex
  * no face uses) is an eigenvector of K for k = 0, so the filters give it
@@ -351,7 +378,8 @@ int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
  * the same for every thread count.  work is a scratch of work_bytes >=
  * ps_moment_work_size(n, d) bytes (2 d doubles per block; 0 for n = 0, when
  * work may be NULL; SIZE_MAX when it does not fit in size_t).  t1, t0 (n, d
- * each), dots and work must not overlap.
+ * each), dots and work must not overlap, and mass (n) must not overlap
+ * what is written (t0, dots, work): PS_EINVAL.
  * Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE (alpha), PS_ECAPACITY (work).
  */
 #define PS_MOMENT_BLOCK 2048
@@ -393,13 +421,14 @@ int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
 
 /*
  * y[j] = x[j] rounded to the nearest float (ties to even) and widened back
- * to double, j = 0 .. count-1; x may equal y.  MeshLab's Taubin filter takes
+ * to double, j = 0 .. count-1; x may equal y (other overlaps: PS_EINVAL).
+ * MeshLab's Taubin filter takes
  * lambda and mu as C floats (pymeshlab passes them so), so its results need
  * the factors of ps_filter_product rounded this way first.  With the
  * PS_BOUNDARY_MESHLAB operator that is the MeshLab rule of pysmooth's
  * Python layer bit for bit, and MeshLab itself to about 1e-15 of the
  * bounding box (docs/core.md).
- * Errors: PS_EINVAL (count < 0), PS_ENULL, PS_ENONFINITE (a value is NaN or
+ * Errors: PS_EINVAL (count < 0 or too large), PS_ENULL, PS_ENONFINITE (a value is NaN or
  * infinite or rounds to a float infinity; nothing is written then).
  */
 int ps_round_to_float(int64_t count, const double *x, double *y);
@@ -420,7 +449,10 @@ int ps_round_to_float(int64_t count, const double *x, double *y);
  * Batches: the transforms run along one axis of a strided array viewed as
  * (outer, n, inner); element (o, j, i) is at o*s_outer + j*s_axis + i*s_inner
  * (strides in elements: complex elements for complex arrays, doubles for
- * real ones).  Any axis of any n-D array is such a view.
+ * real ones; they may be negative).  Any axis of any n-D array is such a
+ * view.  Every offset must fit in memory (PS_EINVAL otherwise); the
+ * scratch must not overlap the data, and an output not its input, where
+ * a view spans from its lowest to its highest element (PS_EINVAL).
  */
 #define PS_FFT_COMPLEX 0   /* plan for complex-to-complex transforms      */
 #define PS_FFT_REAL 1      /* plan for real-to-complex and back           */
@@ -441,8 +473,8 @@ int64_t ps_fft_plan_length(const ps_fft_plan *plan);
 size_t ps_fft_work_size(const ps_fft_plan *plan);
 
 /* In-place complex transform of outer * inner lines of length n (COMPLEX
- * plan).  Errors: PS_ENULL, PS_EINVAL (kind, sign, negative counts),
- * PS_ECAPACITY (work_bytes too small). */
+ * plan).  Errors: PS_ENULL, PS_EINVAL (kind, sign, negative counts,
+ * offsets beyond memory, overlaps), PS_ECAPACITY (work_bytes too small). */
 int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t s_outer, int64_t s_axis, int64_t s_inner,
                double *data, int sign, double scale, void *work,
@@ -499,7 +531,8 @@ int ps_bspline_samples(int degree, int64_t *num, int64_t *den);
 
 /* The symbol Phi_D(f) = beta(0) + 2 sum_k beta(k) cos(2 pi k f) (eq. 17),
  * the eigenvalues of the periodic interpolation matrix at f = p/N, for nf
- * frequencies f (cycles per knot).  Errors: PS_ENULL, PS_EINVAL. */
+ * frequencies f (cycles per knot); f may equal out.  Errors: PS_ENULL,
+ * PS_EINVAL. */
 int ps_bspline_symbol(int degree, int64_t nf, const double *f, double *out);
 
 /* Condition number of the interpolation matrix, Phi_D(0) / Phi_D(1/2)
@@ -526,8 +559,9 @@ size_t ps_bspline_prefilter_fft_work_size(const ps_fft_plan *plan);
 
 /* The same prefilter for PERIODIC data by the Fourier route of section 3.3:
  * each line is transformed, divided by Phi_D(p / n) and transformed back.
- * plan: a PS_FFT_REAL plan of length n.  Errors as ps_bspline_prefilter,
- * plus PS_ECAPACITY for a short work buffer. */
+ * plan: a PS_FFT_REAL plan of length n.  work must not overlap data.
+ * Errors as ps_bspline_prefilter, plus PS_ECAPACITY for a short work
+ * buffer. */
 int ps_bspline_prefilter_fft(const ps_fft_plan *plan, int degree,
                              int64_t outer, int64_t inner, double *data,
                              void *work, size_t work_bytes);
@@ -535,8 +569,9 @@ int ps_bspline_prefilter_fft(const ps_fft_plan *plan, int degree,
 /* Evaluates the spline of the coefficients (outer, n, inner) along the
  * middle axis at m parameters u (any real values; knots at 0 .. n-1, the
  * boundary rule extends the coefficients outside), writing out
- * (outer, m, inner).  Separable: applying it along each axis in turn
- * evaluates a tensor-product spline on a grid of parameters (resampling).
+ * (outer, m, inner), which must not overlap coeffs or u.  Separable:
+ * applying it along each axis in turn evaluates a tensor-product spline on
+ * a grid of parameters (resampling).
  * Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE (a parameter). */
 int ps_bspline_eval_axis(int degree, int boundary, int64_t outer, int64_t n,
                          int64_t inner, const double *coeffs, int64_t m,
@@ -544,8 +579,9 @@ int ps_bspline_eval_axis(int degree, int boundary, int64_t outer, int64_t n,
 
 /* Evaluates an ndim-variate (1 <= ndim <= 4) tensor-product spline with
  * coefficients of shape (shape[0], .., shape[ndim-1], nchan) (C order) at
- * npts scattered points u (npts, ndim), writing out (npts, nchan);
- * boundary[d] is the rule of axis d.  Errors as ps_bspline_eval_axis. */
+ * npts scattered points u (npts, ndim), writing out (npts, nchan), which
+ * must not overlap coeffs or u; boundary[d] is the rule of axis d.
+ * Errors as ps_bspline_eval_axis. */
 int ps_bspline_evaluate(int degree, const int *boundary, int ndim,
                         const int64_t *shape, int64_t nchan,
                         const double *coeffs, int64_t npts, const double *u,

@@ -4,6 +4,7 @@
  * in apply_impl.h, instantiated here once per signal type.
  */
 #include "pysmooth.h"
+#include "checks.h"
 
 #include <float.h>
 #include <math.h>
@@ -52,26 +53,28 @@ static inline int empty_row(const ps_operator *K, int64_t i)
 #undef SUFFIX
 
 /* Checks shared by every kernel: pointers and sizes, not the whole operator
- * (use ps_operator_check once after building it). */
-static int check_signal(const ps_operator *K, int64_t d, const void *x,
+ * (use ps_operator_check once after building it).  elem: bytes of one
+ * signal value; the (n, d) signal must fit in memory. */
+static int check_signal(const ps_operator *K, int64_t d, size_t elem, const void *x,
                         const void *y)
 {
     if (K == NULL || x == NULL || y == NULL)
         return PS_ENULL;
-    if (K->n < 0 || d < 1)
+    if (K->n < 0 || K->n > INT32_MAX || d < 1)
         return PS_EINVAL;
     if (K->rowptr == NULL || K->diag == NULL || (K->val == NULL && K->rowscale == NULL))
         return PS_ENULL;
     if (K->n > 0 && K->rowptr[K->n] > 0 && K->col == NULL)
         return PS_ENULL;
-    if (K->n > 0 && d > INT64_MAX / K->n)
+    if (!ps_fits2(K->n, d, elem))
         return PS_EINVAL;
     return PS_OK;
 }
 
+/* count finite coefficients c (an array that must fit in memory). */
 static int check_coefficients(int64_t count, const double *c)
 {
-    if (count < 0)
+    if (count < 0 || !ps_fits(count, sizeof(double)))
         return PS_EINVAL;
     if (count > 0 && c == NULL)
         return PS_ENULL;
@@ -81,12 +84,27 @@ static int check_coefficients(int64_t count, const double *c)
     return PS_OK;
 }
 
+/* The aliasing rules of the filters, for signals of `bytes` bytes: y is x
+ * or apart from it, the work of `nwork` signals (0: none is used) overlaps
+ * neither, and neither output overlaps an array of K. */
+static int check_aliasing(const ps_operator *K, const void *x, const void *y,
+                          const void *work, int nwork, uint64_t bytes)
+{
+    ps_range w[2] = {{y, bytes}, {work, (uint64_t)nwork * bytes}}, r[5];
+    const int nk = ps_operator_ranges(K, r);
+    if (nk < 0)
+        return PS_EINVAL;
+    r[nk].p = x != y ? x : NULL;
+    r[nk].bytes = bytes;
+    return ps_apart(w, 2, r, nk + 1) ? PS_OK : PS_EINVAL;
+}
+
 int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
 {
-    int err = check_signal(K, d, x, y);
+    int err = check_signal(K, d, sizeof(double), x, y);
     if (err)
         return err;
-    if (x == y)
+    if (x == y || check_aliasing(K, x, y, NULL, 0, (uint64_t)K->n * (uint64_t)d * sizeof(double)))
         return PS_EINVAL;
     if (d == 3) {
         PS_PARALLEL_FOR(K->n)
@@ -111,33 +129,43 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
     return PS_OK;
 }
 
-/* Argument checks of the product kernels: nsteps factors s, work needed
- * for nsteps > 0. */
+/* Argument checks of the product kernels: nsteps factors s, work (one
+ * signal) needed for nsteps > 0. */
 static int check_product(const ps_operator *K, int64_t d, int64_t nsteps,
                          const double *s, const void *x, const void *y,
-                         const void *work)
+                         const void *work, size_t elem)
 {
-    int err = check_signal(K, d, x, y);
+    int err = check_signal(K, d, elem, x, y);
     if (!err)
         err = check_coefficients(nsteps, s);
     if (!err && nsteps > 0 && work == NULL)
         err = PS_ENULL;
+    if (!err)
+        err = check_aliasing(K, x, y, work, nsteps > 0 ? 1 : 0,
+                             (uint64_t)K->n * (uint64_t)d * elem);
     return err;
 }
 
 /* Argument checks of the Chebyshev kernels: degree + 1 coefficients, a
- * finite alpha, work needed for degree > 0. */
+ * finite alpha, work (two signals) needed for degree > 0. */
 static int check_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
                            const double *c, double alpha, const void *x,
-                           const void *y, const void *work)
+                           const void *y, const void *work, size_t elem)
 {
-    int err = check_signal(K, d, x, y);
+    int err = check_signal(K, d, elem, x, y);
+    if (!err && (degree < 0 || degree == INT64_MAX))
+        err = PS_EINVAL; /* degree + 1 coefficients: no overflow below */
     if (!err)
-        err = check_coefficients(degree < 0 ? -1 : degree + 1, c);
+        err = check_coefficients(degree + 1, c);
     if (!err && !(isfinite(alpha)))
         err = PS_ENONFINITE;
     if (!err && degree > 0 && work == NULL)
         err = PS_ENULL;
+    if (!err && degree > 0 && !ps_fits3(K->n, d, 2, elem))
+        err = PS_EINVAL; /* the two signals of work */
+    if (!err)
+        err = check_aliasing(K, x, y, work, degree > 0 ? 2 : 0,
+                             (uint64_t)K->n * (uint64_t)d * elem);
     return err;
 }
 
@@ -146,7 +174,7 @@ int ps_filter_product(const ps_operator *K, int64_t d, int64_t nsteps,
                       double *work, ps_progress_fn progress, void *ctx,
                       int64_t chunk)
 {
-    int err = check_product(K, d, nsteps, s, x, y, work);
+    int err = check_product(K, d, nsteps, s, x, y, work, sizeof *x);
     return err ? err : filter_product_f64(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
 }
 
@@ -165,7 +193,7 @@ int ps_filter_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
                         double *y, double *work, ps_progress_fn progress,
                         void *ctx, int64_t chunk)
 {
-    int err = check_chebyshev(K, d, degree, c, alpha, x, y, work);
+    int err = check_chebyshev(K, d, degree, c, alpha, x, y, work, sizeof *x);
     return err ? err : filter_chebyshev_f64(K, d, degree, c, alpha, unit_gain(degree, c), x,
                                             y, work, progress, ctx, chunk);
 }
@@ -175,7 +203,7 @@ int ps_filter_product_f32(const ps_operator *K, int64_t d, int64_t nsteps,
                           float *work, ps_progress_fn progress, void *ctx,
                           int64_t chunk)
 {
-    int err = check_product(K, d, nsteps, s, x, y, work);
+    int err = check_product(K, d, nsteps, s, x, y, work, sizeof *x);
     return err ? err : filter_product_f32(K, d, nsteps, s, x, y, work, progress, ctx, chunk);
 }
 
@@ -184,7 +212,7 @@ int ps_filter_chebyshev_f32(const ps_operator *K, int64_t d, int64_t degree,
                             float *y, float *work, ps_progress_fn progress,
                             void *ctx, int64_t chunk)
 {
-    int err = check_chebyshev(K, d, degree, c, alpha, x, y, work);
+    int err = check_chebyshev(K, d, degree, c, alpha, x, y, work, sizeof *x);
     return err ? err : filter_chebyshev_f32(K, d, degree, c, alpha, unit_gain(degree, c), x,
                                             y, work, progress, ctx, chunk);
 }
@@ -203,17 +231,33 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
                              const double *t1, double *t0, const double *mass,
                              double *dots, void *work_buf, size_t work_bytes)
 {
-    int err = check_signal(K, d, t1, t0);
+    int err = check_signal(K, d, sizeof(double), t1, t0);
     if (err)
         return err;
     if (dots == NULL || (K->n > 0 && work_buf == NULL))
         return PS_ENULL;
     if (!isfinite(alpha))
         return PS_ENONFINITE;
-    if (t1 == t0 || (K->n > 0 && d > INT64_MAX / 2 / K->n))
-        return PS_EINVAL;
-    if (work_bytes < ps_moment_work_size(K->n, d))
+    if (!ps_fits2(d, 2, sizeof(double)))
+        return PS_EINVAL; /* dots */
+    const size_t need = ps_moment_work_size(K->n, d);
+    if (work_bytes < need)
         return PS_ECAPACITY;
+    /* t0, dots and work (written) apart from each other, from t1, mass
+     * and the arrays of K */
+    ps_range w[3] = {{t0, (uint64_t)K->n * (uint64_t)d * sizeof(double)},
+                     {dots, 2 * (uint64_t)d * sizeof(double)},
+                     {work_buf, need}};
+    ps_range r[6];
+    const int nk = ps_operator_ranges(K, r);
+    if (nk < 0)
+        return PS_EINVAL;
+    r[nk].p = t1;
+    r[nk].bytes = w[0].bytes;
+    r[nk + 1].p = mass;
+    r[nk + 1].bytes = (uint64_t)K->n * sizeof(double);
+    if (t1 == t0 || !ps_apart(w, 3, r, nk + 2))
+        return PS_EINVAL;
     double *work = (double *)work_buf;
     const int64_t n = K->n, nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
     /* each block of rows sums into its own slot of work, in row order */
@@ -259,10 +303,13 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
 
 int ps_round_to_float(int64_t count, const double *x, double *y)
 {
-    if (count < 0)
+    if (count < 0 || !ps_fits(count, sizeof(double)))
         return PS_EINVAL;
     if (count > 0 && (x == NULL || y == NULL))
         return PS_ENULL;
+    if (x != y && ps_overlap(x, (uint64_t)count * sizeof(double), y,
+                             (uint64_t)count * sizeof(double)))
+        return PS_EINVAL;
     for (int64_t j = 0; j < count; j++)
         if (!(fabs(x[j]) < PS_FLOAT_ROUNDS_FINITE))
             return PS_ENONFINITE; /* NaN, infinite, or rounds to infinity */

@@ -3,6 +3,7 @@
  * evaluation on regular grids or at scattered points (Gross & Kleiner,
  * "Wiener Splines", sections 3.1-3.3). */
 #include "pysmooth.h"
+#include "checks.h"
 
 #include <math.h>
 #include <string.h>
@@ -60,8 +61,10 @@ int ps_bspline_symbol(int degree, int64_t nf, const double *f, double *out)
 {
     if ((nf > 0 && (!f || !out)))
         return PS_ENULL;
-    if (!degree_ok(degree) || nf < 0)
+    if (!degree_ok(degree) || nf < 0 || !ps_fits(nf, sizeof(double)))
         return PS_EINVAL;
+    if (f != out && ps_overlap(f, (uint64_t)nf * sizeof(double), out, (uint64_t)nf * sizeof(double)))
+        return PS_EINVAL; /* in place or apart */
     double s[MAXD / 2 + 1];
     samples_double(degree, s);
     for (int64_t i = 0; i < nf; i++) {
@@ -312,7 +315,7 @@ int ps_bspline_prefilter(int degree, int boundary, int64_t outer, int64_t n,
 {
     if (!degree_ok(degree) ||
         (boundary != PS_SPLINE_PERIODIC && boundary != PS_SPLINE_MIRROR) ||
-        outer < 0 || inner < 0 || n < degree + 1)
+        outer < 0 || inner < 0 || n < degree + 1 || !ps_fits3(outer, n, inner, sizeof(double)))
         return PS_EINVAL;
     if (outer == 0 || inner == 0)
         return PS_OK;
@@ -366,15 +369,19 @@ int ps_bspline_prefilter_fft(const ps_fft_plan *plan, int degree,
     if (!plan || !work_buf)
         return PS_ENULL;
     int64_t n = ps_fft_plan_length(plan);
-    if (!degree_ok(degree) || outer < 0 || inner < 0 || n < degree + 1)
+    if (!degree_ok(degree) || outer < 0 || inner < 0 || n < degree + 1 ||
+        !ps_fits3(outer, n, inner, sizeof(double)))
         return PS_EINVAL;
-    if (work_bytes < ps_bspline_prefilter_fft_work_size(plan))
+    const size_t need = ps_bspline_prefilter_fft_work_size(plan);
+    if (work_bytes < need)
         return PS_ECAPACITY;
     double *work = (double *)work_buf;
     if (outer == 0 || inner == 0)
         return PS_OK;
     if (!data)
         return PS_ENULL;
+    if (ps_overlap(work, need, data, (uint64_t)(outer * n * inner) * sizeof(double)))
+        return PS_EINVAL;
     if (!all_finite(outer * n * inner, data))
         return PS_ENONFINITE;
     int64_t h = n / 2 + 1;
@@ -455,12 +462,18 @@ int ps_bspline_eval_axis(int degree, int boundary, int64_t outer, int64_t n,
 {
     if (!degree_ok(degree) ||
         (boundary != PS_SPLINE_PERIODIC && boundary != PS_SPLINE_MIRROR) ||
-        outer < 0 || inner < 0 || m < 0 || n < degree + 1)
+        outer < 0 || inner < 0 || m < 0 || n < degree + 1 ||
+        !ps_fits3(outer, n, inner, sizeof(double)) || !ps_fits3(outer, m, inner, sizeof(double)))
         return PS_EINVAL;
     if (outer == 0 || inner == 0 || m == 0)
         return PS_OK;
     if (!coeffs || !u || !out)
         return PS_ENULL;
+    const ps_range wr[1] = {{out, (uint64_t)(outer * m * inner) * sizeof(double)}};
+    const ps_range rr[2] = {{coeffs, (uint64_t)(outer * n * inner) * sizeof(double)},
+                            {u, (uint64_t)m * sizeof(double)}};
+    if (!ps_apart(wr, 1, rr, 2))
+        return PS_EINVAL;
     int err = params_ok(m, u);
     if (err)
         return err;
@@ -495,14 +508,26 @@ int ps_bspline_evaluate(int degree, const int *boundary, int ndim,
         return PS_ENULL;
     if (!degree_ok(degree) || ndim < 1 || ndim > 4 || nchan < 1 || npts < 0)
         return PS_EINVAL;
-    for (int d = 0; d < ndim; d++)
+    int64_t ncoef = nchan; /* shape[0] * .. * shape[ndim-1] * nchan */
+    for (int d = 0; d < ndim; d++) {
         if (shape[d] < degree + 1 || (boundary[d] != PS_SPLINE_PERIODIC &&
                                       boundary[d] != PS_SPLINE_MIRROR))
             return PS_EINVAL;
+        if (!ps_fits2(ncoef, shape[d], sizeof(double)))
+            return PS_EINVAL; /* the coefficients would not fit in memory */
+        ncoef *= shape[d];
+    }
+    if (!ps_fits2(npts, ndim, sizeof(double)) || !ps_fits2(npts, nchan, sizeof(double)))
+        return PS_EINVAL;
     if (npts == 0)
         return PS_OK;
     if (!coeffs || !u || !out)
         return PS_ENULL;
+    const ps_range wr[1] = {{out, (uint64_t)(npts * nchan) * sizeof(double)}};
+    const ps_range rr[2] = {{coeffs, (uint64_t)ncoef * sizeof(double)},
+                            {u, (uint64_t)(npts * ndim) * sizeof(double)}};
+    if (!ps_apart(wr, 1, rr, 2))
+        return PS_EINVAL;
     int err = params_ok(npts * ndim, u);
     if (err)
         return err;

@@ -14,6 +14,7 @@
  * sign = +1 the unnormalised backward one.
  */
 #include "pysmooth.h"
+#include "checks.h"
 
 #include <math.h>
 #include <stdlib.h>
@@ -725,10 +726,51 @@ static void c2c_blocked(const ps_fft_plan *plan, int64_t outer, int64_t inner,
     }
 }
 
+/* A strided (outer, len, inner) view of elements of elem bytes at base, as
+ * an address range: from its lowest to one past its highest byte (strides
+ * may be negative).  0 when an offset, or the whole range, does not fit in
+ * memory (PS_MAX_BYTES).  outer, len, inner >= 1. */
+typedef struct view_span {
+    uintptr_t lo;
+    uint64_t bytes;
+} view_span;
+
+static int span_of(const void *base, int64_t outer, int64_t len, int64_t inner, int64_t s_outer,
+                   int64_t s_axis, int64_t s_inner, uint64_t elem, view_span *v)
+{
+    const int64_t count[3] = {outer, len, inner}, stride[3] = {s_outer, s_axis, s_inner};
+    const uint64_t most = PS_MAX_BYTES / elem; /* elements */
+    uint64_t below = 0, above = 0;             /* elements before and after base */
+    for (int k = 0; k < 3; k++) {
+        const uint64_t steps = (uint64_t)(count[k] - 1);
+        const uint64_t s = stride[k] < 0 ? 0 - (uint64_t)stride[k] : (uint64_t)stride[k];
+        if (steps > 0 && s > most / steps)
+            return 0;
+        if (stride[k] < 0)
+            below += steps * s;
+        else
+            above += steps * s;
+        if (below > most || above > most)
+            return 0;
+    }
+    if (above >= most - below)
+        return 0; /* below + above + 1 elements */
+    v->lo = (uintptr_t)base - (uintptr_t)(below * elem);
+    v->bytes = (below + above + 1) * elem;
+    return 1;
+}
+
 /* The argument checks every transform shares; sign matters for complex
- * plans only. */
-static int check_transform(const ps_fft_plan *plan, int kind, int sign, int64_t outer,
-                           int64_t inner, const double *in, const double *out,
+ * plans only.  in is a view of in_len elements of in_elem bytes along the
+ * axis with strides is_*, out one of out_len elements of out_elem bytes
+ * with strides os_*; out and the scratch must not overlap in or each
+ * other, except that in == out is one view transformed in place when
+ * in_place. */
+static int check_transform(const ps_fft_plan *plan, int kind, int sign, int in_place,
+                           int64_t outer, int64_t inner, const double *in, int64_t in_len, uint64_t in_elem,
+                           int64_t is_outer, int64_t is_axis, int64_t is_inner,
+                           const double *out, int64_t out_len, uint64_t out_elem,
+                           int64_t os_outer, int64_t os_axis, int64_t os_inner,
                            const void *work, size_t work_bytes)
 {
     if (!plan || !in || !out || !work)
@@ -738,6 +780,20 @@ static int check_transform(const ps_fft_plan *plan, int kind, int sign, int64_t 
         return PS_EINVAL;
     if (work_bytes < doubles_bytes(plan->work))
         return PS_ECAPACITY;
+    if (outer == 0 || inner == 0)
+        return PS_OK; /* no line */
+    if (!ps_fits2(outer, inner, 1))
+        return PS_EINVAL; /* more lines than int64_t counts */
+    view_span vi, vo;
+    if (!span_of(in, outer, in_len, inner, is_outer, is_axis, is_inner, in_elem, &vi) ||
+        !span_of(out, outer, out_len, inner, os_outer, os_axis, os_inner, out_elem, &vo))
+        return PS_EINVAL; /* offsets beyond any array */
+    const uintptr_t w = (uintptr_t)work;
+    const uint64_t wb = plan->work * sizeof(double); /* fits: work_bytes is that large */
+    if (ps_overlap_at(w, wb, vi.lo, vi.bytes) || ps_overlap_at(w, wb, vo.lo, vo.bytes))
+        return PS_EINVAL;
+    if ((in != out || !in_place) && ps_overlap_at(vi.lo, vi.bytes, vo.lo, vo.bytes))
+        return PS_EINVAL;
     return PS_OK;
 }
 
@@ -746,8 +802,10 @@ int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                double *data, int sign, double scale, void *work_buf,
                size_t work_bytes)
 {
-    int err = check_transform(plan, PS_FFT_COMPLEX, sign, outer, inner, data, data, work_buf,
-                              work_bytes);
+    const int64_t len = plan ? plan->n : 0;
+    int err = check_transform(plan, PS_FFT_COMPLEX, sign, 1, outer, inner, data, len, 16,
+                              s_outer, s_axis, s_inner, data, len, 16, s_outer, s_axis, s_inner,
+                              work_buf, work_bytes);
     if (err)
         return err;
     double *work = (double *)work_buf;
@@ -792,7 +850,9 @@ int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                    const double *in, double *out, int sign, double scale,
                    void *work_buf, size_t work_bytes)
 {
-    int err = check_transform(plan, PS_FFT_COMPLEX, sign, outer, inner, in, out, work_buf,
+    const int64_t len = plan ? plan->n : 0;
+    int err = check_transform(plan, PS_FFT_COMPLEX, sign, 0, outer, inner, in, len, 16, s_outer,
+                              s_axis, s_inner, out, len, 16, s_outer, s_axis, s_inner, work_buf,
                               work_bytes);
     if (err)
         return err;
@@ -877,8 +937,10 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t os_inner, double *out, double scale, void *work_buf,
                size_t work_bytes)
 {
-    int err = check_transform(plan, PS_FFT_REAL, 0, outer, inner, in, out, work_buf,
-                              work_bytes);
+    const int64_t len = plan ? plan->n : 0;
+    int err = check_transform(plan, PS_FFT_REAL, 0, 0, outer, inner, in, len, 8, is_outer, is_axis,
+                              is_inner, out, len / 2 + 1, 16, os_outer, os_axis, os_inner,
+                              work_buf, work_bytes);
     if (err)
         return err;
     double *work = (double *)work_buf;
@@ -958,8 +1020,10 @@ int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                int64_t os_inner, double *out, double scale, void *work_buf,
                size_t work_bytes)
 {
-    int err = check_transform(plan, PS_FFT_REAL, 0, outer, inner, in, out, work_buf,
-                              work_bytes);
+    const int64_t len = plan ? plan->n : 0;
+    int err = check_transform(plan, PS_FFT_REAL, 0, 0, outer, inner, in, len / 2 + 1, 16, is_outer,
+                              is_axis, is_inner, out, len, 8, os_outer, os_axis, os_inner,
+                              work_buf, work_bytes);
     if (err)
         return err;
     double *work = (double *)work_buf;

@@ -15,6 +15,7 @@
  * result is bitwise the same for every thread count.
  */
 #include "pysmooth.h"
+#include "checks.h"
 
 #include <math.h>
 #include <string.h>
@@ -132,26 +133,30 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound)
 {
     if (faces == NULL || bound == NULL)
         return PS_ENULL;
-    if (faces->nfaces < 0)
+    const int64_t nf = faces->nfaces;
+    if (nf < 0 || !ps_fits(nf, sizeof(int64_t)))
         return PS_EINVAL;
-    if (faces->nfaces > 0 && (faces->fvert == NULL ||
-                              (faces->fstart == NULL && faces->arity < 1)))
+    if (nf > 0 && (faces->fvert == NULL || (faces->fstart == NULL && faces->arity < 1)))
         return PS_ENULL;
     int64_t total = 0;
-    if (faces->nfaces > 0 && faces->fstart == NULL) {
-        if (faces->arity > INT64_MAX / faces->nfaces)
+    if (nf > 0 && faces->fstart == NULL) {
+        if (!ps_fits2(nf, faces->arity, sizeof(int32_t)))
+            return PS_EINVAL; /* fvert would not fit in memory */
+        total = nf * faces->arity;
+    } else if (nf > 0) {
+        /* offsets that never decrease: each face's size is then >= 0 and
+         * the sizes add up to fstart[nfaces], which the bound counts */
+        const int64_t *fs = faces->fstart;
+        if (fs[0] != 0)
             return PS_EINVAL;
-        total = faces->nfaces * faces->arity;
-    } else if (faces->nfaces > 0) {
-        total = faces->fstart[faces->nfaces];
-        if (faces->fstart[0] != 0)
+        for (int64_t f = 0; f < nf; f++)
+            if (fs[f + 1] < fs[f])
+                return PS_EINVAL;
+        total = fs[nf];
+        if (!ps_fits(total, sizeof(int32_t)))
             return PS_EINVAL;
     }
-    if (total < 0)
-        return PS_EINVAL;
-    if (total > INT64_MAX / 2)
-        return PS_EINVAL;
-    *bound = 2 * total;
+    *bound = 2 * total; /* total * 4 bytes fit: no overflow */
     return PS_OK;
 }
 
@@ -356,7 +361,34 @@ static int check_common(int64_t n, const ps_build_options *given,
     if (out->capacity > 0 &&
         (out->col == NULL || (out->val == NULL && opt->weights != PS_WEIGHTS_UNIFORM)))
         return PS_ENULL;
+    if (!ps_fits(out->capacity, out->val != NULL ? sizeof(double) : sizeof(int32_t)))
+        return PS_EINVAL; /* col (and val) would not fit in memory */
     return PS_OK;
+}
+
+/* The buffers a build writes (the outputs, at most `entries` of col and
+ * val, and the scratch it uses) apart from each other and from those it
+ * reads (the faces, the options' arrays). */
+static int build_apart(int64_t n, const face_view *v, int64_t entries, const weight_rule *rule,
+                       const void *work, size_t work_used, const ps_build_output *out)
+{
+    const uint64_t un = (uint64_t)n, ne = (uint64_t)entries;
+    const uint64_t nidx = v->fstart != NULL ? (uint64_t)v->fstart[v->nf]
+                                            : (uint64_t)v->nf * (uint64_t)v->arity;
+    const ps_range w[8] = {{out->rowptr, (un + 1) * sizeof(int64_t)},
+                           {out->col, ne * sizeof(int32_t)},
+                           {out->val, ne * sizeof(double)},
+                           {out->rowscale, un * sizeof(double)},
+                           {out->diag, un * sizeof(double)},
+                           {out->mass, un * sizeof(double)},
+                           {out->boundary_flag, un},
+                           {work, work_used}};
+    const ps_range r[4] = {
+        {v->fvert, nidx * sizeof(int32_t)},
+        {v->fstart, v->fstart != NULL ? ((uint64_t)v->nf + 1) * sizeof(int64_t) : 0},
+        {rule->weights != PS_WEIGHTS_UNIFORM ? rule->vertices : NULL, 3 * un * sizeof(double)},
+        {rule->fixed, un}};
+    return ps_apart(w, 8, r, 4) ? PS_OK : PS_EINVAL;
 }
 
 /* The first error of face f, in the order a serial check finds them. */
@@ -424,6 +456,8 @@ static int build(int64_t n, const face_view *v, int64_t entries, const weight_ru
     if (err != PS_OK)
         return err;
     const int T = w.threads;
+    if ((err = build_apart(n, v, entries, rule, work, scratch_bytes(n, T), out)) != PS_OK)
+        return err;
     const int64_t nf = v->nf;
     const double *vertices = rule->vertices;
     const int weights = rule->weights;
@@ -561,7 +595,7 @@ int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
         return err;
     if (opt.weights == PS_WEIGHTS_COTANGENT || opt.boundary == PS_BOUNDARY_MESHLAB)
         return PS_EINVAL;
-    if (ne < 0)
+    if (ne < 0 || !ps_fits2(ne, 2, sizeof(int32_t)))
         return PS_EINVAL;
     if (ne > 0 && edges == NULL)
         return PS_ENULL;

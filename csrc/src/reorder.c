@@ -8,8 +8,70 @@
  * renumbered operator in the same sweep.
  */
 #include "pysmooth.h"
+#include "checks.h"
 
 #include <string.h>
+
+/* The graph of n >= 1 rows (rowptr, col) as the functions below read it:
+ * rowptr starts at 0 and never decreases (PS_EINVAL; *nnz receives
+ * rowptr[n]), every column lies in 0 .. n-1 (PS_EINDEX), col is there when
+ * there are entries (PS_ENULL).  O(n + entries), before anything is
+ * written, so that an error leaves the outputs as they were. */
+static int check_graph(int64_t n, const int64_t *rowptr, const int32_t *col, int64_t *nnz)
+{
+    if (rowptr[0] != 0)
+        return PS_EINVAL;
+    int bad = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(| : bad) if (n > PS_PARALLEL_ROWS)
+#endif
+    for (int64_t i = 0; i < n; i++)
+        bad |= rowptr[i + 1] < rowptr[i];
+    if (bad)
+        return PS_EINVAL;
+    const int64_t m = rowptr[n];
+    if (!ps_fits(m, sizeof(double)))
+        return PS_EINVAL; /* more entries than memory holds */
+    if (m > 0 && col == NULL)
+        return PS_ENULL;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(| : bad) if (m > PS_PARALLEL_ROWS)
+#endif
+    for (int64_t k = 0; k < m; k++)
+        bad |= col[k] < 0 || (int64_t)col[k] >= n;
+    if (bad)
+        return PS_EINDEX;
+    *nnz = m;
+    return PS_OK;
+}
+
+/* The written arrays of a renumbering (order, inverse, and the operator
+ * outputs when rowptr is not NULL) apart from each other and from K's. */
+static int renumber_apart(const ps_operator *K, int64_t nnz, const int32_t *order,
+                          const int32_t *inverse, int written_order, const int64_t *rowptr,
+                          const int32_t *col, const double *val, const double *rowscale,
+                          const double *diag)
+{
+    const uint64_t n = (uint64_t)K->n;
+    ps_range w[7] = {{rowptr, (n + 1) * sizeof(int64_t)},
+                     {col, (uint64_t)nnz * sizeof(int32_t)},
+                     {val, (uint64_t)nnz * sizeof(double)},
+                     {rowscale, n * sizeof(double)},
+                     {diag, n * sizeof(double)},
+                     {order, n * sizeof(int32_t)},
+                     {inverse, n * sizeof(int32_t)}};
+    ps_range r[7];
+    int nr = ps_operator_ranges(K, r);
+    if (nr < 0)
+        return PS_EINVAL;
+    r[nr].p = K->rowscale; /* copied when given, whatever val is */
+    r[nr++].bytes = n * sizeof(double);
+    if (!written_order) { /* ps_operator_permute reads them */
+        r[nr++] = w[5];
+        r[nr++] = w[6];
+    }
+    return ps_apart(w, written_order ? 7 : 5, r, nr) ? PS_OK : PS_EINVAL;
+}
 
 int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
                  int32_t *order, int32_t *inverse)
@@ -20,8 +82,16 @@ int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
         return PS_OK;
     if (rowptr == NULL || order == NULL || inverse == NULL)
         return PS_ENULL;
-    if (rowptr[n] > 0 && col == NULL)
-        return PS_ENULL;
+    int64_t nnz;
+    int err = check_graph(n, rowptr, col, &nnz);
+    if (err)
+        return err;
+    ps_range w[2] = {{order, (uint64_t)n * sizeof(int32_t)},
+                     {inverse, (uint64_t)n * sizeof(int32_t)}};
+    ps_range r[2] = {{rowptr, (uint64_t)(n + 1) * sizeof(int64_t)},
+                     {col, (uint64_t)nnz * sizeof(int32_t)}};
+    if (!ps_apart(w, 2, r, 2))
+        return PS_EINVAL;
     for (int64_t i = 0; i < n; i++)
         inverse[i] = -1;
     int64_t tail = 0; /* order[0 .. tail) is numbered; it doubles as the queue */
@@ -35,8 +105,6 @@ int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
             const int32_t v = order[head++];
             for (int64_t k = rowptr[v]; k < rowptr[v + 1]; k++) {
                 const int32_t j = col[k];
-                if (j < 0 || (int64_t)j >= n)
-                    return PS_EINDEX;
                 if (inverse[j] < 0) {
                     inverse[j] = (int32_t)tail;
                     order[tail++] = j;
@@ -74,12 +142,19 @@ int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
         return PS_ENULL;
     if ((K->val != NULL) != (val != NULL))
         return PS_EINVAL;
-    rowptr[0] = 0;
-    if (n == 0)
+    if (n == 0) {
+        rowptr[0] = 0;
         return PS_OK;
-    const int64_t nnz = K->rowptr[n];
-    if (nnz > 0 && (K->col == NULL || col == NULL))
+    }
+    int64_t nnz;
+    int err = check_graph(n, K->rowptr, K->col, &nnz);
+    if (err)
+        return err;
+    if (nnz > 0 && col == NULL)
         return PS_ENULL;
+    if ((err = renumber_apart(K, nnz, order, inverse, 1, rowptr, col, val, rowscale, diag)))
+        return err;
+    rowptr[0] = 0;
     for (int64_t i = 0; i < n; i++)
         inverse[i] = -1;
     /* The queue is order itself: order[0 .. head) have had their rows
@@ -103,12 +178,8 @@ int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
             }
             const int32_t v = order[head];
             const int64_t k0 = K->rowptr[v], k1 = K->rowptr[v + 1];
-            if (k0 < 0 || k1 < k0 || k1 > nnz)
-                return PS_EINVAL;
             for (int64_t k = k0; k < k1; k++, out++) {
-                const int32_t j = K->col[k];
-                if (j < 0 || (int64_t)j >= n)
-                    return PS_EINDEX;
+                const int32_t j = K->col[k]; /* in range: check_graph */
                 if (inverse[j] < 0) {
                     inverse[j] = (int32_t)tail;
                     order[tail++] = j;
@@ -134,15 +205,44 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
         rowscale == NULL || diag == NULL)
         return PS_ENULL;
     const int64_t n = K->n;
-    if (n < 0)
+    if (n < 0 || n > INT32_MAX)
         return PS_EINVAL;
+    if (K->rowptr == NULL || K->diag == NULL)
+        return PS_ENULL;
     if ((K->val != NULL) != (val != NULL))
         return PS_EINVAL;
-    rowptr[0] = 0;
+    if (n == 0) {
+        rowptr[0] = 0;
+        return PS_OK;
+    }
+    int64_t nnz;
+    int err = check_graph(n, K->rowptr, K->col, &nnz);
+    if (err)
+        return err;
+    if (nnz > 0 && col == NULL)
+        return PS_ENULL;
+    /* order a permutation with inverse its inverse: inverse[order[r]] = r
+     * for every r makes order one-to-one, so onto, and inverse the same */
+    int bad_index = 0, bad_perm = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(| : bad_index, bad_perm) if (n > PS_PARALLEL_ROWS)
+#endif
     for (int64_t r = 0; r < n; r++) {
         const int32_t old = order[r];
         if (old < 0 || (int64_t)old >= n)
-            return PS_EINDEX;
+            bad_index = 1;
+        else if ((int64_t)inverse[old] != r)
+            bad_perm = 1;
+    }
+    if (bad_index)
+        return PS_EINDEX;
+    if (bad_perm)
+        return PS_EINVAL;
+    if ((err = renumber_apart(K, nnz, order, inverse, 0, rowptr, col, val, rowscale, diag)))
+        return err;
+    rowptr[0] = 0;
+    for (int64_t r = 0; r < n; r++) {
+        const int32_t old = order[r];
         rowptr[r + 1] = rowptr[r] + (K->rowptr[old + 1] - K->rowptr[old]);
     }
     /* rows are independent once their offsets are known */
@@ -169,29 +269,39 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
 int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
                    const void *x, void *y)
 {
-    if (n < 0)
+    if (n < 0 || n > (int64_t)INT32_MAX + 1)
         return PS_EINVAL;
     if (n == 0 || row_bytes == 0)
         return PS_OK;
     if (index == NULL || x == NULL || y == NULL)
         return PS_ENULL;
-    const char *src = (const char *)x;
-    char *dst = (char *)y;
+    if (!ps_fits2(n, 1, row_bytes))
+        return PS_EINVAL; /* n rows of row_bytes do not fit in memory */
+    const uint64_t bytes = (uint64_t)n * row_bytes;
+    ps_range w[1] = {{y, bytes}};
+    ps_range r[2] = {{x, bytes}, {index, (uint64_t)n * sizeof(int32_t)}};
+    if (!ps_apart(w, 1, r, 2))
+        return PS_EINVAL; /* x == y included */
     int bad = 0;
-    /* rows are independent; the parallel loop only splits the copying */
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) reduction(| : bad) if (n > PS_PARALLEL_ROWS)
 #endif
+    for (int64_t r = 0; r < n; r++)
+        bad |= index[r] < 0 || (int64_t)index[r] >= n;
+    if (bad)
+        return PS_EINDEX;
+    const char *src = (const char *)x;
+    char *dst = (char *)y;
+    /* rows are independent; the parallel loop only splits the copying */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) if (n > PS_PARALLEL_ROWS)
+#endif
     for (int64_t r = 0; r < n; r++) {
-        const int32_t i = index[r];
-        if (i < 0 || (int64_t)i >= n) {
-            bad = 1;
-            continue;
-        }
+        const size_t i = (size_t)index[r];
         if (row_bytes == 3 * sizeof(double)) /* coordinates: a fixed-size copy, inlined */
-            memcpy(dst + (size_t)r * 24, src + (size_t)i * 24, 24);
+            memcpy(dst + (size_t)r * 24, src + i * 24, 24);
         else
-            memcpy(dst + (size_t)r * row_bytes, src + (size_t)i * row_bytes, row_bytes);
+            memcpy(dst + (size_t)r * row_bytes, src + i * row_bytes, row_bytes);
     }
-    return bad ? PS_EINDEX : PS_OK;
+    return PS_OK;
 }
