@@ -257,8 +257,8 @@ size_t ps_operator_check_work_size(int64_t n);
  * starting at 0 and monotone, column indices in range, distinct within a
  * row and different from the row, finite weights and diagonal.  One pass,
  * O(n + entries) time; work (work_bytes >= ps_operator_check_work_size(n),
- * may be NULL when that is 0) holds the per-column markers that find
- * repeated columns without sorting.
+ * may be NULL when that is 0, must not overlap K's arrays) holds the
+ * per-column markers that find repeated columns without sorting.
  * Returns PS_OK or the first error found: PS_ENULL, PS_EINVAL (sizes,
  * rowptr, a repeated column or one equal to its row), PS_EINDEX (a column
  * out of range), PS_ENONFINITE, PS_ECAPACITY (work too small).

@@ -644,6 +644,11 @@ int ps_operator_check(const ps_operator *K, void *work, size_t work_bytes)
     }
     if (K->rowptr[K->n] > 0 && K->col == NULL)
         return PS_ENULL;
+    ps_range r[4];
+    const int nk = ps_operator_ranges(K, r);
+    const ps_range w[1] = {{work, need}};
+    if (nk < 0 || !ps_apart(w, 1, r, nk))
+        return PS_EINVAL; /* entries beyond memory, or the markers inside K */
     /* mark[j] == i: column j was seen in row i (rows are < INT32_MAX) */
     int32_t *mark = (int32_t *)work;
     for (int64_t j = 0; j < K->n; j++)

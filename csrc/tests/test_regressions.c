@@ -292,6 +292,10 @@ static void unchecked_conditions(check_state *st)
     CHECK(st, ps_operator_permute(&f.K, order, inverse, prow, pcol, pval, prs, pdiag)
                   == PS_EINDEX);
     f.col[0] = c0;
+    /* ps_operator_check: its markers inside the operator */
+    CHECK(st, ps_operator_check(&f.K, f.val, 5 * sizeof(int32_t)) == PS_EINVAL);
+    int32_t marks[5];
+    CHECK(st, ps_operator_check(&f.K, marks, sizeof marks) == PS_OK);
     /* ps_bfs_order: a decreasing rowptr */
     const int64_t rp[4] = {0, 2, 1, 2};
     const int32_t rc[2] = {1, 0};
