@@ -18,7 +18,7 @@ import warnings
 from .options import Parser, UsageError
 
 # one module per sub-command, each adding itself through register(subparsers)
-COMMANDS = ("demo", "smooth", "design", "compare", "spline_fit", "warp", "spectrum", "denoise")
+COMMANDS = ("demo", "smooth", "batch", "design", "compare", "spline_fit", "warp", "spectrum", "denoise")
 
 
 # ------------------------------------------------------------------ parser

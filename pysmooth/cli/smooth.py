@@ -119,6 +119,15 @@ def register(subparsers):
         metavar="IN OUT",
         help="input and output mesh files (with one path: the output; input is the bunny)",
     )
+    add_smooth_options(sm)
+    sm.add_argument("--force", action="store_true", help="allow overwriting the input file")
+    sm.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
+    sm.set_defaults(func=run)
+
+
+def add_smooth_options(sm):
+    """The design, operator and signal options of ``smooth`` (``batch`` takes
+    them too)."""
     add_design_options(sm)
     g = sm.add_argument_group("operator and signal")
     g.add_argument(
@@ -142,6 +151,3 @@ def register(subparsers):
     )
     g.add_argument("--selected", action="store_true", help="smooth only the selected vertices")
     g.add_argument("--fixed-selected", action="store_true", help="keep the selected vertices fixed")
-    sm.add_argument("--force", action="store_true", help="allow overwriting the input file")
-    sm.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
-    sm.set_defaults(func=run)
