@@ -5,7 +5,7 @@ wheel and its core dependencies only (numpy, scipy, cffi):
     python .ci/install_check.py           # everything below
     python .ci/install_check.py --quick   # import, version and filter only
 
-- `import pysmooth` loads none of pymeshlab, matplotlib, tqdm;
+- `import pysmooth` loads none of pymeshlab, matplotlib, tqdm, dask;
 - the version is the distribution's, the extension is the stable-ABI one;
 - a filter runs on a small mesh made with numpy and matches the design's
   transfer function applied through a dense eigendecomposition;
@@ -29,8 +29,8 @@ import subprocess
 import sys
 import tempfile
 
-OPTIONAL = ("pymeshlab", "matplotlib", "tqdm")
-EXTRAS = ("meshlab", "plot", "cli", "all")
+OPTIONAL = ("pymeshlab", "matplotlib", "tqdm", "dask", "distributed")
+EXTRAS = ("meshlab", "plot", "cli", "dask", "all")
 FAILURES: list[str] = []
 
 

@@ -192,7 +192,8 @@ def test_dependencies_and_extras(pyproject):
     assert extras["meshlab"] == {"pymeshlab"}
     assert extras["plot"] == {"matplotlib"}
     assert {"pymeshlab", "tqdm"} <= extras["cli"]
-    assert extras["all"] == extras["meshlab"] | extras["plot"] | extras["cli"]
+    users = set(extras) - {"all", "test", "bench"}  # meshlab, plot, cli, ...
+    assert extras["all"] == set().union(*(extras[e] for e in users))
     assert extras["all"] | {"pytest", "build", "ruff", "mypy", "import-linter"} <= extras["test"]
     assert "trimesh" in extras["bench"]
     # the same lower bound for a package wherever it is listed
@@ -209,7 +210,8 @@ def test_packages_and_data(pyproject):
     assert "py.typed" in st["package-data"]["pysmooth"]
     assert "scripts/*.mlx" in st["package-data"]["pysmooth.meshlab"]
     assert os.path.isfile(os.path.join(ROOT, "pysmooth", "py.typed"))
-    # with namespaces = false a subpackage needs an __init__.py to be packaged
+    # every folder of modules is a regular package (namespace packages are
+    # for data folders such as pysmooth/meshlab/scripts/)
     for dirpath, dirnames, filenames in os.walk(os.path.join(ROOT, "pysmooth")):
         dirnames[:] = [d for d in dirnames if d != "__pycache__"]
         if any(f.endswith(".py") for f in filenames):
