@@ -11,6 +11,7 @@ import numpy as np
 
 from .._core import check, ffi, lib, ptr, ptr_or_null
 from .._core import validate as valid
+from ..interop import mesh_arrays
 from . import build
 from .reorder import bfs_renumber, gather_rows, poor_locality
 
@@ -218,14 +219,20 @@ class Laplacian:
 
     # ------------------------------------------------------------ builders
     @classmethod
-    def from_mesh(cls, vertices, faces, *, weights="uniform", boundary="graph", fixed=None, reorder="auto"):
+    def from_mesh(
+        cls, vertices, faces=None, *, weights="uniform", boundary="graph", fixed=None, reorder="auto"
+    ):
         """The Laplacian of a polygon mesh.
 
         Parameters
         ----------
-        vertices : (n, 3) array of coordinates (finite).
-        faces : (m, k) integer array (k = 3 for triangles) or a list of
-            index lists (polygons; edges join consecutive vertices).
+        vertices : (n, 3) array of coordinates (finite); or, with faces
+            omitted, a mesh object: trimesh.Trimesh, pyvista.PolyData,
+            open3d.geometry.TriangleMesh, meshio.Mesh, pymeshlab.Mesh or a
+            (V, F) tuple, read by ``pysmooth.interop``.
+        faces : (m, k) integer array (k = 3 for triangles), a list of
+            index lists (polygons; edges join consecutive vertices), or a
+            flat PyVista / VTK padded array ``[n0, i.., n1, j.., ...]``.
         weights : "uniform" (1/|i*|), "cotangent" (row-normalised
             ``(cot a + cot b) / 2``; triangles only) or "inverse_length"
             (Fujiwara, ``1/|x_i - x_j|`` normalised).  Cotangent weights of
@@ -263,6 +270,7 @@ class Laplacian:
         >>> int(L.boundary_vertices.sum()), L.mass.tolist()
         (4, [2.0, 3.0, 3.0, 2.0])
         """
+        vertices, faces = mesh_arrays(vertices, faces)
         arrays = build.faces_operator(vertices, faces, weights=weights, boundary=boundary, fixed=fixed)
         return cls._from_arrays(arrays, reorder)
 
