@@ -27,9 +27,18 @@
  * The output has the input's format and keeps every line of it except the
  * vertex coordinates (other vertex properties, faces, comments and other
  * elements are copied).  One record per line is assumed, as every common
- * writer does.  The output is written to a temporary file next to OUTPUT and
- * moved into place only when complete, so an error or a kill never leaves
- * a partial OUTPUT.  Exit status: 0 success, 1 error, 2 usage.
+ * writer does; the counts of the header must match the records (a vertex
+ * or face too many, or anything but blank lines and, in OFF, comments after
+ * the last record, is an error naming the file and line).
+ * The output is written to a temporary file OUTPUT.tmp.XXXXXX (six random
+ * characters) next to OUTPUT and moved into place only when complete, so
+ * an error or a kill never leaves a partial OUTPUT.  A new OUTPUT gets the
+ * mode 0666 less the umask, as any new file; a replaced one (--force) keeps
+ * its permission bits.  SIGINT, SIGTERM and SIGHUP remove the temporary
+ * file and exit with status 128 + the signal number; SIGKILL (or a power
+ * cut) cannot be caught and may leave OUTPUT.tmp.XXXXXX behind: such a
+ * file is an incomplete output, safe to delete.
+ * Exit status: 0 success, 1 error, 2 usage, 128 + N killed by signal N.
  *
  * Matches the Python layer: the result equals
  *   pysmooth.filter(L, V, pysmooth.window(k_pb=K, degree=N, window=W, kmax=X, power=M))
@@ -42,6 +51,9 @@
 #if defined(__unix__) || defined(__APPLE__)
 #define _POSIX_C_SOURCE 200809L
 #define PS_HAVE_POSIX 1
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/types.h>
 #include <unistd.h>
 #endif
 
@@ -83,6 +95,57 @@ static void usage(void)
             "Chebyshev or lambda-mu filter and writes the mesh in the same format.\n",
             prog);
 }
+
+/* ------------------------------------------------------------ signals */
+
+#ifdef PS_HAVE_POSIX
+/* The temporary output while it exists (set and cleared with the signals
+ * below blocked, so a handler sees either no file or the complete name). */
+static const char *volatile temp_path = NULL;
+
+static void on_signal(int sig)
+{
+    const char *t = temp_path;
+    if (t != NULL)
+        unlink(t); /* async-signal-safe, as is _exit */
+    _exit(128 + sig);
+}
+
+static const int caught_signals[] = {SIGINT, SIGTERM, SIGHUP};
+#define NCAUGHT (sizeof caught_signals / sizeof caught_signals[0])
+
+static void install_signal_handlers(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    for (size_t k = 0; k < NCAUGHT; k++)
+        sigaddset(&sa.sa_mask, caught_signals[k]);
+    for (size_t k = 0; k < NCAUGHT; k++) {
+        struct sigaction old;
+        /* a signal the parent ignores (nohup, a background job) stays ignored */
+        if (sigaction(caught_signals[k], NULL, &old) == 0 && old.sa_handler == SIG_IGN)
+            continue;
+        sigaction(caught_signals[k], &sa, NULL);
+    }
+}
+
+/* Blocks the caught signals (saving the old mask) or restores the mask,
+ * around a change of temp_path and of the file it names. */
+static void hold_signals(int block, sigset_t *saved)
+{
+    if (block) {
+        sigset_t set;
+        sigemptyset(&set);
+        for (size_t k = 0; k < NCAUGHT; k++)
+            sigaddset(&set, caught_signals[k]);
+        sigprocmask(SIG_BLOCK, &set, saved);
+    } else {
+        sigprocmask(SIG_SETMASK, saved, NULL);
+    }
+}
+#endif
 
 /* ------------------------------------------------------------ mesh text */
 
@@ -219,10 +282,11 @@ static int is_blank_or_comment(const mesh_text *t, size_t i)
 }
 
 /* Reads the faces of lines [line, ...) into m; face records are
- * "k i_1 .. i_k [extra]".  *next receives the line after the last face. */
+ * "k i_1 .. i_k [extra]" with extra_min .. extra_max extra tokens (other
+ * face properties, colours).  *next receives the line after the last face. */
 static int parse_faces(const mesh_text *t, size_t line, int skip_comments,
                        const char *path, mesh *m, char *scratch, char **tok,
-                       int maxtok, size_t *next)
+                       int maxtok, int extra_min, int extra_max, size_t *next)
 {
     m->fstart = malloc((size_t)(m->nf + 1) * sizeof(int64_t));
     size_t fcap = (size_t)(3 * m->nf + 1);
@@ -241,6 +305,10 @@ static int parse_faces(const mesh_text *t, size_t line, int skip_comments,
         if (nt < 1 || !parse_int(tok[0], &k) || k < 0 || k >= maxtok || nt < k + 1)
             return fail("%s:%zu: bad face record (expected a vertex count and that many indices)",
                         path, line + 1);
+        if (nt > maxtok || nt - 1 - k < extra_min || nt - 1 - k > extra_max)
+            return fail("%s:%zu: bad face record (%d values after the vertex count %lld; "
+                        "do the header's counts match the file?)",
+                        path, line + 1, (nt > maxtok ? maxtok : nt) - 1, k);
         if (m->fstart[f] + k > (int64_t)fcap) {
             size_t ncap = 2 * fcap + (size_t)k;
             int32_t *nv = realloc(m->fvert, ncap * sizeof(int32_t));
@@ -344,7 +412,15 @@ static int parse_off(const mesh_text *t, const char *path, mesh *m, char *scratc
             return 1;
     }
     size_t next;
-    return parse_faces(t, line, 1, path, m, scratch, tok, MAXTOK, &next);
+    if (parse_faces(t, line, 1, path, m, scratch, tok, MAXTOK, 0, MAXTOK, &next))
+        return 1;
+    /* blank lines and comments may follow the last face, nothing else */
+    for (; next < t->nlines; next++)
+        if (!is_blank_or_comment(t, next))
+            return fail("%s:%zu: unexpected data after the last face (the counts line "
+                        "says %lld vertices and %lld faces)",
+                        path, next + 1, nv, nf);
+    return 0;
 }
 
 static int parse_ply(const mesh_text *t, const char *path, mesh *m, char *scratch,
@@ -394,7 +470,7 @@ static int parse_ply(const mesh_text *t, const char *path, mesh *m, char *scratc
                         m->xyz_tok[c] = nprops[nel - 1];
             } else if (strcmp(names[nel - 1], "face") == 0) {
                 if (is_list != (nprops[nel - 1] == 0))
-                    face_list_first = 0;
+                    face_list_first = 0; /* the list first, scalars after it */
                 if (is_list && strcmp(pname, "vertex_indices") != 0 &&
                     strcmp(pname, "vertex_index") != 0)
                     face_list_first = 0;
@@ -432,13 +508,23 @@ static int parse_ply(const mesh_text *t, const char *path, mesh *m, char *scratc
                     return 1;
             }
         } else if (e == fel) {
-            if (parse_faces(t, line, 0, path, m, scratch, tok, MAXTOK, &line))
+            /* the other face properties are scalars: one token each */
+            const int others = nprops[fel] - 1;
+            if (parse_faces(t, line, 0, path, m, scratch, tok, MAXTOK, others, others, &line))
                 return 1;
         } else {
             if ((size_t)counts[e] > t->nlines - line)
                 return fail("%s: file ends inside element %s", path, names[e]);
             line += (size_t)counts[e];
         }
+    }
+    /* only blank lines may follow the last element */
+    for (; line < t->nlines; line++) {
+        int nt = tokens(t, line, scratch, tok, 1);
+        if (nt > 0)
+            return fail("%s:%zu: unexpected data after the last element (do the header's "
+                        "element counts match the file?)",
+                        path, line + 1);
     }
     return 0;
 }
@@ -491,6 +577,35 @@ static int write_mesh(FILE *out, const mesh_text *t, const mesh *m, char *scratc
     return ferror(out);
 }
 
+#ifdef PS_HAVE_POSIX
+/* Removes the temporary output and forgets it, with the signals held. */
+static void drop_temp(char *tmp)
+{
+    sigset_t saved;
+    hold_signals(1, &saved);
+    remove(tmp);
+    temp_path = NULL;
+    hold_signals(0, &saved);
+}
+
+/* The permission bits a new `path` gets: those of the file it replaces
+ * (with --force), else 0666 less the umask, as open(2) would give. */
+static mode_t output_mode(const char *path, int force)
+{
+    struct stat st;
+    if (force && stat(path, &st) == 0 && S_ISREG(st.st_mode))
+        return st.st_mode & 0777;
+    const mode_t mask = umask(0); /* reading it means setting it: put it back */
+    umask(mask);
+    return 0666 & ~mask;
+}
+#else
+static void drop_temp(char *tmp)
+{
+    remove(tmp);
+}
+#endif
+
 /* Writes to a temporary file next to `path`, then moves it into place:
  * without `force` the move fails if `path` exists (no clobbering). */
 static int save_mesh(const char *path, int force, const mesh_text *t, const mesh *m,
@@ -502,17 +617,31 @@ static int save_mesh(const char *path, int force, const mesh_text *t, const mesh
         return fail("out of memory");
     memcpy(tmp, path, pl);
     FILE *out = NULL;
+    int e = 0;
 #ifdef PS_HAVE_POSIX
     memcpy(tmp + pl, ".tmp.XXXXXX", 12);
+    const mode_t mode = output_mode(path, force);
+    sigset_t saved;
+    hold_signals(1, &saved); /* a signal now would find no name or a whole one */
     int fd = mkstemp(tmp);
-    if (fd >= 0 && (out = fdopen(fd, "wb")) == NULL)
-        close(fd);
+    e = errno;
+    if (fd >= 0)
+        temp_path = tmp;
+    hold_signals(0, &saved);
+    if (fd >= 0) {
+        /* mkstemp makes 0600; the output is an ordinary file */
+        if (fchmod(fd, mode) != 0 || (out = fdopen(fd, "wb")) == NULL) {
+            e = errno;
+            close(fd);
+            drop_temp(tmp);
+        }
+    }
 #else
     memcpy(tmp + pl, ".tmp", 5);
     out = fopen(tmp, "wb");
+    e = errno;
 #endif
     if (out == NULL) {
-        int e = errno;
         free(tmp);
         return fail("cannot create a temporary file next to %s: %s", path, strerror(e));
     }
@@ -520,24 +649,30 @@ static int save_mesh(const char *path, int force, const mesh_text *t, const mesh
     err |= fflush(out) != 0;
     err |= fclose(out) != 0;
     if (err) {
-        remove(tmp);
+        drop_temp(tmp);
         free(tmp);
         return fail("error writing %s", path);
     }
 #ifdef PS_HAVE_POSIX
     if (!force) {
         if (link(tmp, path) != 0) {
-            int e = errno;
-            remove(tmp);
+            e = errno;
+            drop_temp(tmp);
             free(tmp);
             if (e == EEXIST)
                 return fail("%s exists; use --force to replace it", path);
             return fail("cannot create %s: %s", path, strerror(e));
         }
-        remove(tmp);
+        drop_temp(tmp);
         free(tmp);
         return 0;
     }
+    hold_signals(1, &saved);
+    const int moved = rename(tmp, path) == 0;
+    e = errno;
+    if (moved)
+        temp_path = NULL;
+    hold_signals(0, &saved);
 #else
     if (!force) {
         FILE *probe = fopen(path, "rb");
@@ -548,10 +683,11 @@ static int save_mesh(const char *path, int force, const mesh_text *t, const mesh
             return fail("%s exists; use --force to replace it", path);
         }
     }
+    const int moved = rename(tmp, path) == 0;
+    e = errno;
 #endif
-    if (rename(tmp, path) != 0) {
-        int e = errno;
-        remove(tmp);
+    if (!moved) {
+        drop_temp(tmp);
         free(tmp);
         return fail("cannot replace %s: %s", path, strerror(e));
     }
@@ -895,6 +1031,9 @@ done:
 
 int main(int argc, char **argv)
 {
+#ifdef PS_HAVE_POSIX
+    install_signal_handlers();
+#endif
     options o;
     int err = parse_args(argc, argv, &o);
     if (err)
