@@ -370,3 +370,139 @@ class Laplacian:
             f"boundary={self.boundary!r}, kmax={self.kmax:.4g}, "
             f"self_adjoint={self.mass is not None})"
         )
+
+    # ------------------------------------------------ more domains (docs/domains.md)
+    @classmethod
+    def from_points(
+        cls, X, *, k=None, radius=None, weights="uniform", sigma=None, fixed=None, reorder="auto"
+    ):
+        """The Laplacian of a point cloud: a symmetric k-nearest-neighbour
+        graph (i ~ j when either is among the other's k nearest) or radius
+        graph, found with ``scipy.spatial.cKDTree`` (threaded queries).
+
+        Parameters
+        ----------
+        X : (n, d) array of point coordinates (finite; any d >= 1).
+        k : number of nearest neighbours (1 <= k < n); or
+        radius : neighbours at most this far apart.  Exactly one of them.
+        weights : "uniform" (``W = D^-1 A``, A the adjacency matrix, mass =
+            degree) or "gaussian" (``a_ij = exp(-d_ij^2 / (2 sigma^2))``,
+            ``W = M^-1 A``, mass = row sums of A).
+        sigma : the Gaussian's width (weights="gaussian" only); default the
+            mean distance of a point to its k nearest neighbours (with
+            radius: the mean length of the graph's edges).
+        fixed : boolean mask (n,) or index array of points that must not
+            move.  Isolated points (no neighbour) do not move either: both
+            get empty rows (isolated points get mass 1).
+        reorder : as in ``from_mesh``.
+
+        Notes
+        -----
+        The spectrum lies in [0, 2] (``kmax = 2``) for any k; a pass band
+        ``k_pb`` keeps details longer than about ``sqrt(pi k / (2 rho
+        k_pb))`` for a surface sampled with density rho, so pass bands grow
+        with k and fall with the density (``pysmooth.operator.points``,
+        ``docs/domains.md``).
+
+        Examples
+        --------
+        >>> import numpy as np, pysmooth
+        >>> X = np.array([[0.0, 0], [1, 0], [2, 0], [10, 0]])
+        >>> L = pysmooth.Laplacian.from_points(X, radius=1.5)
+        >>> L.mass.tolist(), L.fixed_vertices.tolist()
+        ([1.0, 2.0, 1.0, 1.0], [False, False, False, True])
+        """
+        from .points import points_operator
+
+        arrays = points_operator(X, k=k, radius=radius, weights=weights, sigma=sigma, fixed=fixed)
+        return cls._from_arrays(arrays, reorder)
+
+    @classmethod
+    def from_cells(cls, vertices, cells, *, weights="uniform", boundary="graph", fixed=None, reorder="auto"):
+        """The Laplacian of a volume mesh of tetrahedra (m, 4) or hexahedra
+        (m, 8, VTK's vertex order), or a list of index lists mixing both.
+
+        Neighbours are joined by cell edges (6 per tetrahedron, 12 per
+        hexahedron).  A boundary face is a face (triangle, quad) of exactly
+        one cell.
+
+        Parameters
+        ----------
+        vertices : (n, 3) array of coordinates (finite).
+        cells : (m, 4) or (m, 8) integer array, or a list of index lists of
+            4 or 8 vertices.  A cell with a repeated or out-of-range vertex
+            raises ValueError.
+        weights : "uniform" or "inverse_length" (``1/|x_i - x_j|``
+            normalised).
+        boundary : "graph" (all cell neighbours), "fixed" (vertices of the
+            boundary surface do not move: empty rows) or "surface"
+            (boundary vertices average only their neighbours across edges of
+            the boundary surface; interior vertices all their neighbours).
+            K is self-adjoint in ``mass`` for "graph" only.
+        fixed : boolean mask (n,) or index array of vertices that must not
+            move.  Vertices no cell uses do not move either.
+        reorder : as in ``from_mesh``.
+
+        Examples
+        --------
+        >>> import numpy as np, pysmooth
+        >>> V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1], [1, 1, 1]], float)
+        >>> L = pysmooth.Laplacian.from_cells(V, [[0, 1, 2, 3], [1, 2, 3, 4]])
+        >>> L.mass.tolist(), int(L.boundary_vertices.sum())
+        ([3.0, 4.0, 4.0, 4.0, 3.0], 5)
+        """
+        from .cells import cells_operator
+
+        arrays = cells_operator(vertices, cells, weights=weights, boundary=boundary, fixed=fixed)
+        return cls._from_arrays(arrays, reorder)
+
+    @classmethod
+    def from_mesh_with_features(
+        cls,
+        vertices,
+        faces,
+        *,
+        features=45.0,
+        detect_on="smoothed",
+        presmooth_steps=2,
+        normal_iterations=5,
+        fixed=None,
+        reorder="auto",
+    ):
+        """The uniform Laplacian of a polygon mesh that keeps its creases.
+
+        Edges whose dihedral angle exceeds ``features`` degrees are feature
+        edges, and so are boundary and non-manifold edges.  A vertex on
+        exactly two feature edges averages its two neighbours along them
+        (1-D smoothing of the feature curve); a vertex on one, or on three
+        or more, does not move (empty row); every other vertex averages all
+        its neighbours.  Linear, so every design applies; ``mass`` is None
+        unless the mesh has no feature edge (``pysmooth.operator.creases``).
+
+        Parameters
+        ----------
+        vertices, faces : as in ``from_mesh``; faces need not be
+            consistently oriented.
+        features : the feature angle in degrees, in [0, 180).
+        detect_on : "smoothed" (default: the angles of a denoised copy,
+            ``presmooth_steps`` lambda|mu steps of the plain Laplacian, then
+            ``normal_iterations`` passes of bilateral normal filtering) or
+            "input" (the mesh as given, exact for clean meshes).
+        fixed : boolean mask (n,) or index array of vertices that must not
+            move.
+        reorder : as in ``from_mesh``.
+
+        ``pysmooth.operator.creases.feature_edges`` returns the edges found.
+        """
+        from .creases import features_operator
+
+        arrays = features_operator(
+            vertices,
+            faces,
+            features,
+            detect_on=detect_on,
+            presmooth_steps=presmooth_steps,
+            normal_iterations=normal_iterations,
+            fixed=fixed,
+        )
+        return cls._from_arrays(arrays, reorder)

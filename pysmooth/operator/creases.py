@@ -1,0 +1,248 @@
+"""Creases: the Laplacian of a surface mesh that smooths along feature
+edges and keeps corners (``Laplacian.from_mesh_with_features``).
+
+An edge is a **feature edge** when the dihedral angle across it (the angle
+between the normals of its two faces) exceeds ``angle`` degrees; boundary
+edges (one face) and non-manifold edges (three or more faces) are feature
+edges too.  Counting the feature edges at each vertex:
+
+- 0: the vertex averages all its neighbours (uniform weights);
+- 2: it lies on a feature curve and averages its two neighbours along it
+  (1-D smoothing of the curve);
+- 1 or 3 and more: an end or a corner; its row is empty, it does not move
+  (docs/design.md, "Laplacian rows with no neighbours").
+
+This is the rule of VTK's windowed-sinc and Laplacian filters with feature
+edge smoothing.  The operator is linear once the features are found, so
+every design applies.  It is not self-adjoint in a diagonal product (a
+curve vertex ignores its flat neighbours, which do not ignore it), so
+``mass`` is None; its spectrum is still real and in [0, 2]: in the order
+(free, curve, corner) K is block triangular, with the uniform Laplacian of
+the free vertices and the path Laplacian of the curves on the diagonal.
+
+Feature detection that noise does not fool: ``detect_on="smoothed"`` (the
+default) measures the dihedral angles on a denoised copy: the mesh after
+``presmooth_steps`` lambda|mu steps of the plain uniform Laplacian
+(lambda 0.5, mu -0.53, Taubin's values), then its face normals after
+``normal_iterations`` passes of bilateral normal filtering (each normal
+averages those of the faces around it, weighted by area, distance and how
+close the normals are, so that the averaging stops at a crease).  The first
+removes most of the noise, the second sharpens the creases the first
+rounded.  ``"input"`` measures the angles on the mesh as given, which is
+exact on clean meshes.  ``docs/domains.md`` gives the precision and recall
+of both on noisy CAD-like meshes.
+"""
+
+import numpy as np
+
+from .._core import validate as valid
+from . import build
+from .weighted import weighted_operator
+
+DETECT_ON = ("smoothed", "input")
+
+
+class MeshEdges:
+    """The undirected edges of a polygon mesh and the faces around them.
+
+    ``edges`` (m, 2) int64 with ``edges[:, 0] < edges[:, 1]``, sorted;
+    ``nfaces`` (m,) faces per edge; for edges of exactly two faces,
+    ``f1``, ``f2`` (m,) the two faces (-1 elsewhere) and ``same`` (m,) True
+    when both faces traverse the edge in the same direction (inconsistent
+    orientation: one normal must be flipped to compare them)."""
+
+    def __init__(self, n, fstart, fvert, arity):
+        m = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
+        if fstart is None:
+            fstart = np.arange(0, arity * m + 1, max(arity, 1), dtype=np.int64)
+        self.n, self.nfaces_total = n, m
+        self.fstart, self.fvert = fstart, fvert.astype(np.int64)
+        size = np.diff(fstart)
+        face = np.repeat(np.arange(m, dtype=np.int64), size)
+        corner = np.arange(len(fvert), dtype=np.int64)
+        nxt = corner + 1
+        last = fstart[1:] - 1
+        nxt[last[size > 0]] = fstart[:-1][size > 0]
+        u, v = self.fvert, self.fvert[nxt]
+        keep = u != v  # repeated vertices in a face: self-edges are ignored
+        u, v, face = u[keep], v[keep], face[keep]
+        self.face_of_corner = np.repeat(np.arange(m, dtype=np.int64), size)
+        key = np.minimum(u, v) * n + np.maximum(u, v)
+        order = np.argsort(key, kind="stable")
+        key, u, face = key[order], u[order], face[order]
+        ukey, start, count = np.unique(key, return_index=True, return_counts=True)
+        self.edges = np.column_stack([ukey // n, ukey % n])
+        self.nfaces = count
+        two = count == 2
+        self.f1 = np.full(len(ukey), -1, dtype=np.int64)
+        self.f2 = np.full(len(ukey), -1, dtype=np.int64)
+        self.f1[two], self.f2[two] = face[start[two]], face[start[two] + 1]
+        self.same = np.zeros(len(ukey), dtype=bool)
+        self.same[two] = u[start[two]] == u[start[two] + 1]
+
+    def face_normals(self, V):
+        """Area vectors of the faces (Newell's method: twice the area times
+        the unit normal for planar polygons)."""
+        fs, fv = self.fstart, self.fvert
+        size = np.diff(fs)
+        corner = np.arange(len(fv))
+        nxt = corner + 1
+        last = fs[1:] - 1
+        nxt[last[size > 0]] = fs[:-1][size > 0]
+        c = np.cross(V[fv], V[fv[nxt]])
+        out = np.zeros((self.nfaces_total, 3))
+        for d in range(3):
+            out[:, d] = np.bincount(self.face_of_corner, weights=c[:, d], minlength=self.nfaces_total)
+        return out
+
+    def dihedral_angles(self, normals):
+        """The angle in degrees between the unit normals of the two faces of
+        each edge (orientation-corrected); NaN for edges without exactly two
+        faces or next to a zero-area face."""
+        length = np.linalg.norm(normals, axis=1)
+        unit = np.divide(normals, length[:, None], out=np.zeros_like(normals), where=length[:, None] > 0)
+        out = np.full(len(self.edges), np.nan)
+        two = np.flatnonzero(self.nfaces == 2)
+        f1, f2 = self.f1[two], self.f2[two]
+        cos = np.einsum("ij,ij->i", unit[f1], unit[f2])
+        cos[self.same[two]] *= -1.0
+        ok = (length[f1] > 0) & (length[f2] > 0)
+        out[two[ok]] = np.degrees(np.arccos(np.clip(cos[ok], -1.0, 1.0)))
+        return out
+
+
+def _filtered_normals(topo, V, iterations):
+    """Bilateral filtering of the face normals (Zheng et al. 2011): each unit
+    normal becomes the normalised sum, over the faces sharing a vertex with
+    its face, of their unit normals weighted by area, by a Gaussian of the
+    distance between the face centroids (sigma: the mean edge length) and by
+    a Gaussian of the normal difference (sigma 0.35: a 90 degree crease,
+    |n_i - n_j|^2 = 2, weighs exp(-8)).  Noise is averaged out, creases stay."""
+    import scipy.sparse as sp
+
+    m = topo.nfaces_total
+    raw = topo.face_normals(V)
+    area = np.linalg.norm(raw, axis=1)
+    normals = np.divide(raw, area[:, None], out=np.zeros_like(raw), where=area[:, None] > 0)
+    if iterations == 0 or m == 0:
+        return normals
+    incidence = sp.csr_matrix(
+        (np.ones(len(topo.fvert)), (topo.face_of_corner, topo.fvert)), shape=(m, topo.n)
+    )
+    pairs = (incidence @ incidence.T).tocoo()
+    fi, fj = pairs.row.astype(np.int64), pairs.col.astype(np.int64)
+    size = np.diff(topo.fstart)
+    centroid = np.zeros((m, 3))
+    for d in range(3):
+        centroid[:, d] = np.bincount(topo.face_of_corner, weights=V[topo.fvert, d], minlength=m)
+    centroid /= np.maximum(size, 1)[:, None]
+    e = topo.edges
+    h = float(np.mean(np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1))) if len(e) else 1.0
+    h = h if h > 0 else 1.0
+    spatial = area[fj] * np.exp(-np.sum((centroid[fi] - centroid[fj]) ** 2, axis=1) / (2.0 * h * h))
+    for _ in range(iterations):
+        range_w = np.exp(-np.sum((normals[fi] - normals[fj]) ** 2, axis=1) / (2.0 * 0.35**2))
+        w = spatial * range_w
+        new = np.zeros_like(normals)
+        for d in range(3):
+            new[:, d] = np.bincount(fi, weights=w * normals[fj, d], minlength=m)
+        length = np.linalg.norm(new, axis=1)
+        normals = np.divide(new, length[:, None], out=normals, where=length[:, None] > 0)
+    return normals * (area > 0)[:, None]
+
+
+def _taubin_presmooth(v, faces, steps):
+    """``steps`` lambda|mu pairs (0.5, -0.53) of the uniform graph Laplacian
+    on a copy of the vertices (scipy products: the operator layer does not
+    use the apply layer above it)."""
+    import scipy.sparse as sp
+
+    if steps == 0:
+        return v
+    a = build.faces_operator(v, faces, weights="uniform", boundary="graph", fixed=None)
+    W = sp.csr_matrix((np.repeat(a.rowscale, np.diff(a.rowptr)), a.col, a.rowptr), shape=(a.n, a.n))
+    K = (sp.diags(a.diag) - W).tocsr()
+    x = v.copy()
+    for _ in range(steps):
+        x -= 0.5 * (K @ x)
+        x += 0.53 * (K @ x)
+    return x
+
+
+def _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations):
+    """(MeshEdges, is_feature) after checking the arguments."""
+    n = v.shape[0]
+    angle = valid.positive_number(angle, "angle", allow_zero=True)
+    if angle >= 180.0:
+        raise ValueError(f"angle must be in [0, 180) degrees, got {angle}")
+    valid.choice(detect_on, "detect_on", DETECT_ON)
+    presmooth_steps = valid.count(presmooth_steps, "presmooth_steps", maximum=10000)
+    normal_iterations = valid.count(normal_iterations, "normal_iterations", maximum=10000)
+    fstart, fvert, arity = valid.faces(faces, n)
+    topo = MeshEdges(n, fstart, fvert, arity)
+    if detect_on == "input":
+        normals = topo.face_normals(v)
+    else:
+        smooth = _taubin_presmooth(v, faces, presmooth_steps)
+        normals = _filtered_normals(topo, smooth, normal_iterations)
+    dihedral = topo.dihedral_angles(normals)
+    with np.errstate(invalid="ignore"):
+        sharp = dihedral > angle  # NaN (not two faces, zero area) is False
+    return topo, sharp | (topo.nfaces != 2)
+
+
+def feature_edges(
+    vertices, faces, angle=45.0, *, detect_on="smoothed", presmooth_steps=2, normal_iterations=5
+):
+    """The feature edges of a polygon mesh, as ``from_mesh_with_features``
+    finds them: ``(edges, is_feature)`` with ``edges`` (m, 2) every
+    undirected edge once (``i < j``, sorted) and ``is_feature`` (m,) bool
+    (dihedral angle above ``angle`` degrees, boundary or non-manifold)."""
+    v = valid.vertices(vertices)
+    topo, is_feature = _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations)
+    return topo.edges.copy(), is_feature
+
+
+def features_operator(
+    vertices,
+    faces,
+    angle=45.0,
+    *,
+    detect_on="smoothed",
+    presmooth_steps=2,
+    normal_iterations=5,
+    fixed=None,
+):
+    """The CSR arrays of the crease-aware uniform Laplacian of a polygon
+    mesh (the arguments of ``Laplacian.from_mesh_with_features``; the rule
+    is in the module's docstring)."""
+    v = valid.vertices(vertices)
+    n = v.shape[0]
+    topo, is_feature = _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations)
+    flags = valid.mask(fixed, n)
+    e = topo.edges
+    count = np.bincount(e[is_feature].ravel(), minlength=n)
+    corner = (count == 1) | (count >= 3)
+    curve = count == 2
+    boundary = np.zeros(n, dtype=bool)
+    boundary[e[topo.nfaces == 1].ravel()] = True
+    # free rows keep every edge, curve rows their two feature edges
+    rows = np.concatenate([e[:, 0], e[:, 1]])
+    cols = np.concatenate([e[:, 1], e[:, 0]])
+    keep = np.where(curve[rows], np.concatenate([is_feature, is_feature]), True)
+    empty = corner if flags is None else corner | flags.astype(bool)
+    return weighted_operator(
+        n,
+        rows[keep],
+        cols[keep],
+        np.ones(int(keep.sum())),
+        empty=empty,
+        # no curve and nothing fixed: the plain uniform Laplacian
+        self_adjoint=not (curve.any() or empty.any()),
+        weights="uniform",
+        boundary="features",
+        boundary_vertices=boundary,
+    )
+
+
+__all__ = ["DETECT_ON", "MeshEdges", "feature_edges", "features_operator"]
