@@ -13,6 +13,10 @@ Everyday calls, at the top level:
     taubin, taubin_schedule, window, bandpass, highpass, lowpass, chebyshev
                           filter designs (transfer functions f(k))
     filter(L, X, design)  y = f(K) X with the C kernels, for (n, d) signals
+    smooth(mesh, design=None)
+                          smooth a trimesh, PyVista, Open3D, meshio or pymeshlab
+                          mesh (or a (V, F) tuple) in one call; returns a new
+                          mesh of the same type
     spectrum(L, X)        energy per band of eigenvalues
     choose_passband(L, X) the pass band that keeps a share of the energy
     estimate_kmax(L)      an upper bound of the spectrum (Lanczos)
@@ -34,6 +38,8 @@ Subpackages for the rest:
                           geometric measures
     pysmooth.grids        fft (numpy.fft conventions, any length), spline,
                           wiener (Wiener fitting), metrics, gridmesh
+    pysmooth.interop      other libraries' mesh objects as arrays and back
+    pysmooth.scale        partitioned smoothing with N-ring halos (threads, Dask)
     pysmooth.meshlab      filters for pymeshlab scripts (extra: meshlab)
     pysmooth.report       comparison reports against MeshLab (extras:
                           meshlab, plot)
@@ -73,6 +79,7 @@ from .design import (
 )
 from .grids import condition_number, evaluate, interpolate, l2_error, linf_error, resample, snr_db
 from .operator import Laplacian
+from .smoothing import smooth
 
 __all__ = [
     "CancelledError",
@@ -102,6 +109,7 @@ __all__ = [
     "operator",
     "resample",
     "set_num_threads",
+    "smooth",
     "snr_db",
     "spectrum",
     "taubin",
