@@ -25,10 +25,13 @@ from .filters import (
     filter_parameter_values,
     print_filter_parameter_list,
 )
+from .mlx import read_script, run_script, write_script
+from .register import MESHLAB_NAMES, is_registered, register, unregister
 
 SCRIPTS_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scripts")
 
 __all__ = [
+    "MESHLAB_NAMES",
     "SCRIPTS_DIR",
     "apply_color_chebyshev_smoothing_per_vertex",
     "apply_color_lambda_mu_smoothing_per_vertex",
@@ -40,5 +43,11 @@ __all__ = [
     "apply_scalar_lambda_mu_smoothing_per_vertex",
     "filter_list",
     "filter_parameter_values",
+    "is_registered",
     "print_filter_parameter_list",
+    "read_script",
+    "register",
+    "run_script",
+    "unregister",
+    "write_script",
 ]
