@@ -1,0 +1,221 @@
+"""Laplacian.from_mesh_with_features: feature edges against the geometry of
+a cube, the three kinds of rows, filtering against a block-triangular
+dense eigendecomposition (tests/_oracle_blocks.py), flat faces and
+straight creases staying so, detection under noise (precision and recall
+of the true crease edges), bad input."""
+
+import functools
+
+import numpy as np
+import pymeshlab
+import pytest
+from _oracle_blocks import BlockSpectrum
+from conftest import created
+
+import pysmooth
+from pysmooth import design as D
+from pysmooth.operator.creases import feature_edges
+
+
+@functools.cache
+def cube(iterations=3):
+    """A unit cube, midpoint-subdivided: regular, symmetric."""
+    ms = pymeshlab.MeshSet()
+    ms.create_cube(size=1.0)
+    ms.meshing_surface_subdivision_midpoint(iterations=iterations, threshold=pymeshlab.PercentageValue(0))
+    m = ms.current_mesh()
+    return m.vertex_matrix().copy(), m.face_matrix().copy()
+
+
+@functools.cache
+def remeshed_cube():
+    """The unit cube, isotropically remeshed: irregular triangles."""
+    ms = pymeshlab.MeshSet()
+    ms.create_cube(size=1.0)
+    ms.meshing_isotropic_explicit_remeshing(
+        iterations=6, targetlen=pymeshlab.PercentageValue(5), featuredeg=30
+    )
+    m = ms.current_mesh()
+    return m.vertex_matrix().copy(), m.face_matrix().copy()
+
+
+def on_cube_edges(V, E):
+    """Edges of a cube surface mesh that lie on one of the cube's 12 edges:
+    both end points share two coordinates at +-0.5."""
+    ext = np.isclose(np.abs(V), 0.5, atol=1e-12)
+    both = ext[E[:, 0]] & ext[E[:, 1]] & np.isclose(V[E[:, 0]], V[E[:, 1]], atol=1e-12)
+    return both.sum(axis=1) >= 2
+
+
+def row_kinds(L, V, F):
+    """(curve, corner, free) from the feature edges, as the rule says."""
+    E, feat = feature_edges(V, F, 45.0, detect_on="input")
+    count = np.bincount(E[feat].ravel(), minlength=len(V))
+    return count == 2, (count == 1) | (count >= 3), count == 0
+
+
+def designs():
+    return [
+        D.taubin(lam=0.5, mu=-0.53, steps=8),
+        D.taubin(k_pb=0.1, lam=0.6307, steps=4),
+        D.window(k_pb=0.1, degree=12, window="hamming"),
+        D.window(k_pb=0.2, degree=10, window="blackman", sigma=0.0, power=2),
+        D.lowpass(k_pb=0.1, k_stop=0.3),
+        D.bandpass(k_low=0.2, k_high=0.6, degree=20),
+    ]
+
+
+def relative_error(a, b):
+    return np.abs(a - b).max() / np.abs(b).max()
+
+
+@pytest.mark.parametrize("mesh", [cube, remeshed_cube])
+@pytest.mark.parametrize("detect_on", ["input", "smoothed"])
+def test_feature_edges_of_a_cube_are_its_edges(mesh, detect_on):
+    V, F = mesh()
+    E, feat = feature_edges(V, F, 45.0, detect_on=detect_on)
+    assert np.array_equal(feat, on_cube_edges(V, E))
+    assert np.all(E[:, 0] < E[:, 1])
+
+
+@pytest.mark.parametrize("mesh", [cube, remeshed_cube])
+def test_the_three_kinds_of_rows(mesh):
+    V, F = mesh()
+    L = pysmooth.Laplacian.from_mesh_with_features(V, F, features=45.0, detect_on="input")
+    curve, corner, free = row_kinds(L, V, F)
+    assert corner.sum() == 8  # the cube's corners
+    assert np.array_equal(L.fixed_vertices, corner) and L.mass is None
+    K = L.to_scipy().toarray()
+    K0 = pysmooth.Laplacian.from_mesh(V, F).to_scipy().toarray()
+    assert np.array_equal(K[free], K0[free])  # uniform rows
+    E, feat = feature_edges(V, F, 45.0, detect_on="input")
+    A = np.zeros_like(K)
+    A[E[feat, 0], E[feat, 1]] = A[E[feat, 1], E[feat, 0]] = 0.5
+    assert np.array_equal(-K[curve] + np.eye(len(V))[curve], A[curve])
+    assert L.boundary == "features" and L.weights == "uniform"
+
+
+@pytest.mark.parametrize("mesh", [cube, remeshed_cube])
+def test_filter_matches_eigendecomposition(mesh):
+    V, F = mesh()
+    L = pysmooth.Laplacian.from_mesh_with_features(V, F, features=45.0, detect_on="input")
+    curve, corner, free = row_kinds(L, V, F)
+    K = L.to_scipy()
+    degree = np.diff(K.indptr) - 1  # entries besides the diagonal
+    spec = BlockSpectrum(K, free, degree, degree)
+    assert spec.asymmetry < 1e-12
+    assert spec.k.min() > -1e-12 and spec.k.max() <= 2 + 1e-12
+    X = np.column_stack([V, np.sin(4 * V[:, 0]) * V[:, 1]])
+    for d in designs():
+        assert relative_error(pysmooth.filter(L, X, d), spec.apply(d.response, X, d.degree)) < 1e-10, d
+
+
+def test_flat_faces_and_straight_creases_stay_so():
+    """Move vertices only within their face planes and along their crease
+    lines: every filter keeps faces flat, creases straight and corners put."""
+    V, F = remeshed_cube()
+    L = pysmooth.Laplacian.from_mesh_with_features(V, F, features=45.0, detect_on="input")
+    ext = np.isclose(np.abs(V), 0.5, atol=1e-12)
+    rng = np.random.default_rng(4)
+    X = V + np.where(ext, 0.0, rng.uniform(-0.02, 0.02, size=V.shape))
+    for d in (
+        D.taubin(lam=0.5, mu=-0.53, steps=10),
+        D.window(k_pb=0.05, degree=30),
+        D.lowpass(k_pb=0.1, k_stop=0.3),
+    ):
+        Y = pysmooth.filter(L, X, d)
+        assert np.abs(Y[ext] - X[ext]).max() < 1e-14  # on its plane(s)
+        corners = ext.sum(axis=1) == 3
+        assert np.array_equal(Y[corners], X[corners])
+
+
+def test_boundaries_and_orientation():
+    # an open mesh: the boundary loop is a feature curve without corners
+    V, F = created("create_sphere_cap", subdiv=3)[1:]
+    L = pysmooth.Laplacian.from_mesh_with_features(V, F, features=60.0, detect_on="input")
+    b = pysmooth.Laplacian.from_mesh(V, F).boundary_vertices
+    assert np.array_equal(L.boundary_vertices, b) and not L.fixed_vertices.any()
+    K = L.to_scipy().toarray()
+    assert np.all(np.count_nonzero(K[b], axis=1) == 3)
+    # flipping faces (an inconsistently oriented mesh) finds the same edges
+    Vc, Fc = remeshed_cube()
+    Ff = Fc.copy()
+    Ff[::3] = Ff[::3, ::-1]
+    for detect_on in ("input", "smoothed"):
+        assert np.array_equal(feature_edges(Vc, Ff, 45, detect_on=detect_on)[1], feature_edges(Vc, Fc, 45)[1])
+
+
+def test_non_manifold_and_degenerate_faces():
+    V = np.array([[0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, -1, 0], [0.5, 0, 1], [0.5, 0, 0]], float)
+    # edge (0, 1) in three faces: a feature; the zero-area face (0, 1, 5) adds none
+    F = np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4], [0, 5, 1]])
+    E, feat = feature_edges(V, F[:3], 10.0, detect_on="input")
+    assert feat[(E[:, 0] == 0) & (E[:, 1] == 1)].all()
+    E, feat = feature_edges(V, F[[0, 3]], 10.0, detect_on="input")
+    assert not feat[(E[:, 0] == 0) & (E[:, 1] == 1)].any()
+
+
+def precision_recall(V, F, noise, detect_on, seed=0):
+    E, truth = feature_edges(V, F, 45.0, detect_on="input")
+    h = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1).mean()
+    Vn = V + np.random.default_rng(seed).normal(scale=noise * h, size=V.shape)
+    _, got = feature_edges(Vn, F, 45.0, detect_on=detect_on)
+    tp = np.sum(got & truth)
+    return tp / max(got.sum(), 1), tp / truth.sum()
+
+
+@pytest.mark.parametrize("noise", [0.03, 0.06])
+def test_detection_under_noise(noise):
+    """docs/domains.md: on a noisy box the true crease edges are found."""
+    V, F = cube(4)
+    p, r = precision_recall(V, F, noise, "smoothed")
+    assert p >= 0.99 and r >= 0.99
+
+
+def test_smoothed_detection_is_not_fooled_by_strong_noise():
+    V, F = cube(4)
+    p_in, r_in = precision_recall(V, F, 0.2, "input")
+    p_sm, r_sm = precision_recall(V, F, 0.2, "smoothed")
+    assert p_in < 0.5  # noise on the faces looks like creases
+    assert p_sm > 0.95 and r_sm > 0.95
+
+
+def test_fixed_vertices_and_denoising_a_box():
+    V, F = cube(4)
+    E, _ = feature_edges(V, F, 45.0, detect_on="input")
+    h = np.linalg.norm(V[E[:, 0]] - V[E[:, 1]], axis=1).mean()
+    noisy = V + np.random.default_rng(1).normal(scale=0.06 * h, size=V.shape)
+    fixed = np.arange(0, len(V), 29)
+    L = pysmooth.Laplacian.from_mesh_with_features(noisy, F, features=45.0, fixed=fixed)
+    d = D.window(k_pb=0.1, degree=20)
+    Y = pysmooth.filter(L, noisy, d)
+    assert np.array_equal(Y[fixed], noisy[fixed])
+    # smoothing with the features brings the box closer to the clean one
+    # than the plain operator does
+    Yp = pysmooth.filter(pysmooth.Laplacian.from_mesh(noisy, F), noisy, d)
+    assert np.linalg.norm(Y - V) < 0.8 * np.linalg.norm(Yp - V)
+
+
+BAD = [
+    (dict(features=-1.0), ValueError, "angle must be >= 0"),
+    (dict(features=180.0), ValueError, r"angle must be in \[0, 180\)"),
+    (dict(features=float("nan")), ValueError, "angle must be >= 0"),
+    (dict(features="45"), TypeError, "angle must be a real number"),
+    (dict(detect_on="normals"), ValueError, "detect_on must be one of 'smoothed', 'input'"),
+    (dict(presmooth_steps=-1), ValueError, "presmooth_steps must be >= 0"),
+    (dict(normal_iterations=2.5), TypeError, "normal_iterations must be an integer"),
+    (dict(fixed=[10**6]), ValueError, "vertex index"),
+    (dict(faces=np.array([[0, 1, 10**6]])), ValueError, "faces holds vertex index"),
+    (dict(faces=np.array([[0, 1]])), ValueError, "faces must have shape"),
+    (dict(vertices=np.zeros((4, 2))), ValueError, r"shape \(n, 3\)"),
+]
+
+
+@pytest.mark.parametrize("kwargs,exc,message", BAD)
+def test_bad_input(kwargs, exc, message):
+    V, F = cube(1)
+    kwargs = dict(kwargs)
+    V = kwargs.pop("vertices", V)
+    F = kwargs.pop("faces", F)
+    with pytest.raises(exc, match=message):
+        pysmooth.Laplacian.from_mesh_with_features(V, F, **kwargs)
