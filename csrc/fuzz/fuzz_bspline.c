@@ -2,7 +2,11 @@
  * degrees, boundary rules, sizes, data and evaluation parameters (NaN, inf,
  * huge, far outside the knots).  Checks: documented error codes; the
  * prefilter followed by evaluation at the knots gives the data back; the
- * recursive and the Fourier prefilters agree for periodic data. */
+ * recursive and the Fourier prefilters agree for periodic data; the symbol
+ * in place equals the symbol out of place.  Documented conditions broken
+ * on purpose (outputs overlapping their inputs, the Fourier prefilter's
+ * scratch inside its data, shapes whose byte counts exceed memory) are
+ * refused with PS_EINVAL and nothing written. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -37,6 +41,16 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         f[k] = take_double(&in);
     err = ps_bspline_symbol(degree, 4, f, sym);
     FUZZ_ASSERT(err == PS_OK || err == PS_EINVAL || err == PS_ENONFINITE);
+    if (err == PS_OK) { /* in place: the same values; shifted: refused */
+        double g[5];
+        memcpy(g, f, sizeof f);
+        FUZZ_ASSERT(ps_bspline_symbol(degree, 4, g, g) == PS_OK);
+        FUZZ_ASSERT(memcmp(g, sym, sizeof sym) == 0);
+        memcpy(g, f, sizeof f);
+        FUZZ_ASSERT(ps_bspline_symbol(degree, 4, g, g + 1) == PS_EINVAL);
+        FUZZ_ASSERT(memcmp(g, f, sizeof f) == 0);
+    }
+    FUZZ_ASSERT(ps_bspline_symbol(degree, INT64_MAX / 4, f, sym) == PS_EINVAL);
 
     const int64_t outer = 1 + take_below(&in, MAXB), inner = 1 + take_below(&in, MAXB);
     const int64_t n = 1 + take_below(&in, MAXN);
@@ -84,6 +98,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         if (ws > 0)
             FUZZ_ASSERT(ps_bspline_prefilter_fft(plan, degree, outer, inner, coef2, work,
                                                  ws - 1) == PS_ECAPACITY);
+        /* its scratch inside the data, and lines beyond memory */
+        static double big[MAXB * MAXN * MAXB + 1024];
+        memcpy(big, dat, sizeof(double) * (size_t)(outer * n * inner));
+        const int64_t at = take_below(&in, outer * n * inner);
+        FUZZ_ASSERT(ps_bspline_prefilter_fft(plan, degree, outer, inner, big, big + at, ws) ==
+                    PS_EINVAL);
+        FUZZ_ASSERT(memcmp(big, dat, sizeof(double) * (size_t)(outer * n * inner)) == 0);
+        FUZZ_ASSERT(ps_bspline_prefilter_fft(plan, degree, (int64_t)1 << 60, 1 + inner, big,
+                                             work, ws) == PS_EINVAL);
         free(work);
         ps_fft_plan_destroy(plan);
     }
@@ -116,5 +139,34 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     const int bnd[2] = {boundary, (mode & 4) ? 1 - boundary : boundary};
     err = ps_bspline_evaluate(degree, bnd, ndim, shape, inner, coef, npts, pts, vals);
     FUZZ_ASSERT(err == PS_OK || err == PS_EINVAL || err == PS_ENONFINITE);
+
+    /* outputs over their inputs, and sizes beyond memory: refused before
+     * anything is read or written */
+    static double keep[MAXB * MAXN * MAXB];
+    memcpy(keep, coef, sizeof(double) * (size_t)(outer * n * inner));
+    const int64_t m2 = 1 + take_below(&in, n);
+    for (int64_t j = 0; j < m2; j++)
+        u[j] = (double)j * 0.5;
+    const int64_t at = take_below(&in, outer * n * inner);
+    FUZZ_ASSERT(ps_bspline_eval_axis(degree, boundary, outer, n, inner, coef, m2, u, coef + at) ==
+                PS_EINVAL);
+    FUZZ_ASSERT(ps_bspline_eval_axis(degree, boundary, outer, n, inner, coef, m2, u, u) ==
+                PS_EINVAL);
+    FUZZ_ASSERT(ps_bspline_eval_axis(degree, boundary, outer, n, inner, coef, INT64_MAX / 2, u,
+                                     out) == PS_EINVAL);
+    FUZZ_ASSERT(ps_bspline_eval_axis(degree, boundary, (int64_t)1 << 61, n, inner, coef, m2, u,
+                                     out) == PS_EINVAL);
+    FUZZ_ASSERT(ps_bspline_prefilter(degree, boundary, (int64_t)1 << 61, n, inner, coef) ==
+                PS_EINVAL);
+    const int64_t one[1] = {n}; /* the first n * inner coefficients */
+    FUZZ_ASSERT(ps_bspline_evaluate(degree, bnd, 1, one, inner, coef, 1, u,
+                                    coef + take_below(&in, n * inner)) == PS_EINVAL);
+    FUZZ_ASSERT(ps_bspline_evaluate(degree, bnd, 1, one, inner, coef, m2, u, u) == PS_EINVAL);
+    FUZZ_ASSERT(ps_bspline_evaluate(degree, bnd, 1, one, inner, coef, INT64_MAX / 2, u, out) ==
+                PS_EINVAL);
+    const int64_t wide[4] = {(int64_t)1 << 31, (int64_t)1 << 31, n, 16};
+    const int b4[4] = {boundary, boundary, boundary, boundary};
+    FUZZ_ASSERT(ps_bspline_evaluate(degree, b4, 4, wide, inner, coef, 1, u, out) == PS_EINVAL);
+    FUZZ_ASSERT(memcmp(keep, coef, sizeof(double) * (size_t)(outer * n * inner)) == 0);
     return 0;
 }

@@ -1,8 +1,13 @@
 /* fuzz_fft.c -- libFuzzer target: FFT plans of arbitrary lengths (primes,
  * smooth and awkward composites) and kinds; c2c, r2c and c2r on strided
- * batches with fuzzed layouts, signs, scales and work sizes.  Checks:
- * documented error codes; forward then backward with scale 1/n returns the
- * input (bounded data, so the tolerance is meaningful). */
+ * batches with fuzzed layouts, signs, scales and work sizes; ps_fft_c2c_out;
+ * negative strides.  Checks: documented error codes; forward then backward
+ * with scale 1/n returns the input (bounded data, so the tolerance is
+ * meaningful); the out-of-place transform and a view with a negative outer
+ * stride agree with the in-place one; the documented conditions broken on
+ * purpose (an output overlapping its input, the scratch inside the data,
+ * strides whose offsets exceed memory) are refused with PS_EINVAL and
+ * nothing written. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -12,6 +17,49 @@
 static double buf[2 * (MAXLEN + 8) * MAXBATCH * MAXBATCH * 2];
 static double orig[sizeof buf / sizeof buf[0]];
 static double spec[2 * (MAXLEN + 8) * MAXBATCH * MAXBATCH * 2];
+static double obuf[sizeof buf / sizeof buf[0]], ref[sizeof buf / sizeof buf[0]];
+
+/* The documented conditions of the transforms, broken on purpose: each
+ * call must return PS_EINVAL without writing (buf keeps orig). */
+static void check_refusals(fuzz_input *in, const ps_fft_plan *plan, int kind, int64_t n,
+                           int64_t outer, int64_t inner, int64_t s_outer, int64_t s_axis,
+                           int64_t s_inner, int64_t span, double *work, size_t wsize)
+{
+    /* an offset in doubles inside the view's extent (complex: 2 span
+     * doubles, real: span) */
+    const int64_t sh = take_below(in, kind == PS_FFT_COMPLEX ? 2 * span : span);
+    /* a stride whose offsets exceed PTRDIFF_MAX bytes for one step */
+    const int64_t big = (int64_t)1 << (61 + take_below(in, 2)), sgn = take_u8(in) & 1 ? -1 : 1;
+    if (kind == PS_FFT_COMPLEX) {
+        FUZZ_ASSERT(ps_fft_c2c_out(plan, outer, inner, s_outer, s_axis, s_inner, buf, buf + sh,
+                                   -1, 1.0, work, wsize) == PS_EINVAL);
+        FUZZ_ASSERT(ps_fft_c2c(plan, outer, inner, s_outer, s_axis, s_inner, buf, 1, 1.0,
+                               buf + sh, wsize) == PS_EINVAL); /* the scratch in the data */
+        if (n >= 2)
+            FUZZ_ASSERT(ps_fft_c2c(plan, outer, inner, s_outer, sgn * big, s_inner, buf, -1, 1.0,
+                                   work, wsize) == PS_EINVAL);
+        if (outer >= 2)
+            FUZZ_ASSERT(ps_fft_c2c(plan, outer, inner, sgn * big, s_axis, s_inner, buf, -1, 1.0,
+                                   work, wsize) == PS_EINVAL);
+        FUZZ_ASSERT(ps_fft_c2c(plan, INT64_MAX / 2, 3, s_outer, s_axis, s_inner, buf, -1, 1.0,
+                               work, wsize) == PS_EINVAL); /* outer * inner lines overflow */
+    } else {
+        const int64_t h = n / 2 + 1;
+        /* a spectrum written over the real input, a real line over the spectrum */
+        FUZZ_ASSERT(ps_fft_r2c(plan, outer, inner, s_outer, s_axis, s_inner, buf, 0, 1, h,
+                               buf + sh, 1.0, work, wsize) == PS_EINVAL);
+        FUZZ_ASSERT(ps_fft_r2c(plan, outer, inner, s_outer, s_axis, s_inner, buf, h * inner, 1, h,
+                               spec, 1.0, buf + sh, wsize) == PS_EINVAL);
+        FUZZ_ASSERT(ps_fft_c2r(plan, 1, 1, 0, 1, 0, buf, 0, 1, 0, buf + take_below(in, 2 * h),
+                               1.0, work, wsize) == PS_EINVAL);
+        if (n >= 2)
+            FUZZ_ASSERT(ps_fft_r2c(plan, outer, inner, s_outer, sgn * big, s_inner, buf, h * inner,
+                                   1, h, spec, 1.0, work, wsize) == PS_EINVAL);
+        FUZZ_ASSERT(ps_fft_c2c_out(plan, 1, 1, 0, 1, 0, buf, obuf, -1, 1.0, work, wsize) ==
+                    PS_EINVAL); /* a real plan */
+    }
+    FUZZ_ASSERT(memcmp(buf, orig, sizeof(double) * (size_t)(2 * span)) == 0);
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -73,6 +121,35 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         }
         FUZZ_ASSERT(ps_fft_c2c(plan, outer, inner, s_outer, s_axis, s_inner, buf, 0, 1.0, work,
                                wsize) == PS_EINVAL);
+        if (wgive >= wsize) {
+            /* out of place, and the outer lines in reverse through a negative
+             * stride: the in-place transform's values */
+            const int sign = (mode & 0x40) ? 1 : -1;
+            const double big_tol = tol * (double)n * (1.0 + maxabs);
+            memcpy(buf, orig, sizeof(double) * (size_t)(2 * span));
+            FUZZ_ASSERT(ps_fft_c2c(plan, outer, inner, s_outer, s_axis, s_inner, buf, sign, 0.5,
+                                   work, wsize) == PS_OK);
+            memcpy(ref, buf, sizeof(double) * (size_t)(2 * span));
+            memcpy(buf, orig, sizeof(double) * (size_t)(2 * span));
+            FUZZ_ASSERT(ps_fft_c2c_out(plan, outer, inner, s_outer, s_axis, s_inner, buf, obuf,
+                                       sign, 0.5, work, wsize) == PS_OK);
+            FUZZ_ASSERT(memcmp(buf, orig, sizeof(double) * (size_t)(2 * span)) == 0);
+            for (int64_t o = 0; o < outer; o++)
+                for (int64_t j = 0; j < n; j++)
+                    for (int64_t i = 0; i < inner; i++) {
+                        int64_t at = 2 * (o * s_outer + j * s_axis + i * s_inner);
+                        FUZZ_ASSERT(fabs(obuf[at] - ref[at]) <= big_tol);
+                        FUZZ_ASSERT(fabs(obuf[at + 1] - ref[at + 1]) <= big_tol);
+                    }
+            if (outer >= 2) {
+                double *last = buf + 2 * (outer - 1) * s_outer;
+                FUZZ_ASSERT(ps_fft_c2c(plan, outer, inner, -s_outer, s_axis, s_inner, last, sign,
+                                       0.5, work, wsize) == PS_OK);
+                for (int64_t k = 0; k < 2 * span; k++)
+                    FUZZ_ASSERT(fabs(buf[k] - ref[k]) <= big_tol);
+            }
+            memcpy(buf, orig, sizeof(double) * (size_t)(2 * span));
+        }
     } else {
         /* real lines in buf (strides in doubles), spectrum in spec (complex) */
         const int64_t h = n / 2 + 1;
@@ -109,6 +186,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     FUZZ_ASSERT(ps_fft_c2c(plan, -1, inner, s_outer, s_axis, s_inner, buf, -1, 1.0, work,
                            wsize) == PS_EINVAL || kind == PS_FFT_REAL);
+    memcpy(buf, orig, sizeof(double) * (size_t)(2 * span));
+    check_refusals(&in, plan, kind, n, outer, inner, s_outer, s_axis, s_inner, span, work, wsize);
     free(work);
     ps_fft_plan_destroy(plan);
     return 0;

@@ -6,7 +6,11 @@
  * Checks: documented error codes only; x is never written; in-place and
  * out-of-place runs give the same bits; a non-finite coefficient is always
  * reported; rows without neighbours keep the bits of x whenever f(0) = 1
- * (the product form, a series summing to 1); rounded factors are floats. */
+ * (the product form, a series summing to 1); rounded factors are floats.
+ * Then the aliasing rules, broken on purpose (work overlapping x or y, y a
+ * shifted x, the operator's arrays as output: PS_EINVAL, nothing written),
+ * the moment step against a plain loop (and its own size and overlap
+ * errors), the thread count functions, ps_strerror and ps_version. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -22,6 +26,160 @@ static int cancel_cb(void *ctx, int64_t done, int64_t total)
     cancel_ctx *c = ctx;
     FUZZ_ASSERT(done >= 1 && done <= total);
     return ++c->calls >= c->stop_after;
+}
+
+/* A filter or ps_matvec with a written buffer overlapping another one:
+ * refused with PS_EINVAL before anything is written. */
+static void check_aliasing(fuzz_input *in, const ps_operator *K, int64_t n, int64_t d,
+                           int64_t count, const double *c, double alpha)
+{
+    if (count < 1 || !isfinite(alpha))
+        return;
+    for (int64_t j = 0; j <= count; j++)
+        if (!isfinite(c[j]))
+            return;
+    const int64_t nd = n * d;
+    static double buf[4 * MAXN * MAXD], before[4 * MAXN * MAXD];
+    static float fbuf[4 * MAXN * MAXD], fbefore[4 * MAXN * MAXD];
+    for (int64_t k = 0; k < 4 * nd; k++) {
+        buf[k] = (double)(int8_t)take_u8(in) / 8.0;
+        fbuf[k] = (float)buf[k];
+    }
+    memcpy(before, buf, sizeof(double) * (size_t)(4 * nd));
+    memcpy(fbefore, fbuf, sizeof(float) * (size_t)(4 * nd));
+    const uint8_t how = take_u8(in);
+    const int64_t shift = 1 + take_below(in, nd); /* 1 .. nd: overlaps below nd */
+    double *x = buf, *y = buf + 2 * nd, *w = buf + nd; /* Chebyshev: w over y if 2 nd */
+    float *xf = fbuf, *yf = fbuf + 2 * nd, *wf = fbuf + nd;
+    int want = PS_EINVAL;
+    switch (how % 6) {
+    case 0: w = x + shift - 1; wf = xf + shift - 1; break; /* work over x */
+    case 1: /* y a shifted x (adjacent at shift = nd: apart), the work after both */
+        y = x + shift; yf = xf + shift; w = buf + 2 * nd; wf = fbuf + 2 * nd;
+        if (shift == nd)
+            want = -1;
+        break;
+    case 2: w = y - shift; wf = yf - shift; break; /* work (one or two signals) into y */
+    case 3: y = (double *)(void *)(uintptr_t)K->diag; break; /* y over the operator */
+    case 4: w = (double *)(void *)(uintptr_t)K->rowptr; break; /* work over the operator */
+    default: /* y = x (in place: legal) or shifted */
+        y = x + shift - 1; yf = xf + shift - 1; want = shift == 1 ? -2 : PS_EINVAL; break;
+    }
+    if (how % 6 == 3 || how % 6 == 4) {
+        if (n == 0)
+            return;
+        xf = NULL; /* double only: the float kernels would read K's arrays as signals */
+    }
+    const int product = (how >> 3) & 1, single = (how >> 4) & 1 && xf != NULL;
+    /* case 2 with the product form: one signal of work ending at y + nd - shift:
+     * overlaps y only when shift < nd */
+    if (how % 6 == 2 && product)
+        want = shift < nd ? PS_EINVAL : -1;
+    if (how % 6 == 2 && !product)
+        want = PS_EINVAL; /* two signals from y - shift: always over y */
+    int err;
+    if (single) {
+        err = product ? ps_filter_product_f32(K, d, count, c, xf, yf, wf, NULL, NULL, 0)
+                      : ps_filter_chebyshev_f32(K, d, count, c, alpha, xf, yf, wf, NULL, NULL, 0);
+    } else {
+        err = product ? ps_filter_product(K, d, count, c, x, y, w, NULL, NULL, 0)
+                      : ps_filter_chebyshev(K, d, count, c, alpha, x, y, w, NULL, NULL, 0);
+    }
+    if (want == -1 || want == -2) { /* a legal layout (apart, or in place) */
+        FUZZ_ASSERT(err == PS_OK);
+        return;
+    }
+    if (err != want)
+        fprintf(stderr, "aliasing: case %d product %d single %d shift %lld nd %lld err %d\n",
+                how % 6, product, single, (long long)shift, (long long)nd, err);
+    FUZZ_ASSERT(err == want);
+    FUZZ_ASSERT(memcmp(before, buf, sizeof(double) * (size_t)(4 * nd)) == 0);
+    FUZZ_ASSERT(memcmp(fbefore, fbuf, sizeof(float) * (size_t)(4 * nd)) == 0);
+    /* ps_matvec: x and y apart, never equal */
+    if (shift < nd)
+        FUZZ_ASSERT(ps_matvec(K, d, buf, buf + shift) == PS_EINVAL);
+    FUZZ_ASSERT(ps_matvec(K, d, buf, buf) == PS_EINVAL);
+    FUZZ_ASSERT(memcmp(before, buf, sizeof(double) * (size_t)(4 * nd)) == 0);
+}
+
+/* ps_chebyshev_moment_step against the plain recurrence, and its errors. */
+static void check_moments(fuzz_input *in, const ps_operator *K, int64_t n, int64_t d,
+                          double alpha)
+{
+    static double t1[MAXN * MAXD], t0[MAXN * MAXD], ref[MAXN * MAXD], mass[MAXN];
+    static double dots[2 * MAXD], want[2 * MAXD], mag[2 * MAXD], work[2 * MAXD + 8];
+    const double a = isfinite(alpha) && fabs(alpha) < 4.0 ? alpha : 0.5;
+    for (int64_t k = 0; k < n * d; k++) {
+        t1[k] = (double)(int8_t)take_u8(in) / 16.0;
+        t0[k] = (double)(int8_t)take_u8(in) / 16.0;
+    }
+    const int with_mass = take_u8(in) & 1;
+    for (int64_t i = 0; i < n; i++)
+        mass[i] = 0.25 + (double)take_u8(in) / 64.0;
+    const size_t ws = ps_moment_work_size(n, d);
+    FUZZ_ASSERT(ws == (n > 0 ? 2 * (size_t)d * sizeof(double) : 0)); /* n <= one block */
+    FUZZ_ASSERT(ps_moment_work_size(-1, d) == 0 && ps_moment_work_size(n, 0) == 0);
+    /* the plain recurrence, row by row */
+    for (int64_t c = 0; c < 2 * d; c++)
+        want[c] = mag[c] = 0.0;
+    for (int64_t i = 0; i < n; i++) {
+        const double mi = with_mass ? mass[i] : 1.0;
+        for (int64_t c = 0; c < d; c++) {
+            double sum = 0.0;
+            for (int64_t k = K->rowptr[i]; k < K->rowptr[i + 1]; k++)
+                sum += (K->val != NULL ? K->val[k] : K->rowscale[i]) * t1[K->col[k] * d + c];
+            const double tn = 2.0 * (t1[i * d + c] - a * (K->diag[i] * t1[i * d + c] - sum)) -
+                              t0[i * d + c];
+            ref[i * d + c] = tn;
+            want[c] += mi * tn * t1[i * d + c];
+            want[d + c] += mi * tn * tn;
+            mag[c] += fabs(mi * tn * t1[i * d + c]);
+            mag[d + c] += mi * tn * tn;
+        }
+    }
+    static double t0c[MAXN * MAXD];
+    memcpy(t0c, t0, sizeof(double) * (size_t)(n * d));
+    /* errors first: nothing written */
+    if (ws > 0) {
+        FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t0, NULL, dots, work, ws - 1) ==
+                    PS_ECAPACITY);
+        FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t0, NULL, dots, t0, ws) == PS_EINVAL);
+    }
+    if (n > 0) {
+        FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t1, NULL, dots, work, ws) == PS_EINVAL);
+        FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t0, NULL, t0 + (n * d) / 2, work, ws) ==
+                    PS_EINVAL);
+        FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t0, t0, dots, work, ws) == PS_EINVAL);
+    }
+    FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, NAN, t1, t0, NULL, dots, work, ws) ==
+                PS_ENONFINITE);
+    FUZZ_ASSERT(ps_chebyshev_moment_step(K, INT64_MAX / 4, a, t1, t0, NULL, dots, work, ws) ==
+                PS_EINVAL);
+    FUZZ_ASSERT(memcmp(t0, t0c, sizeof(double) * (size_t)(n * d)) == 0);
+    FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t0, with_mass ? mass : NULL, dots,
+                                         n > 0 ? work : NULL, ws) == PS_OK);
+    for (int64_t k = 0; k < n * d; k++)
+        FUZZ_ASSERT(fabs(t0[k] - ref[k]) <= 1e-12 * (1.0 + fabs(ref[k])));
+    for (int64_t c = 0; c < 2 * d; c++)
+        FUZZ_ASSERT(fabs(dots[c] - want[c]) <= 1e-12 * (1.0 + mag[c]));
+}
+
+/* The functions without data: thread counts, error strings, the version. */
+static void check_misc(fuzz_input *in)
+{
+    const int t = (int)take_below(in, 12) - 2; /* -2 .. 9 */
+    const int before = ps_get_num_threads();
+    FUZZ_ASSERT(before >= 1);
+    FUZZ_ASSERT(ps_set_num_threads(t) == (t < 1 ? PS_EINVAL : PS_OK));
+    const int now = ps_get_num_threads();
+    FUZZ_ASSERT(now >= 1 && (t < 1 ? now == before : (now == t || now == 1)));
+    FUZZ_ASSERT(ps_set_num_threads(before) == PS_OK);
+    const int code = (int)(int32_t)take_u32(in);
+    const char *msg = ps_strerror(code);
+    FUZZ_ASSERT(msg != NULL && msg[0] != '\0');
+    for (int k = PS_OK; k <= PS_ENOMEM; k++) /* each code has its own sentence */
+        FUZZ_ASSERT(ps_strerror(k)[0] != '\0' && strcmp(ps_strerror(k), ps_strerror(-1)) != 0);
+    FUZZ_ASSERT(ps_version() == PS_VERSION_MAJOR * 1000 + PS_VERSION_MINOR);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
@@ -188,5 +346,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
                     FUZZ_ASSERT(memcmp(yf2 + i * d, xf + i * d, sizeof(float) * (size_t)d) == 0);
             }
     }
+    check_aliasing(&in, &K, n, d, count, c, alpha);
+    check_moments(&in, &K, n, d, alpha);
+    check_misc(&in);
     return 0;
 }

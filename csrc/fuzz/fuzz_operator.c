@@ -6,7 +6,10 @@
  * satisfy the documented invariants and the counts of ps_build_output must
  * match it; on failure the code must be one of the documented ones and the
  * counts untouched.  Then ps_operator_check on the operator with one entry
- * changed must agree with a plain quadratic check. */
+ * changed must agree with a plain quadratic check.  Documented conditions
+ * broken on purpose: a decreasing fstart (PS_EINVAL from the entry bound and
+ * the builder), a capacity beyond memory, outputs overlapping each other,
+ * the scratch or the faces (PS_EINVAL, nothing written). */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -164,8 +167,25 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         int err = ps_faces_entry_bound(&faces, &cap);
         FUZZ_ASSERT(err == PS_OK && cap == 2 * nidx);
     }
-    /* sometimes a capacity or scratch buffer that is too small */
+    /* a decreasing fstart: refused by the bound and by the builder */
     const uint8_t squeeze = take_u8(&in);
+    if ((squeeze & 15) == 2 && !use_edges && nfaces >= 2) {
+        const int64_t f = 1 + take_below(&in, nfaces - 1);
+        const int64_t keep = fstart[f];
+        fstart[f] = fstart[f + 1] + 1 + take_below(&in, 4); /* face f - 1 grows, f shrinks below 0 */
+        int64_t b = -7;
+        FUZZ_ASSERT(ps_faces_entry_bound(&faces, &b) == PS_EINVAL && b == -7);
+        static int64_t rp[MAXN + 1];
+        static int32_t cc[2 * MAXVERT + 1];
+        static double vv[2 * MAXVERT + 1], rs[MAXN], dg[MAXN];
+        static unsigned char wk[8 * MAXN * 12 + MAXN * 8];
+        ps_build_output o = {rp, cc, vv, 2 * MAXVERT, rs, dg, NULL, NULL, -1, -1, -1};
+        const int err = ps_laplacian_from_faces(n, &faces, NULL, wk, sizeof wk, &o);
+        FUZZ_ASSERT(err == PS_EINVAL && o.nnz == -1);
+        fstart[f] = keep;
+    }
+    /* sometimes a capacity or scratch buffer that is too small, or a
+     * capacity no array can have */
     if ((squeeze & 15) == 0 && cap > 0)
         cap -= 1 + (int64_t)(squeeze >> 4) % cap;
     static int64_t rowptr[MAXN + 1];
@@ -178,7 +198,14 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     FUZZ_ASSERT(wsize <= sizeof work);
     if ((squeeze & 15) == 1 && wsize > 0)
         wsize--;
+    const int huge_cap = (squeeze & 15) == 3;
+    if (huge_cap)
+        cap = (int64_t)(PTRDIFF_MAX / 8) + 1 + take_below(&in, 1000);
     ps_build_options opt = {weights, boundary, v, with_fixed ? fixed : NULL, flags};
+    ps_build_options dflt;
+    FUZZ_ASSERT(ps_build_options_init(&dflt) == PS_OK && ps_build_options_init(NULL) == PS_ENULL);
+    FUZZ_ASSERT(dflt.weights == 0 && dflt.boundary == 0 && dflt.vertices == NULL &&
+                dflt.fixed == NULL && dflt.flags == 0);
     ps_build_output out = {rowptr, col, val, cap, rowscale, diag, with_outputs ? mass : NULL,
                            with_outputs ? bflag : NULL, -1, -1, -1};
     int err;
@@ -187,7 +214,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     else
         err = ps_laplacian_from_faces(n, &faces, &opt, work, wsize, &out);
     FUZZ_ASSERT(documented(err));
-    if (flags != 0)
+    if (flags != 0 || huge_cap)
         FUZZ_ASSERT(err == PS_EINVAL);
     if (err != PS_OK)
         FUZZ_ASSERT(out.nnz == -1 && out.nempty == -1 && out.uniform == -1);
@@ -217,6 +244,34 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_ASSERT(memcmp(col, col2, (size_t)rowptr[n] * sizeof(int32_t)) == 0);
         FUZZ_ASSERT(memcmp(val, val2, (size_t)rowptr[n] * sizeof(double)) == 0);
         FUZZ_ASSERT(memcmp(diag, diag2, (size_t)n * sizeof(double)) == 0);
+
+        /* the same build with two outputs, an output and the scratch, or
+         * an output and the faces in one buffer: refused, nothing written */
+        const uint8_t clash = take_u8(&in) % 3;
+        int64_t entries = use_edges ? nidx / 2 * 2 : cap;
+        memset(rowptr2, 0xA5, sizeof rowptr2);
+        ps_build_output out3 = {rowptr2, col2, val2, cap, rs2, diag2, NULL, NULL, -1, -1, -1};
+        int expect_clash = 0;
+        if (clash == 0 && n > 0) {
+            out3.diag = rs2; /* rowscale and diag */
+            expect_clash = 1;
+        } else if (clash == 1 && n > 0 && wsize > 0) {
+            out3.rowscale = (double *)(void *)work; /* rowscale in the scratch */
+            expect_clash = 1;
+        } else if (clash == 2 && entries > 0 && nidx > 0 && cap > 0) {
+            out3.col = idx; /* col over the indices it reads */
+            expect_clash = 1;
+        }
+        if (expect_clash) {
+            int32_t keep[MAXVERT];
+            memcpy(keep, idx, sizeof(int32_t) * (size_t)nidx);
+            const int err3 = use_edges
+                ? ps_laplacian_from_edges(n, nidx / 2, idx, &opt, work, wsize, &out3)
+                : ps_laplacian_from_faces(n, &faces, &opt, work, wsize, &out3);
+            FUZZ_ASSERT(err3 == PS_EINVAL && out3.nnz == -1);
+            FUZZ_ASSERT(rowptr2[0] == (int64_t)0xA5A5A5A5A5A5A5A5);
+            FUZZ_ASSERT(memcmp(keep, idx, sizeof(int32_t) * (size_t)nidx) == 0);
+        }
 
         /* one entry changed (a column anywhere in -1 .. n, or a weight
          * made NaN): ps_operator_check finds what the plain check finds */

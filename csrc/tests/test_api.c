@@ -1040,6 +1040,52 @@ static void test_round_to_float(check_state *st)
     CHECK(st, ps_round_to_float(0, NULL, NULL) == PS_OK);
 }
 
+/* ps_set_num_threads / ps_get_num_threads, and bitwise equal results for 1
+ * and 2 threads on an operator past PS_PARALLEL_ROWS (a path graph). */
+static void test_threads(check_state *st)
+{
+    const int before = ps_get_num_threads();
+    CHECK(st, before >= 1);
+    CHECK(st, ps_set_num_threads(0) == PS_EINVAL && ps_set_num_threads(-3) == PS_EINVAL);
+    CHECK(st, ps_get_num_threads() == before);
+    CHECK(st, ps_set_num_threads(2) == PS_OK);
+#ifdef _OPENMP
+    CHECK(st, ps_get_num_threads() == 2);
+#else
+    CHECK(st, ps_get_num_threads() == 1);
+#endif
+    const int64_t n = PS_PARALLEL_ROWS + 1000, ne = n - 1;
+    int32_t *e = malloc(sizeof(int32_t) * (size_t)(2 * ne));
+    int64_t *rowptr = malloc(sizeof(int64_t) * (size_t)(n + 1));
+    int32_t *col = malloc(sizeof(int32_t) * (size_t)(2 * ne));
+    double *rs = malloc(sizeof(double) * (size_t)n), *diag = malloc(sizeof(double) * (size_t)n);
+    double *x = malloc(sizeof(double) * (size_t)(3 * n)), *y1 = malloc(sizeof(double) * (size_t)(3 * n));
+    double *y2 = malloc(sizeof(double) * (size_t)(3 * n)), *w = malloc(sizeof(double) * (size_t)(6 * n));
+    void *bw = malloc(ps_laplacian_work_size(n));
+    CHECK(st, e && rowptr && col && rs && diag && x && y1 && y2 && w && bw);
+    if (e && rowptr && col && rs && diag && x && y1 && y2 && w && bw) {
+        for (int64_t k = 0; k < ne; k++) {
+            e[2 * k] = (int32_t)k;
+            e[2 * k + 1] = (int32_t)(k + 1);
+        }
+        for (int64_t k = 0; k < 3 * n; k++)
+            x[k] = sin(0.37 * (double)k) + 0.01 * (double)(k % 17);
+        ps_build_output out = {rowptr, col, NULL, 2 * ne, rs, diag, NULL, NULL, 0, 0, 0};
+        CHECK(st, ps_laplacian_from_edges(n, ne, e, NULL, bw, ps_laplacian_work_size(n), &out)
+                      == PS_OK);
+        ps_operator K = {n, rowptr, col, NULL, rs, diag};
+        const double c[4] = {0.4, 0.3, 0.2, 0.1};
+        CHECK(st, ps_set_num_threads(1) == PS_OK);
+        CHECK(st, ps_filter_chebyshev(&K, 3, 3, c, 1.0, x, y1, w, NULL, NULL, 0) == PS_OK);
+        CHECK(st, ps_set_num_threads(2) == PS_OK);
+        CHECK(st, ps_filter_chebyshev(&K, 3, 3, c, 1.0, x, y2, w, NULL, NULL, 0) == PS_OK);
+        CHECK(st, memcmp(y1, y2, sizeof(double) * (size_t)(3 * n)) == 0);
+    }
+    free(e); free(rowptr); free(col); free(rs); free(diag);
+    free(x); free(y1); free(y2); free(w); free(bw);
+    CHECK(st, ps_set_num_threads(before) == PS_OK && ps_get_num_threads() == before);
+}
+
 int main(void)
 {
     check_state st = {0, 0};
@@ -1056,5 +1102,6 @@ int main(void)
     test_filters(&st);
     test_empty_rows_exact(&st);
     test_round_to_float(&st);
+    test_threads(&st);
     return check_summary(&st, "C API tests");
 }

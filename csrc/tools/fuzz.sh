@@ -6,6 +6,12 @@
 #
 #   csrc/tools/fuzz.sh                      # every target, 60 s each
 #   FUZZ_TIME=10 csrc/tools/fuzz.sh fuzz_fft
+#   csrc/tools/fuzz.sh --coverage           # only the coverage check below
+#
+# First it checks that every public function of pysmooth.h is called by a
+# fuzz target and by a C test, and that TARGETS_ALL lists every
+# csrc/fuzz/fuzz_*.c (csrc/tests/test_fuzz_coverage.c, also run by
+# `make test`); a gap fails the run before any fuzzing.
 #
 # Environment: CLANG (default clang), OUT (default csrc/build/fuzz, which is
 # git-ignored; the corpus there grows from run to run), FUZZ_TIME, FUZZ_ARGS.
@@ -21,11 +27,27 @@ mkdir -p "$OUT/artifacts"
 # the flag list of every build (csrc/cflags.txt) with -Werror; -O1 -g win
 PS_CFLAGS=$(grep -v '^[[:space:]]*#' "$CSRC/cflags.txt" | tr '\n' ' ')
 FLAGS="$PS_CFLAGS -Werror -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all"
+# The targets (csrc/fuzz/<name>.c) and what they reach:
+#   fuzz_operator  builders, entry bound, options, operator check
+#   fuzz_filter    filters (double, float), mat-vec, moment step, round to
+#                  float, thread counts, error strings, version
+#   fuzz_reorder   BFS order, renumbering, permutation, gathering rows
+#   fuzz_fft       plans, c2c in and out of place, r2c, c2r
+#   fuzz_bspline   samples, symbol, poles, condition number, prefilters,
+#                  evaluation on axes and at points
+TARGETS_ALL=(fuzz_operator fuzz_filter fuzz_reorder fuzz_fft fuzz_bspline)
+
+mkdir -p "$OUT"
+"$CLANG" -std=c99 -O1 -g -Wall -Wextra -pedantic -Werror "$CSRC/tests/test_fuzz_coverage.c" \
+    -o "$OUT/test_fuzz_coverage"
+"$OUT/test_fuzz_coverage" || { echo "fuzz.sh: coverage check failed"; exit 1; }
+if [ "${1:-}" = --coverage ]; then
+    exit 0
+fi
 if [ $# -gt 0 ]; then
     TARGETS=("$@")
 else
-    TARGETS=()
-    for f in "$CSRC"/fuzz/fuzz_*.c; do TARGETS+=("$(basename "$f" .c)"); done
+    TARGETS=("${TARGETS_ALL[@]}")
 fi
 # the library once, with the same instrumentation minus the fuzzer main
 LIBFLAGS="${FLAGS/fuzzer,/fuzzer-no-link,}"
