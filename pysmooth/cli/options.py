@@ -40,6 +40,32 @@ def positive_int(text):
     return value
 
 
+def byte_size(text):
+    """A memory size: a number of bytes or with a unit, e.g. 4GB, 512MB, 2GiB."""
+    units = {
+        "": 1,
+        "B": 1,
+        "KB": 10**3,
+        "MB": 10**6,
+        "GB": 10**9,
+        "TB": 10**12,
+        "KIB": 2**10,
+        "MIB": 2**20,
+        "GIB": 2**30,
+        "TIB": 2**40,
+    }
+    t = text.strip().upper().replace(" ", "")
+    number = t.rstrip("KMGTIB")
+    unit = t[len(number) :]
+    try:
+        value = float(number) * units[unit]
+    except (ValueError, KeyError):
+        raise argparse.ArgumentTypeError(f"expected a size such as 4GB or 512MB, got {text!r}") from None
+    if value < 2**20:
+        raise argparse.ArgumentTypeError(f"a memory budget below 1 MiB is too small: {text!r}")
+    return int(value)
+
+
 def sigma_arg(text):
     if text == "auto":
         return "auto"
@@ -97,6 +123,17 @@ class Stages:
                 self.bar.update(1)
 
         return run()
+
+    def counter(self, unit):
+        """A ``progress(done, total)`` callable showing ``done/total unit``."""
+        if self.bar is None:
+            return None
+
+        def progress(done, total):
+            self.bar.set_postfix_str(f"{done}/{total} {unit}")
+            return True
+
+        return progress
 
     @property
     def matvecs(self):

@@ -4,7 +4,7 @@ file with one of pysmooth's designs and write the result."""
 import os
 
 from .._core.optional import require
-from .options import Stages, UsageError, add_design_options, lam_mu_args, make_design, say
+from .options import Stages, UsageError, add_design_options, byte_size, lam_mu_args, make_design, say
 
 SIGNALS = {"coord": "coord", "color": "color", "quality": "scalar"}
 
@@ -37,6 +37,8 @@ def run(args):
     signal = SIGNALS[args.signal]
     if args.filter != "window":
         make_design(args)  # fail on bad parameters before reading the mesh
+    if args.max_memory is not None:
+        return _out_of_core(args, src, out, dst)
 
     with Stages(args, "smooth", ("load", "build and filter", "save")) as stages:
         with stages.stage("load"):
@@ -71,6 +73,39 @@ def run(args):
         args,
         f"{os.path.basename(src)} -> {dst}: {d.name} ({d.degree} mat-vecs{k_pb}), "
         f"{mesh.vertex_number()} vertices, boundary={args.boundary}, weights={args.weights}",
+    )
+    return 0
+
+
+def _out_of_core(args, src, out, dst):
+    """``--max-memory``: the binary PLY is smoothed part by part from the
+    file (``pysmooth.scale.outofcore``), never held whole."""
+    from ..scale.outofcore import smooth_ply
+
+    if args.signal != "coord" or args.select or args.selected or args.fixed_selected:
+        raise ValueError(
+            "--max-memory smooths coordinates of whole meshes: no --signal, --select, "
+            "--selected or --fixed-selected"
+        )
+    if not src.lower().endswith(".ply"):
+        raise ValueError(f"--max-memory reads binary PLY files; {src} is not one")
+    design = make_design(args)
+    with Stages(args, "smooth", ("parts",)) as stages:
+        with stages.stage("parts"):
+            info = smooth_ply(
+                src,
+                out,
+                design,
+                max_memory=args.max_memory,
+                weights=args.weights,
+                boundary=args.boundary,
+                progress=stages.counter("parts"),
+            )
+    say(
+        args,
+        f"{os.path.basename(src)} -> {dst}: {design.name} ({design.degree} mat-vecs), "
+        f"{info['vertices']} vertices in {info['parts']} parts (halo overhead "
+        f"{info['halo_overhead']:.2f}), boundary={args.boundary}, weights={args.weights}",
     )
     return 0
 
@@ -121,6 +156,14 @@ def register(subparsers):
     )
     add_smooth_options(sm)
     sm.add_argument("--force", action="store_true", help="allow overwriting the input file")
+    sm.add_argument(
+        "--max-memory",
+        type=byte_size,
+        default=None,
+        metavar="SIZE",
+        help="smooth a binary PLY part by part from the file within about this much memory "
+        "(e.g. 4GB): for meshes larger than memory",
+    )
     sm.add_argument("-q", "--quiet", action="store_true", help="no progress bar, no summary")
     sm.set_defaults(func=run)
 

@@ -1,0 +1,305 @@
+"""Smoothing a binary PLY file larger than memory, file to file.
+
+The mesh is never loaded whole.  Its arrays are read from the file in
+chunks or through short-lived memory maps; an index from each vertex to its
+faces is written beside the output as a temporary file; the vertices are cut
+into parts along a space-filling (Morton) curve sized to the memory budget;
+each part is filtered with its N-ring halo (``pysmooth.scale.partition``
+says why that is exact) and its rows are written into the output file.
+The result equals ``pysmooth.filter`` of the whole mesh, bit for bit, then
+rounded to the file's coordinate type as any writer does.
+
+Peak memory: about ``28 n`` bytes for the order of the vertices (n
+vertices) plus the largest part's local mesh; the budget sets the part size.
+"""
+
+import os
+import shutil
+import tempfile
+
+import numpy as np
+
+from .._core import validate as valid
+from .._core.optional import require
+from ..apply import filter as apply_filter
+from ..design import Design
+from ..operator import Laplacian
+
+# bytes one local vertex costs while its part is filtered: coordinates,
+# signal, result and work in float64 (24 d x 4), operator rows (about 6
+# neighbours x 12 bytes + 40), local faces (2 x 12) and index arrays
+BYTES_PER_LOCAL_VERTEX = 420
+CHUNK = 1 << 22  # elements per chunk of a streaming pass
+
+
+def _read_layout(path):
+    """(PlyData header, vertex memmap, face memmap, face arity) of a binary
+    PLY, faces of one constant size checked."""
+    plyfile = require("plyfile", "scale")
+    with open(path, "rb") as f:
+        head = plyfile.PlyData._parse_header(f)
+    if head.text:
+        raise ValueError(f"{path}: the out-of-core path reads binary PLY; this file is ASCII")
+    names = [e.name for e in head.elements]
+    if "vertex" not in names or "face" not in names:
+        raise ValueError(f"{path}: a PLY mesh needs 'vertex' and 'face' elements, found {names}")
+    face_el = head["face"]
+    lists = [p for p in face_el.properties if isinstance(p, plyfile.PlyListProperty)]
+    if len(face_el.properties) != 1 or len(lists) != 1:
+        raise ValueError(f"{path}: faces must hold one list of vertex indices")
+    prop = lists[0]
+    arity = _face_arity(path, head, prop)
+    data = plyfile.PlyData.read(path, mmap="r", known_list_len={"face": {prop.name: arity}})
+    return data, prop, arity
+
+
+def _face_arity(path, head, prop):
+    """The number of vertices of the first face (every face is checked to
+    have it when the faces are indexed)."""
+    offset = _element_offset(path, head, "face")
+    count_type = np.dtype(prop.len_dtype).newbyteorder(_endian(head))
+    with open(path, "rb") as f:
+        f.seek(offset)
+        first = np.fromfile(f, dtype=count_type, count=1)
+    if first.size == 0 or int(first[0]) < 3:
+        raise ValueError(f"{path}: faces need at least 3 vertices")
+    return int(first[0])
+
+
+def _endian(head):
+    return "<" if head.byte_order in ("<", "=") and np.little_endian or head.byte_order == "<" else ">"
+
+
+def _element_offset(path, head, name):
+    """Byte offset of an element's data (elements before it have fixed-size
+    records)."""
+    with open(path, "rb") as f:
+        while True:
+            line = f.readline()
+            if not line:
+                raise ValueError(f"{path}: no end_header")
+            if line.strip() == b"end_header":
+                break
+        offset = f.tell()
+    for el in head.elements:
+        if el.name == name:
+            return offset
+        dt = el.dtype(head.byte_order)
+        if any(p for p in el.properties if hasattr(p, "len_dtype")):
+            raise ValueError(f"{path}: element {el.name!r} before {name!r} has lists")
+        offset += el.count * np.dtype(dt).itemsize
+    raise ValueError(f"{path}: no element {name!r}")
+
+
+def _morton_order(xyz_chunks, n):
+    """Vertices sorted along a Morton curve of 21 bits per axis: compact runs
+    of it are compact parts."""
+    lo = np.full(3, np.inf)
+    hi = np.full(3, -np.inf)
+    for c in xyz_chunks():
+        lo = np.minimum(lo, c.min(axis=0))
+        hi = np.maximum(hi, c.max(axis=0))
+    scale = (2**21 - 1) / np.maximum(hi - lo, 1e-300)
+    codes = np.empty(n, dtype=np.uint64)
+    start = 0
+    for c in xyz_chunks():
+        q = ((c - lo) * scale).astype(np.uint64)
+        code = np.zeros(len(c), dtype=np.uint64)
+        for bit in range(21):
+            for axis in range(3):
+                code |= ((q[:, axis] >> np.uint64(bit)) & np.uint64(1)) << np.uint64(3 * bit + axis)
+        codes[start : start + len(c)] = code
+        start += len(c)
+    order = np.argsort(codes, kind="stable").astype(np.int64)
+    del codes
+    return order
+
+
+class _FaceIndex:
+    """Faces of each vertex, as CSR in two temporary files."""
+
+    def __init__(self, faces, n, folder, arity):
+        m = len(faces)
+        counts = np.zeros(n, dtype=np.int64)
+        for s in range(0, m, CHUNK):
+            block = np.asarray(faces[s : s + CHUNK]).reshape(-1)
+            if block.size and (block.min() < 0 or block.max() >= n):
+                bad = s + int(np.flatnonzero((block < 0) | (block >= n))[0]) // arity
+                raise ValueError(f"face {bad} names a vertex outside 0 .. {n - 1}")
+            counts += np.bincount(block, minlength=n)
+        self.offsets_path = os.path.join(folder, "vertex_faces.offsets")
+        self.faces_path = os.path.join(folder, "vertex_faces.ids")
+        offsets = np.lib.format.open_memmap(self.offsets_path, mode="w+", dtype=np.int64, shape=(n + 1,))
+        offsets[0] = 0
+        np.cumsum(counts, out=offsets[1:])
+        cursor = np.array(offsets[:-1])
+        del counts
+        ids = np.lib.format.open_memmap(self.faces_path, mode="w+", dtype=np.int32, shape=(m * arity,))
+        for s in range(0, m, CHUNK):
+            block = np.asarray(faces[s : s + CHUNK]).reshape(-1)
+            fid = np.repeat(np.arange(s, s + len(block) // arity, dtype=np.int32), arity)
+            order = np.argsort(block, kind="stable")
+            v = block[order]
+            first = np.r_[True, v[1:] != v[:-1]]
+            group_start = np.flatnonzero(first)
+            rank = np.arange(v.size) - np.repeat(group_start, np.diff(np.r_[group_start, v.size]))
+            ids[cursor[v] + rank] = fid[order]
+            uniq = v[group_start]
+            cursor[uniq] += np.diff(np.r_[group_start, v.size])
+        ids.flush()
+        offsets.flush()
+        del ids, offsets, cursor
+
+    def faces_of(self, vertices):
+        """Sorted unique ids of the faces around the given vertices."""
+        offsets = np.load(self.offsets_path, mmap_mode="r")
+        ids = np.load(self.faces_path, mmap_mode="r")
+        a, b = offsets[vertices], offsets[vertices + 1]
+        total = int((b - a).sum())
+        if total == 0:
+            return np.zeros(0, dtype=np.int64)
+        starts = np.repeat(a - np.cumsum(b - a) + (b - a), b - a) + np.arange(total)
+        out = np.unique(np.asarray(ids[starts], dtype=np.int64))
+        del offsets, ids
+        return out
+
+
+def smooth_ply(
+    source,
+    target,
+    design,
+    *,
+    max_memory=4 << 30,
+    weights="uniform",
+    boundary="graph",
+    progress=None,
+    temp_dir=None,
+    part_size=None,
+):
+    """Smooth the coordinates of the binary PLY ``source`` with ``design``
+    and write ``target`` (same header, properties and encoding; vertex
+    normals, if the file has them, recomputed from the smoothed surface),
+    holding at most about ``max_memory`` bytes.  ``progress(done, total)``
+    is called per part.  ``part_size`` (vertices per part) overrides the one
+    the budget gives.  Returns a dict of what was done (parts, halo
+    overhead, ...)."""
+    if not isinstance(design, Design):
+        raise TypeError(f"design must be a pysmooth design, got {type(design).__name__}")
+    max_memory = valid.count(max_memory, "max_memory", minimum=1 << 20)
+    data, prop, arity = _read_layout(source)
+    vert = data["vertex"].data
+    faces = data["face"].data[prop.name]
+    n, m = len(vert), len(faces)
+    names = vert.dtype.names or ()
+    for axis in "xyz":
+        if axis not in names:
+            raise ValueError(f"{source}: vertices have no {axis!r} property")
+
+    def xyz(s, e):
+        block = vert[s:e]
+        return np.stack([block["x"], block["y"], block["z"]], axis=1).astype(np.float64)
+
+    def chunks():
+        for s in range(0, n, CHUNK):
+            yield xyz(s, min(s + CHUNK, n))
+
+    folder = tempfile.mkdtemp(
+        prefix=f".pysmooth-{os.getpid()}-", dir=temp_dir or os.path.dirname(os.path.abspath(target))
+    )
+    try:
+        index = _FaceIndex(faces, n, folder, arity)
+        order = _morton_order(chunks, n)
+        fixed_cost = order.nbytes + 8 * n  # the order and the caller's other arrays
+        budget = max(max_memory - fixed_cost, 64 << 20)
+        rings = design.degree
+        if part_size is None:
+            part_size = max(1024, int(budget / (BYTES_PER_LOCAL_VERTEX * 1.5)))
+        part_size = valid.count(part_size, "part_size", minimum=1)
+        parts = max(1, -(-n // part_size))
+        out_path = os.path.join(folder, "result.npy")
+        result = np.lib.format.open_memmap(out_path, mode="w+", dtype=np.float64, shape=(n, 3))
+        local_total = 0
+        for p in range(parts):
+            own = np.sort(order[p * part_size : (p + 1) * part_size])
+            inner = own
+            frontier = own
+            for _ in range(max(rings - 1, 0)):
+                ring_faces = index.faces_of(frontier)
+                touched = np.unique(np.asarray(faces[ring_faces], dtype=np.int64))
+                frontier = np.setdiff1d(touched, inner, assume_unique=True)
+                if frontier.size == 0:
+                    break
+                inner = np.union1d(inner, frontier)
+            keep = index.faces_of(inner) if rings > 0 else np.zeros(0, dtype=np.int64)
+            local_faces = np.asarray(faces[keep], dtype=np.int64)
+            local = np.union1d(own, np.unique(local_faces))
+            local_total += local.size
+            F = np.searchsorted(local, local_faces)
+            V = np.concatenate([xyz(int(v), int(v) + 1) for v in []] or [np.empty((0, 3))])
+            V = _gather_xyz(vert, local)
+            L = Laplacian.from_mesh(V, F, weights=weights, boundary=boundary)
+            Y = apply_filter(L, V, design)
+            result[own] = Y[np.searchsorted(local, own)]
+            del L, Y, V, F, local_faces
+            if progress is not None:
+                progress(p + 1, parts)
+        result.flush()
+        _write_like(source, target, data, result, faces, arity, folder)
+        del result
+        return {
+            "vertices": n,
+            "faces": m,
+            "parts": parts,
+            "part_size": part_size,
+            "halo_overhead": local_total / n,
+            "degree": rings,
+        }
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+def _gather_xyz(vert, idx):
+    block = vert[idx]
+    return np.stack([block["x"], block["y"], block["z"]], axis=1).astype(np.float64)
+
+
+def _write_like(source, target, data, result, faces, arity, folder):
+    """``source`` with the vertex coordinates replaced by ``result`` (and
+    normals recomputed when it has them), written atomically to ``target``."""
+    vert = data["vertex"].data
+    n = len(vert)
+    names = vert.dtype.names
+    normals = None
+    if all(k in names for k in ("nx", "ny", "nz")):
+        normals = np.zeros((n, 3))
+        for s in range(0, len(faces), CHUNK):
+            f = np.asarray(faces[s : s + CHUNK], dtype=np.int64)
+            a, b, c = result[f[:, 0]], result[f[:, 1]], result[f[:, 2]]
+            fn = np.cross(b - a, c - a)  # area-weighted face normals
+            for j in range(arity):
+                np.add.at(normals, f[:, j], fn)
+        length = np.linalg.norm(normals, axis=1, keepdims=True)
+        normals /= np.where(length > 0, length, 1.0)
+    tmp = os.path.join(
+        os.path.dirname(os.path.abspath(target)), f".pysmooth-{os.getpid()}-{os.path.basename(target)}.tmp"
+    )
+    vertex_offset = _element_offset(source, data, "vertex")
+    face_offset = _element_offset(source, data, "face")
+    try:
+        with open(source, "rb") as src, open(tmp, "wb") as dst:
+            dst.write(src.read(vertex_offset))  # the header, unchanged
+            for s in range(0, n, CHUNK):
+                block = np.array(vert[s : s + CHUNK])
+                for j, k in enumerate("xyz"):
+                    block[k] = result[s : s + CHUNK, j]
+                if normals is not None:
+                    for j, k in enumerate(("nx", "ny", "nz")):
+                        block[k] = normals[s : s + CHUNK, j]
+                dst.write(block.tobytes())
+            src.seek(face_offset)
+            shutil.copyfileobj(src, dst, 1 << 24)  # faces and anything after them, unchanged
+        os.replace(tmp, target)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
