@@ -33,62 +33,54 @@ CHUNK = 1 << 22  # elements per chunk of a streaming pass
 
 
 def _read_layout(path):
-    """(PlyData header, vertex memmap, face memmap, face arity) of a binary
-    PLY, faces of one constant size checked."""
+    """(PlyData with memory-mapped vertex and face records, the number of
+    vertices per face) of a binary PLY whose faces all have one size
+    (checked)."""
     plyfile = require("plyfile", "scale")
-    with open(path, "rb") as f:
-        head = plyfile.PlyData._parse_header(f)
-    if head.text:
+
+    def read(arity):
+        try:
+            return plyfile.PlyData.read(path, mmap="r", known_list_len={"face": {"vertex_indices": arity}})
+        except plyfile.PlyParseError as exc:
+            raise ValueError(f"{path}: {exc}") from None
+
+    data = None
+    for arity in range(3, 9):  # plyfile checks the first face against the length given
+        try:
+            data = read(arity)
+            break
+        except ValueError as exc:
+            if "unexpected list length" not in str(exc):
+                raise
+    if data is None:
+        raise ValueError(f"{path}: faces of 3 to 8 vertices are read out of core")
+    if data.text:
         raise ValueError(f"{path}: the out-of-core path reads binary PLY; this file is ASCII")
-    names = [e.name for e in head.elements]
-    if "vertex" not in names or "face" not in names:
-        raise ValueError(f"{path}: a PLY mesh needs 'vertex' and 'face' elements, found {names}")
-    face_el = head["face"]
-    lists = [p for p in face_el.properties if isinstance(p, plyfile.PlyListProperty)]
-    if len(face_el.properties) != 1 or len(lists) != 1:
-        raise ValueError(f"{path}: faces must hold one list of vertex indices")
-    prop = lists[0]
-    arity = _face_arity(path, head, prop)
-    data = plyfile.PlyData.read(path, mmap="r", known_list_len={"face": {prop.name: arity}})
-    return data, prop, arity
-
-
-def _face_arity(path, head, prop):
-    """The number of vertices of the first face (every face is checked to
-    have it when the faces are indexed)."""
-    offset = _element_offset(path, head, "face")
-    count_type = np.dtype(prop.len_dtype).newbyteorder(_endian(head))
-    with open(path, "rb") as f:
-        f.seek(offset)
-        first = np.fromfile(f, dtype=count_type, count=1)
-    if first.size == 0 or int(first[0]) < 3:
+    names = [e.name for e in data.elements]
+    if names[:2] != ["vertex", "face"]:
+        raise ValueError(f"{path}: a PLY mesh with 'vertex' then 'face' elements is needed, found {names}")
+    props = [p.name for p in data["face"].properties]
+    if props != ["vertex_indices"]:
+        raise ValueError(f"{path}: faces must hold one list 'vertex_indices', found {props}")
+    counts = _face_counts(data["face"])
+    for s in range(0, counts.size, CHUNK):
+        block = counts[s : s + CHUNK]
+        bad = np.flatnonzero(block != arity)
+        if bad.size:
+            raise ValueError(
+                f"{path}: face {s + int(bad[0])} has {int(block[bad[0]])} vertices where the first has "
+                f"{arity}; the out-of-core path needs faces of one size"
+            )
+    if arity < 3:
         raise ValueError(f"{path}: faces need at least 3 vertices")
-    return int(first[0])
+    return data, arity
 
 
-def _endian(head):
-    return "<" if head.byte_order in ("<", "=") and np.little_endian or head.byte_order == "<" else ">"
-
-
-def _element_offset(path, head, name):
-    """Byte offset of an element's data (elements before it have fixed-size
-    records)."""
-    with open(path, "rb") as f:
-        while True:
-            line = f.readline()
-            if not line:
-                raise ValueError(f"{path}: no end_header")
-            if line.strip() == b"end_header":
-                break
-        offset = f.tell()
-    for el in head.elements:
-        if el.name == name:
-            return offset
-        dt = el.dtype(head.byte_order)
-        if any(p for p in el.properties if hasattr(p, "len_dtype")):
-            raise ValueError(f"{path}: element {el.name!r} before {name!r} has lists")
-        offset += el.count * np.dtype(dt).itemsize
-    raise ValueError(f"{path}: no element {name!r}")
+def _face_counts(face_el):
+    """The list lengths of the face records: a strided view of the map."""
+    mm = face_el.data
+    dt = np.dtype(face_el.properties[0].len_dtype).newbyteorder(mm.dtype["vertex_indices"].base.byteorder)
+    return np.ndarray((len(mm),), dtype=dt, buffer=mm, offset=0, strides=(mm.dtype.itemsize,))
 
 
 def _morton_order(xyz_chunks, n):
@@ -115,6 +107,30 @@ def _morton_order(xyz_chunks, n):
     return order
 
 
+class _Records:
+    """Fixed-size records of one element of a binary file: streamed in
+    chunks with plain reads, gathered by index through a memory map that is
+    dropped right after (so mapped pages do not pile up in the process)."""
+
+    def __init__(self, path, offset, dtype, count, field=None):
+        self.path, self.offset, self.dtype, self.count, self.field = path, offset, dtype, count, field
+
+    def __len__(self):
+        return self.count
+
+    def chunk(self, start, stop):
+        with open(self.path, "rb") as f:
+            f.seek(self.offset + start * self.dtype.itemsize)
+            block = np.fromfile(f, dtype=self.dtype, count=stop - start)
+        return block if self.field is None else block[self.field]
+
+    def take(self, index):
+        mm = np.memmap(self.path, dtype=self.dtype, mode="r", offset=self.offset, shape=(self.count,))
+        block = mm[index]
+        del mm
+        return block if self.field is None else block[self.field]
+
+
 class _FaceIndex:
     """Faces of each vertex, as CSR in two temporary files."""
 
@@ -122,7 +138,7 @@ class _FaceIndex:
         m = len(faces)
         counts = np.zeros(n, dtype=np.int64)
         for s in range(0, m, CHUNK):
-            block = np.asarray(faces[s : s + CHUNK]).reshape(-1)
+            block = np.asarray(faces.chunk(s, min(s + CHUNK, m))).reshape(-1)
             if block.size and (block.min() < 0 or block.max() >= n):
                 bad = s + int(np.flatnonzero((block < 0) | (block >= n))[0]) // arity
                 raise ValueError(f"face {bad} names a vertex outside 0 .. {n - 1}")
@@ -136,7 +152,7 @@ class _FaceIndex:
         del counts
         ids = np.lib.format.open_memmap(self.faces_path, mode="w+", dtype=np.int32, shape=(m * arity,))
         for s in range(0, m, CHUNK):
-            block = np.asarray(faces[s : s + CHUNK]).reshape(-1)
+            block = np.asarray(faces.chunk(s, min(s + CHUNK, m))).reshape(-1)
             fid = np.repeat(np.arange(s, s + len(block) // arity, dtype=np.int32), arity)
             order = np.argsort(block, kind="stable")
             v = block[order]
@@ -186,9 +202,12 @@ def smooth_ply(
     if not isinstance(design, Design):
         raise TypeError(f"design must be a pysmooth design, got {type(design).__name__}")
     max_memory = valid.count(max_memory, "max_memory", minimum=1 << 20)
-    data, prop, arity = _read_layout(source)
-    vert = data["vertex"].data
-    faces = data["face"].data[prop.name]
+    data, arity = _read_layout(source)
+    vmap, fmap = data["vertex"].data, data["face"].data
+    vert = _Records(os.fspath(source), vmap.offset, vmap.dtype, len(vmap))
+    faces = _Records(os.fspath(source), fmap.offset, fmap.dtype, len(fmap), field="vertex_indices")
+    header_bytes = vmap.offset
+    del vmap, fmap, data  # no map of the whole file stays open
     n, m = len(vert), len(faces)
     names = vert.dtype.names or ()
     for axis in "xyz":
@@ -196,7 +215,7 @@ def smooth_ply(
             raise ValueError(f"{source}: vertices have no {axis!r} property")
 
     def xyz(s, e):
-        block = vert[s:e]
+        block = vert.chunk(s, e)
         return np.stack([block["x"], block["y"], block["z"]], axis=1).astype(np.float64)
 
     def chunks():
@@ -217,7 +236,7 @@ def smooth_ply(
         part_size = valid.count(part_size, "part_size", minimum=1)
         parts = max(1, -(-n // part_size))
         out_path = os.path.join(folder, "result.npy")
-        result = np.lib.format.open_memmap(out_path, mode="w+", dtype=np.float64, shape=(n, 3))
+        np.lib.format.open_memmap(out_path, mode="w+", dtype=np.float64, shape=(n, 3)).flush()
         local_total = 0
         for p in range(parts):
             own = np.sort(order[p * part_size : (p + 1) * part_size])
@@ -225,13 +244,13 @@ def smooth_ply(
             frontier = own
             for _ in range(max(rings - 1, 0)):
                 ring_faces = index.faces_of(frontier)
-                touched = np.unique(np.asarray(faces[ring_faces], dtype=np.int64))
+                touched = np.unique(np.asarray(faces.take(ring_faces), dtype=np.int64))
                 frontier = np.setdiff1d(touched, inner, assume_unique=True)
                 if frontier.size == 0:
                     break
                 inner = np.union1d(inner, frontier)
             keep = index.faces_of(inner) if rings > 0 else np.zeros(0, dtype=np.int64)
-            local_faces = np.asarray(faces[keep], dtype=np.int64)
+            local_faces = np.asarray(faces.take(keep), dtype=np.int64)
             local = np.union1d(own, np.unique(local_faces))
             local_total += local.size
             F = np.searchsorted(local, local_faces)
@@ -239,13 +258,13 @@ def smooth_ply(
             V = _gather_xyz(vert, local)
             L = Laplacian.from_mesh(V, F, weights=weights, boundary=boundary)
             Y = apply_filter(L, V, design)
+            result = np.load(out_path, mmap_mode="r+")
             result[own] = Y[np.searchsorted(local, own)]
-            del L, Y, V, F, local_faces
+            result.flush()
+            del result, L, Y, V, F, local_faces
             if progress is not None:
                 progress(p + 1, parts)
-        result.flush()
-        _write_like(source, target, data, result, faces, arity, folder)
-        del result
+        _write_like(source, target, header_bytes, vert, faces, out_path, arity)
         return {
             "vertices": n,
             "faces": m,
@@ -259,44 +278,53 @@ def smooth_ply(
 
 
 def _gather_xyz(vert, idx):
-    block = vert[idx]
+    block = vert.take(idx)
     return np.stack([block["x"], block["y"], block["z"]], axis=1).astype(np.float64)
 
 
-def _write_like(source, target, data, result, faces, arity, folder):
-    """``source`` with the vertex coordinates replaced by ``result`` (and
-    normals recomputed when it has them), written atomically to ``target``."""
-    vert = data["vertex"].data
+def _write_like(source, target, header_bytes, vert, faces, result_path, arity):
+    """``source`` with the vertex coordinates replaced by the result (and
+    normals recomputed when it has them), written atomically to ``target``,
+    streaming: the header and the faces are copied byte for byte."""
     n = len(vert)
     names = vert.dtype.names
-    normals = None
+    normals_path = None
     if all(k in names for k in ("nx", "ny", "nz")):
-        normals = np.zeros((n, 3))
+        normals_path = result_path + ".normals.npy"
+        acc = np.lib.format.open_memmap(normals_path, mode="w+", dtype=np.float64, shape=(n, 3))
+        del acc
         for s in range(0, len(faces), CHUNK):
-            f = np.asarray(faces[s : s + CHUNK], dtype=np.int64)
+            f = np.asarray(faces.chunk(s, min(s + CHUNK, len(faces))), dtype=np.int64)
+            result = np.load(result_path, mmap_mode="r")
             a, b, c = result[f[:, 0]], result[f[:, 1]], result[f[:, 2]]
+            del result
             fn = np.cross(b - a, c - a)  # area-weighted face normals
+            acc = np.load(normals_path, mmap_mode="r+")
             for j in range(arity):
-                np.add.at(normals, f[:, j], fn)
-        length = np.linalg.norm(normals, axis=1, keepdims=True)
-        normals /= np.where(length > 0, length, 1.0)
+                np.add.at(acc, f[:, j], fn)
+            acc.flush()
+            del acc
     tmp = os.path.join(
         os.path.dirname(os.path.abspath(target)), f".pysmooth-{os.getpid()}-{os.path.basename(target)}.tmp"
     )
-    vertex_offset = _element_offset(source, data, "vertex")
-    face_offset = _element_offset(source, data, "face")
     try:
         with open(source, "rb") as src, open(tmp, "wb") as dst:
-            dst.write(src.read(vertex_offset))  # the header, unchanged
+            dst.write(src.read(header_bytes))  # the header, unchanged
             for s in range(0, n, CHUNK):
-                block = np.array(vert[s : s + CHUNK])
+                e = min(s + CHUNK, n)
+                block = vert.chunk(s, e)
+                result = np.load(result_path, mmap_mode="r")
                 for j, k in enumerate("xyz"):
-                    block[k] = result[s : s + CHUNK, j]
-                if normals is not None:
+                    block[k] = result[s:e, j]
+                del result
+                if normals_path is not None:
+                    acc = np.load(normals_path, mmap_mode="r")
+                    nrm = acc[s:e] / np.maximum(np.linalg.norm(acc[s:e], axis=1, keepdims=True), 1e-300)
+                    del acc
                     for j, k in enumerate(("nx", "ny", "nz")):
-                        block[k] = normals[s : s + CHUNK, j]
+                        block[k] = nrm[:, j]
                 dst.write(block.tobytes())
-            src.seek(face_offset)
+            src.seek(faces.offset)
             shutil.copyfileobj(src, dst, 1 << 24)  # faces and anything after them, unchanged
         os.replace(tmp, target)
     except BaseException:
