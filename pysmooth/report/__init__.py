@@ -6,7 +6,10 @@ the ``meshlab`` and ``plot`` extras).
   meshes and measure them (``compare``, ``compare_mesh``, ``methods``);
 - ``html``: the report page, the CSV and the text table;
 - ``plots``: transfer functions and spectra (``plot_spectrum``);
-- ``render``: pictures of meshes coloured by displacement.
+- ``render``: the pictures of each mesh: shaded (with a close-up of a
+  detailed region) and coloured by displacement;
+- ``shading``: the numpy z-buffer rasteriser and the shading behind them;
+- ``viewer``: the interactive 3D view of the page (inline JavaScript).
 """
 
 from .comparison import MESHLAB_FILTERS, MLX_PARAM_NAMES, compare, compare_mesh, methods

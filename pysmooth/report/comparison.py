@@ -30,9 +30,10 @@ from ..analysis import bbox_diagonal
 from ..apply import filter as _apply
 from ..files import load_meshset, one_line, sample_mesh_path, write_atomic
 from ..operator import Laplacian
-from .html import meshlab_wins, slug, write_csv, write_html
+from .html import meshlab_outcomes, meshlab_wins, slug, write_csv, write_html
 from .plots import plot_transfer_functions
-from .render import render_mesh_results
+from .render import picture_topology, render_mesh_results
+from .viewer import viewer_data, viewer_html
 
 # MeshLab's filters as the report runs them: pymeshlab name, parameters, .mlx
 # script (same parameters, MeshLab's XML names) -- tests/test_mlx.py checks
@@ -363,7 +364,11 @@ def compare(
 ):
     """Run the comparison on ``paths`` and write ``outdir/report.html``,
     ``transfer_functions.png``, ``<mesh>_render.png``, ``results.csv`` and
-    ``results.json``.  Returns the rows."""
+    ``results.json``.  ``render=False`` leaves out the pictures and the
+    interactive 3D view; ``render_faces`` is the size of the decimated copy
+    they use for the displacement pictures and the 3D view (the shaded
+    pictures use the full mesh up to ``render.SHADED_MAX_FACES`` faces).
+    Returns the rows."""
     pymeshlab = require("pymeshlab", "meshlab")
 
     if not paths:
@@ -392,12 +397,16 @@ def compare(
         )
     os.makedirs(outdir, exist_ok=True)
     plot_transfer_functions(meths, mapping, os.path.join(outdir, "transfer_functions.png"))
-    pictures = {}
+    pictures, viewers = {}, {}
     if render:
         for res in reports:
             log(f"rendering {res['name']}")
+            topology = picture_topology(res["ms"], res["ref_id"], render_faces)
             pictures[res["name"]] = f"{res['name']}_render.png"
-            render_mesh_results(res, os.path.join(outdir, pictures[res["name"]]), target_faces=render_faces)
+            render_mesh_results(
+                res, os.path.join(outdir, pictures[res["name"]]), target_faces=render_faces, topology=topology
+            )
+            viewers[res["name"]] = viewer_html(viewer_data(res, topology))
     rows = [r for res in reports for r in res["rows"]]
     write_csv(rows, os.path.join(outdir, "results.csv"))
     settings = {
@@ -423,13 +432,14 @@ def compare(
                 "bbox_diagonal": r["diag"],
                 "lambda_mu_vs_meshlab_max_diff": r["lambda_mu_gap"],
                 "meshlab_wins": meshlab_wins(r),
+                "meshlab_ties": meshlab_outcomes(r)["ties"],
             }
             for r in reports
         ],
         "rows": rows,
     }
     write_atomic(os.path.join(outdir, "results.json"), json.dumps(doc, indent=1, default=float))
-    write_html(outdir, reports, mapping, meths, settings, pictures)
+    write_html(outdir, reports, mapping, meths, settings, pictures, viewers)
     return rows
 
 

@@ -54,13 +54,60 @@ def _best(rows, key, *, absolute=False):
     return min(vals) if vals else None
 
 
-def meshlab_wins(res):
-    """Statements, computed from the numbers, where a MeshLab filter beats
-    every pysmooth method (and by how much)."""
+# ------------------------------------------------------------------ ties
+# Two numbers of the report are equal -- a tie, neither wins -- when they
+# differ by no more than the measurement's resolution:
+#
+# - wall time: 10 % of the larger time, and at least 1 ms (one run of each
+#   method: times of repeated runs scatter by about that much);
+# - everything else (volume and area change in %, distances in 1e-3 of the
+#   bounding-box diagonal, the units of the HTML table): 1e-3 relative, and
+#   at least half the last digit the table prints (0.0005), so that two
+#   values that print alike are never ranked.
+TIME_RESOLUTION = (0.10, 1e-3)
+VALUE_RESOLUTION = (1e-3, 5e-4)
+RESOLUTION_TEXT = (
+    "equal within the resolution of the measurement: 10 % or 1 ms for the wall time; 10<sup>-3</sup> "
+    "relative or half the last printed digit (0.0005) for the other columns"
+)
+DISTANCE_KEYS = ("input_mean", "input_rms", "input_max", "clean_mean", "clean_rms", "clean_max")
+
+
+def resolution(key, a, b):
+    """The largest difference between ``a`` and ``b`` (values of column
+    ``key`` in the units of the HTML table) that is a tie."""
+    rel, floor = TIME_RESOLUTION if key == "time_s" else VALUE_RESOLUTION
+    return max(rel * max(abs(a), abs(b)), floor)
+
+
+def tied(key, a, b):
+    """Whether ``a`` and ``b`` are equal within ``resolution``."""
+    return abs(a - b) <= resolution(key, a, b)
+
+
+def table_units(key, value, diag):
+    """A row's value in the units of the HTML table (distances in 1e-3 of
+    the bounding-box diagonal ``diag``; the other columns as they are)."""
+    return value / diag * 1e3 if key in DISTANCE_KEYS else value
+
+
+def _is_best(best, key, v, absolute):
+    """Whether value ``v`` of column ``key`` ties with the column's best
+    (``best``: column -> best value, None when the column is not ranked)."""
+    if best.get(key) is None or v is None or not np.isfinite(v):
+        return False
+    return tied(key, abs(v) if absolute else v, best[key])
+
+
+def meshlab_outcomes(res):
+    """Where a MeshLab filter beats every pysmooth method (``"wins"``), and
+    where it equals the best pysmooth method within the measurement's
+    resolution (``"ties"``, not wins), as sentences computed from the
+    numbers."""
     rows = [r for r in res["rows"] if not r.get("error")]
     ps = [r for r in rows if r["family"] == "pysmooth"]
     ml = [r for r in rows if r["family"] == "MeshLab"]
-    out = []
+    wins, ties = [], []
     checks = [
         ("time_s", "wall time", False, "{:.3g} s"),
         ("volume_change_pct", "volume change", True, "{:+.3g} %"),
@@ -70,19 +117,38 @@ def meshlab_wins(res):
         ("clean_max", "max distance to the clean mesh", False, "{:.3g}"),
     ]
     for key, what, absolute, fmt in checks:
-        if not rows or rows[0].get(key) is None:
+        if not rows or not ps or rows[0].get(key) is None:
             continue
         if key == "input_mean" and res["noise"]:
             continue  # moving little from a noisy input is not a virtue
-        val = (lambda r: abs(r[key])) if absolute else (lambda r: r[key])  # noqa: B023 (used in this iteration)
-        best_ps = min(val(r) for r in ps)
-        winners = [r for r in ml if val(r) < best_ps]
-        for r in sorted(winners, key=val):
-            out.append(
-                f"{r['method']}: {what} {fmt.format(r[key])} (best pysmooth: "
-                f"{fmt.format(min(ps, key=val)[key])}, {min(ps, key=val)['method']})"
-            )
-    return out
+
+        def val(r, key=key, absolute=absolute):
+            v = table_units(key, r[key], res["diag"])
+            return abs(v) if absolute else v
+
+        finite = [r for r in ps if np.isfinite(val(r))]
+        if not finite:
+            continue
+        best = min(finite, key=val)
+        for r in sorted((r for r in ml if np.isfinite(val(r))), key=val):
+            if tied(key, val(r), val(best)):
+                ties.append(
+                    f"{r['method']} ties with {best['method']} on {what}: {fmt.format(r[key])} and "
+                    f"{fmt.format(best[key])} (equal within the resolution)"
+                )
+            elif val(r) < val(best):
+                wins.append(
+                    f"{r['method']}: {what} {fmt.format(r[key])} (best pysmooth: "
+                    f"{fmt.format(best[key])}, {best['method']})"
+                )
+    return {"wins": wins, "ties": ties}
+
+
+def meshlab_wins(res):
+    """Statements, computed from the numbers, where a MeshLab filter beats
+    every pysmooth method by more than the measurement's resolution (and by
+    how much); ties are in ``meshlab_outcomes(res)["ties"]``."""
+    return meshlab_outcomes(res)["wins"]
 
 
 CSS = """
@@ -95,7 +161,7 @@ table{border-collapse:collapse;margin:8px 0 12px;font-size:13px}
 th,td{border:1px solid #ddd;padding:4px 8px;text-align:right;vertical-align:top}
 th{background:#f4f4f4;text-align:center}td.l{text-align:left}
 tr.MeshLab td:first-child{border-left:4px solid #d9534f}tr.pysmooth td:first-child{border-left:4px solid #337ab7}
-td.best{font-weight:700;background:#eaf6ea}
+td.best{font-weight:700;background:#eaf6ea}td.tie{background:#f3f8e6}td sup{color:#5a7a2a}
 img{max-width:100%;border:1px solid #eee}
 .note{background:#fafafa;border-left:4px solid #bbb;padding:6px 12px;margin:10px 0}
 ul{margin:6px 0 10px}code{background:#f3f3f3;padding:0 3px}
@@ -116,11 +182,19 @@ def _esc(s):
     return html.escape(str(s))
 
 
-def write_html(outdir, reports, mapping, meths, settings, pictures):
+def write_html(outdir, reports, mapping, meths, settings, pictures, viewers=None):
+    """Write ``outdir/report.html``: the mapping, the transfer functions and
+    per mesh the table, the outcome against MeshLab, the interactive 3D view
+    (``viewers``: mesh name -> the HTML of ``viewer.viewer_html``) and the
+    pictures (``pictures``: mesh name -> PNG file in ``outdir``)."""
+    from .viewer import VIEWER_CSS, viewer_script
+
+    viewers = viewers or {}
     p = []
     p.append(
         f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>"
-        f"<title>pysmooth vs MeshLab smoothing</title><style>{CSS}</style></head><body>"
+        f"<title>pysmooth vs MeshLab smoothing</title><style>{CSS}{VIEWER_CSS if viewers else ''}</style>"
+        "</head><body>"
     )
     p.append("<h1>pysmooth vs MeshLab's smoothing filters</h1>")
     p.append(
@@ -194,6 +268,11 @@ def write_html(outdir, reports, mapping, meths, settings, pictures):
                     s[key] = s[key] / res["diag"] * 1e3
             scaled.append(s)
         best = {c[0]: _best(scaled, c[0], absolute=c[3]) for c in cols if c[3] is not None}
+        # how many rows share the best value of each column (more than one: a tie)
+        n_best = {
+            key: sum(_is_best(best, key, s.get(key), absolute) for s in scaled if not s.get("error"))
+            for key, _, _, absolute in cols
+        }
         for s in scaled:
             if s.get("error"):
                 p.append(
@@ -205,13 +284,15 @@ def write_html(outdir, reports, mapping, meths, settings, pictures):
             cells = []
             for key, _, spec, absolute in cols:
                 v = s.get(key)
-                mark = (
-                    key in best
-                    and v is not None
-                    and best[key] is not None
-                    and np.isclose(abs(v) if absolute else v, best[key], rtol=1e-9, atol=0)
-                )
-                cells.append(f"<td{' class=best' if mark else ''}>{_fmt(v, spec)}</td>")
+                if not _is_best(best, key, v, absolute):
+                    cells.append(f"<td>{_fmt(v, spec)}</td>")
+                elif n_best[key] > 1:
+                    cells.append(
+                        f"<td class='best tie' title='tied for best with {n_best[key] - 1} other(s)'>"
+                        f"{_fmt(v, spec)}<sup>=</sup></td>"
+                    )
+                else:
+                    cells.append(f"<td class=best>{_fmt(v, spec)}</td>")
             p.append(
                 f"<tr class='{s['family']}'><td class='l'>{_esc(s['method'])}</td>"
                 f"<td>{'–' if s['matvecs'] is None else s['matvecs']}</td>{''.join(cells)}</tr>"
@@ -224,29 +305,55 @@ def write_html(outdir, reports, mapping, meths, settings, pictures):
             "<code>get_geometric_measures</code>, relative to the "
             f"{'clean mesh (before noise)' if noisy else 'input'}. Time: MeshLab's filter call; pysmooth's "
             "operator build + filter (write-back to MeshLab excluded). Bold: best in column "
-            "(for distances to the input, smaller is not better, so none is marked).</small></p>"
+            "(for distances to the input, smaller is not better, so none is marked); "
+            "<b>=</b>: tied for best, " + RESOLUTION_TEXT + ".</small></p>"
         )
-        wins = meshlab_wins(res)
+        outcome = meshlab_outcomes(res)
         p.append("<h3>Where MeshLab's filters win</h3>")
-        if wins:
-            p.append("<ul>" + "".join(f"<li>{_esc(w)}</li>" for w in wins) + "</ul>")
+        if outcome["wins"]:
+            p.append("<ul>" + "".join(f"<li>{_esc(w)}</li>" for w in outcome["wins"]) + "</ul>")
         else:
             p.append(
                 "<p>On this mesh no MeshLab filter beats the best pysmooth method on time, volume, "
-                "area or error.</p>"
+                "area or error by more than the resolution of the measurement.</p>"
+            )
+        if outcome["ties"]:
+            p.append(
+                "<p>Ties ("
+                + RESOLUTION_TEXT
+                + "; a tie is not a win):</p><ul>"
+                + "".join(f"<li>{_esc(t)}</li>" for t in outcome["ties"])
+                + "</ul>"
             )
         p.append(
             "<p class='note'>Not measured here but true: MeshLab's two-step filter is feature "
             "preserving (it keeps creases sharper than about 60 degrees), which no linear filter of "
             "the Laplacian does; HC Laplacian and Laplacian need no choice of pass-band.</p>"
         )
+        if res["name"] in viewers:
+            p.append(
+                "<h3>3D view</h3><p><small>The clean mesh, the input and every result on one "
+                "decimated set of faces (the results' own vertices), under the same camera: drag to "
+                "orbit, shift-drag or right-drag to pan, wheel to zoom; the address "
+                f"<code>report.html#mesh={_esc(res['name'])}&amp;method=ml_taubin</code> opens a "
+                "method (<code>&amp;full=1</code>: filling the window).</small></p>"
+            )
+            p.append(viewers[res["name"]])
         if res["name"] in pictures:
+            p.append(
+                "<h3>Pictures</h3><p><small>Top: shading from face normals under a fixed light, at the "
+                "mesh's full resolution, which shows how smooth a surface is; under each picture a "
+                "close-up of the boxed region (the same for all: the most detailed lit region of the "
+                "clean mesh). Bottom: the displacement from the input, on the decimated faces.</small></p>"
+            )
             p.append(_img(outdir, pictures[res["name"]], f"renderings of {res['name']}"))
     p.append(
         "<h2>Files</h2><ul><li><a href='results.csv'>results.csv</a> and "
         "<a href='results.json'>results.json</a>: every number above, distances in mesh units</li>"
         "<li>PNG plots beside this page (also embedded)</li></ul>"
     )
+    if viewers:
+        p.append(viewer_script())
     p.append("</body></html>")
     write_atomic(os.path.join(outdir, "report.html"), "\n".join(p))
 

@@ -15,7 +15,7 @@ def plot_transfer_functions(meths, mapping, path):
     from ..files import savefig_atomic
 
     k = np.linspace(0, 2, 1001)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4), dpi=110)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), dpi=110)
     styles = {
         "ml_taubin": dict(color="tab:red", lw=2.2),
         "ml_laplacian": dict(color="tab:orange", ls="--"),
@@ -32,23 +32,43 @@ def plot_transfer_functions(meths, mapping, path):
             y = 20 * np.log10(np.maximum(np.abs(f), 1e-8)) if db else f
             label = m.label + (" (model)" if m.tf_note.startswith("model") else "")
             ax.plot(k, y, label=label, **styles.get(m.key, {}))
-        ax.axvline(mapping["k_pb"], color="0.4", lw=0.8, ls=":")
-        ax.axvline(mapping["k_sb"], color="0.7", lw=0.8, ls=":")
+        for x, text, grey in ((mapping["k_pb"], "k_pb", "0.4"), (mapping["k_sb"], "k_sb", "0.6")):
+            # the mark's label just above the plot area, where no curve is
+            ax.axvline(x, color=grey, lw=0.8, ls=":")
+            ax.annotate(
+                text,
+                (x, 1.0),
+                xycoords=("data", "axes fraction"),
+                xytext=(0, 2),
+                textcoords="offset points",
+                ha="center",
+                va="bottom",
+                fontsize=7.5,
+                color="0.35",
+                annotation_clip=False,
+            )
         ax.set_xlim(0, 2)
         ax.set_xlabel("k (eigenvalue of the uniform Laplacian)")
         ax.grid(alpha=0.3)
         if db:
             ax.set_ylim(-120, 10)
             ax.set_ylabel("|f(k)| [dB]")
-            ax.set_title("magnitude, dB", fontsize=10)
+            ax.set_title("magnitude, dB", fontsize=10, pad=14)
         else:
             ax.set_ylim(-0.25, 1.1)
             ax.set_ylabel("f(k)")
             ax.set_title(
-                f"transfer functions (k_pb = {mapping['k_pb']:.4f}, k_sb = {mapping['k_sb']:g})", fontsize=10
+                f"transfer functions (k_pb = {mapping['k_pb']:.4f}, k_sb = {mapping['k_sb']:g})",
+                fontsize=10,
+                pad=14,
             )
-            ax.legend(fontsize=7.5, loc="upper right")
-    fig.tight_layout()
+    # one legend for both panels, below them: never on a curve
+    handles, labels = axes[0].get_legend_handles_labels()
+    ncol = min(len(labels), 3) or 1
+    rows = -(-len(labels) // ncol)
+    legend_in = 0.18 * rows + 0.2  # inches
+    fig.legend(handles, labels, loc="lower center", ncol=ncol, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, legend_in / fig.get_figheight(), 1, 1))
     savefig_atomic(fig, path)
     plt.close(fig)
 
@@ -105,9 +125,19 @@ def plot_designs(designs, path, *, kmax=2.0, db=False, title=None, marks=()):
         f = d.response(k)
         ax.plot(k, 20 * np.log10(np.maximum(np.abs(f), 1e-12)) if db else f, label=label, **style)
     for x, text in marks:
+        # the mark's label just above the plot area, where no curve is
         ax.axvline(x, color="0.5", lw=0.8, ls=":")
         ax.annotate(
-            text, (x, ax.get_ylim()[1]), xytext=(3, -12), textcoords="offset points", fontsize=8, color="0.35"
+            text,
+            (x, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(0, 2),
+            textcoords="offset points",
+            ha="center",
+            va="bottom",
+            fontsize=8,
+            color="0.35",
+            annotation_clip=False,
         )
     ax.set_xlim(0, kmax)
     if not db:
@@ -116,10 +146,15 @@ def plot_designs(designs, path, *, kmax=2.0, db=False, title=None, marks=()):
     ax.set_xlabel("k (eigenvalue of the Laplacian K)")
     ax.set_ylabel("|f(k)| [dB]" if db else "f(k)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper right")
     if title:
-        ax.set_title(title, fontsize=10)
-    fig.tight_layout()
+        ax.set_title(title, fontsize=10, pad=14 if marks else 6)
+    # the legend below the axes, outside the plot area: never on a curve
+    labels = [lab for _, lab, _ in designs]
+    ncol = min(len(labels), 3) or 1
+    legend_in = 0.18 * -(-len(labels) // ncol) + 0.15
+    fig.set_figheight(fig.get_figheight() + legend_in)
+    fig.legend(*ax.get_legend_handles_labels(), loc="lower center", ncol=ncol, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, legend_in / fig.get_figheight(), 1, 1))
     savefig_atomic(fig, path)
     plt.close(fig)
     return path
