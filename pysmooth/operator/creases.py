@@ -129,8 +129,10 @@ def _filtered_normals(topo, V, iterations):
     incidence = sp.csr_matrix(
         (np.ones(len(topo.fvert)), (topo.face_of_corner, topo.fvert)), shape=(m, topo.n)
     )
-    pairs = (incidence @ incidence.T).tocoo()
-    fi, fj = pairs.row.astype(np.int64), pairs.col.astype(np.int64)
+    pairs = (incidence @ incidence.T).tocsr()  # faces sharing a vertex (and itself)
+    pairs.sort_indices()
+    fi = np.repeat(np.arange(m), np.diff(pairs.indptr))
+    fj = pairs.indices
     size = np.diff(topo.fstart)
     centroid = np.zeros((m, 3))
     for d in range(3):
@@ -139,13 +141,16 @@ def _filtered_normals(topo, V, iterations):
     e = topo.edges
     h = float(np.mean(np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1))) if len(e) else 1.0
     h = h if h > 0 else 1.0
-    spatial = area[fj] * np.exp(-np.sum((centroid[fi] - centroid[fj]) ** 2, axis=1) / (2.0 * h * h))
+    gap = np.take(centroid, fi, axis=0) - np.take(centroid, fj, axis=0)
+    spatial = area[fj] * np.exp(-(gap**2).sum(axis=1) / (2.0 * h * h))
+    # |n_i - n_j|^2 / (2 sigma^2) = (1 - n_i . n_j) / sigma^2 for unit normals
+    inv_s2 = 1.0 / 0.35**2
     for _ in range(iterations):
-        range_w = np.exp(-np.sum((normals[fi] - normals[fj]) ** 2, axis=1) / (2.0 * 0.35**2))
-        w = spatial * range_w
-        new = np.zeros_like(normals)
-        for d in range(3):
-            new[:, d] = np.bincount(fi, weights=w * normals[fj, d], minlength=m)
+        prod = np.take(normals, fi, axis=0)
+        prod *= np.take(normals, fj, axis=0)
+        dot = prod[:, 0] + prod[:, 1] + prod[:, 2]
+        pairs.data = spatial * np.exp((dot - 1.0) * inv_s2)
+        new = pairs @ normals
         length = np.linalg.norm(new, axis=1)
         normals = np.divide(new, length[:, None], out=normals, where=length[:, None] > 0)
     return normals * (area > 0)[:, None]

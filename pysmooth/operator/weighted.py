@@ -24,7 +24,9 @@ def symmetric_pairs(i, j, n):
     keep = i != j
     lo = np.minimum(i[keep], j[keep])
     hi = np.maximum(i[keep], j[keep])
-    key = np.unique(lo * n + hi)
+    key = np.sort(lo * n + hi)  # sort, not np.unique: its hash path is slower here
+    if key.size:
+        key = key[np.concatenate(([True], key[1:] != key[:-1]))]
     return key // n, key % n
 
 
@@ -43,7 +45,7 @@ def weighted_operator(n, rows, cols, a, *, empty=None, self_adjoint, weights, bo
         keep &= ~np.asarray(empty, dtype=bool)[rows]
     rows, cols, a = rows[keep], cols[keep], a[keep]
     # CSR order: by row, then by column (a stable, deterministic layout)
-    order = np.lexsort((cols, rows))
+    order = np.argsort(rows * n + cols)  # one int64 key: faster than lexsort
     rows, cols, a = rows[order], cols[order], a[order]
     count = np.bincount(rows, minlength=n)
     rowptr = np.zeros(n + 1, dtype=np.int64)
