@@ -54,7 +54,7 @@ def test_nd_and_norms():
     x = rng.standard_normal((17, 19, 23))
     assert relerr(pf.fftn(x), np.fft.fftn(x)) < 1e-12
     assert relerr(pf.rfftn(x), np.fft.rfftn(x)) < 1e-12
-    assert relerr(pf.irfftn(pf.rfftn(x), s=x.shape), x) < 1e-12
+    assert relerr(pf.irfftn(pf.rfftn(x), s=x.shape, axes=range(x.ndim)), x) < 1e-12
     assert relerr(pf.ifftn(pf.fftn(x, axes=(0, 2)), axes=(0, 2)), x) < 1e-12
     for norm in ("ortho", "forward"):
         assert relerr(pf.fft(x, axis=1, norm=norm), np.fft.fft(x, axis=1, norm=norm)) < 1e-12
@@ -66,7 +66,11 @@ def test_strided_and_float32_input():
     x = rng.standard_normal((40, 30))[::2, ::3]  # non-contiguous view
     assert relerr(pf.fft(x, axis=0), np.fft.fft(x, axis=0)) < 1e-12
     y = x.astype(np.float32)
-    assert relerr(pf.rfft(y), np.fft.rfft(y.astype(np.float64))) < 1e-12
+    # single precision in, single precision out (numpy 2's rule), computed in
+    # double and rounded once
+    got = pf.rfft(y)
+    assert got.dtype == np.complex64
+    assert relerr(got, np.fft.rfft(y.astype(np.float64))) < 1e-7
 
 
 def test_hermitian_parts_ignored_like_numpy():
@@ -84,8 +88,9 @@ def test_errors():
         pf.fft(np.zeros(4), norm="bogus")
     with pytest.raises(TypeError):
         pf.rfft(np.zeros(4, complex))
-    with pytest.raises(ValueError, match="coefficients"):
-        pf.irfft(np.zeros(3, complex), n=10)
+    # as numpy.fft: a longer output zero-pads the coefficients
+    z = np.arange(3) + 1j
+    assert relerr(pf.irfft(z, n=10), np.fft.irfft(z, n=10)) < 1e-12
 
 
 def test_fft_leaves_input_untouched_and_matches_numpy_on_strided_axes():

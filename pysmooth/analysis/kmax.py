@@ -9,14 +9,20 @@ from .._core import validate as check
 from .common import as_laplacian, mass_of
 
 
-def estimate_kmax(L, *, steps=40, mass=None, seed=0, margin=0.01, return_ritz=False):
+def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=False, reorthogonalize=False):
     """A Lanczos estimate of the largest eigenvalue of K with a safety
     margin, meant as an upper bound (capped by the Gershgorin bound L.kmax).
 
-    ``steps`` Lanczos iterations (full reorthogonalisation) on the symmetric
-    form ``M^1/2 K M^-1/2`` from a seeded random start give the largest Ritz
-    value theta and its residual ``r = beta_m |s_m|`` (``s_m``: last entry of
-    the Ritz vector).  Returned: ``theta + r + margin * theta``.
+    ``steps`` Lanczos iterations on the symmetric form ``M^1/2 K M^-1/2``
+    from a seeded random start give the largest Ritz value theta and its
+    residual ``r = beta_m |s_m|`` (``s_m``: last entry of the Ritz vector).
+    Returned: ``theta + r + margin * theta``.  By default the plain
+    three-term recurrence runs (about ``1.5 steps`` mat-vecs' time); in
+    floating point it loses orthogonality and repeats converged Ritz values
+    ("ghosts"), but every Ritz value still lies within its residual (plus a
+    rounding term far below the margin) of an eigenvalue (Paige), so the
+    bound is the same.  ``reorthogonalize=True`` orthogonalises against all
+    earlier vectors (O(steps^2 n) work: the 0.2 behaviour).
 
     When the bound holds: for a self-adjoint K some eigenvalue lies in
     ``[theta - r, theta + r]`` (Kahan's residual bound) and theta never
@@ -55,22 +61,39 @@ def estimate_kmax(L, *, steps=40, mass=None, seed=0, margin=0.01, return_ritz=Fa
         check_code(lib.ps_matvec(kernel.op, 1, ptr(v), ptr(Kv)), "estimate_kmax")
         return Kv
 
-    Q = np.zeros((steps, L.n))
     alpha, beta = [], []
     b = 0.0
-    for j in range(steps):
-        Q[j] = q
-        w = r * K_times(q / r)
-        a = float(q @ w)
-        w = w - a * q - (b * Q[j - 1] if j else 0.0)
-        w -= Q[: j + 1].T @ (Q[: j + 1] @ w)  # full reorthogonalisation
-        w -= Q[: j + 1].T @ (Q[: j + 1] @ w)
-        alpha.append(a)
-        b = float(np.linalg.norm(w))
-        beta.append(b)
-        if b < 1e-12 * max(abs(a), 1.0):
-            break
-        q = w / b
+    if reorthogonalize:
+        Q = np.zeros((steps, L.n))
+        for j in range(steps):
+            Q[j] = q
+            w = r * K_times(q / r)
+            a = float(q @ w)
+            w = w - a * q - (b * Q[j - 1] if j else 0.0)
+            w -= Q[: j + 1].T @ (Q[: j + 1] @ w)  # full reorthogonalisation
+            w -= Q[: j + 1].T @ (Q[: j + 1] @ w)
+            alpha.append(a)
+            b = float(np.linalg.norm(w))
+            beta.append(b)
+            if b < 1e-12 * max(abs(a), 1.0):
+                break
+            q = w / b
+    else:
+        q_prev = np.zeros_like(q)
+        u = np.empty_like(q)
+        for _ in range(steps):
+            np.divide(q, r, out=u)
+            w = K_times(u)
+            w *= r
+            a = float(q @ w)
+            w -= a * q
+            w -= b * q_prev
+            alpha.append(a)
+            b = float(np.linalg.norm(w))
+            beta.append(b)
+            if b < 1e-12 * max(abs(a), 1.0):
+                break
+            q_prev, q = q, w / b
     T = np.diag(alpha) + np.diag(beta[:-1], 1) + np.diag(beta[:-1], -1)
     ritz, Z = np.linalg.eigh(T)
     # residual of the top Ritz pair: ||S z - theta z|| = beta_m |s_m|
