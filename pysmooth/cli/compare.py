@@ -62,7 +62,8 @@ def register(subparsers):
         "--render-faces",
         type=int,
         default=6000,
-        help="decimate to about this many faces for the pictures only (default 6000)",
+        help="decimate to about this many faces for the displacement pictures and the 3D view "
+        "(shaded pictures use the full mesh; default 6000)",
     )
     co.add_argument("--no-render", action="store_true", help="skip the rendered pictures")
     co.add_argument("-q", "--quiet", action="store_true", help="no progress output")
