@@ -264,12 +264,16 @@ def make_design(args, kmax=2.0):
             window=args.window,
             kmax=kmax,
         )
-    return design.window(
+    return design.window(**window_options(args), kmax=kmax)
+
+
+def window_options(args):
+    """The keyword arguments of a windowed design that the options give."""
+    return dict(
         k_pb=0.1 if args.k_pb is None else args.k_pb,
         degree=args.degree,
         window=args.window,
         sigma=args.sigma,
         power=args.power,
         interval=args.interval,
-        kmax=kmax,
     )

@@ -4,7 +4,16 @@ file with one of pysmooth's designs and write the result."""
 import os
 
 from .._core.optional import require
-from .options import Stages, UsageError, add_design_options, byte_size, lam_mu_args, make_design, say
+from .options import (
+    Stages,
+    UsageError,
+    add_design_options,
+    byte_size,
+    lam_mu_args,
+    make_design,
+    say,
+    window_options,
+)
 
 SIGNALS = {"coord": "coord", "color": "color", "quality": "scalar"}
 
@@ -126,16 +135,7 @@ def _apply(args, psm, ms, signal, common):
             "color": "apply_color_chebyshev_smoothing_per_vertex",
             "scalar": "apply_scalar_chebyshev_smoothing_per_vertex",
         }[signal]
-        return getattr(psm, name)(
-            ms,
-            k_pb=0.1 if args.k_pb is None else args.k_pb,
-            degree=args.degree,
-            window=args.window,
-            sigma=args.sigma,
-            power=args.power,
-            interval=args.interval,
-            **common,
-        )
+        return getattr(psm, name)(ms, **window_options(args), **common)
     return psm.apply_design(ms, make_design(args), signal, **common)
 
 

@@ -52,6 +52,7 @@ class Design:
         interval) with the pass band ``k_pb`` marked, on ``ax`` or a new
         figure (matplotlib: the ``plot`` extra); returns the axes."""
         from .._core.optional import require
+        from .._core.plotting import mark_frequency
 
         plt = require("matplotlib.pyplot", "plot")
         top = float(self.kmax if kmax is None else kmax)
@@ -63,19 +64,7 @@ class Design:
         ax.plot(k, y, label=label or getattr(self, "name", repr(self)))
         k_pb = getattr(self, "k_pb", None)
         if k_pb is not None:
-            ax.axvline(k_pb, color="0.5", lw=0.8, ls=":")
-            # above the plotting area, where no curve can be
-            ax.annotate(
-                "k_pb",
-                (k_pb, 1.0),
-                xycoords=("data", "axes fraction"),
-                xytext=(0, 3),
-                textcoords="offset points",
-                ha="center",
-                va="bottom",
-                fontsize=8,
-                color="0.35",
-            )
+            mark_frequency(ax, k_pb, "k_pb", color="0.5")
         ax.set_xlim(0.0, top)
         ax.set_xlabel("k (eigenvalue of the Laplacian K)")
         ax.set_ylabel("|f(k)| [dB]" if db else "f(k)")

@@ -4,6 +4,7 @@ extra), written atomically."""
 import numpy as np
 
 from .._core.optional import require
+from .._core.plotting import mark_frequency
 
 
 def plot_transfer_functions(meths, mapping, path):
@@ -33,20 +34,7 @@ def plot_transfer_functions(meths, mapping, path):
             label = m.label + (" (model)" if m.tf_note.startswith("model") else "")
             ax.plot(k, y, label=label, **styles.get(m.key, {}))
         for x, text, grey in ((mapping["k_pb"], "k_pb", "0.4"), (mapping["k_sb"], "k_sb", "0.6")):
-            # the mark's label just above the plot area, where no curve is
-            ax.axvline(x, color=grey, lw=0.8, ls=":")
-            ax.annotate(
-                text,
-                (x, 1.0),
-                xycoords=("data", "axes fraction"),
-                xytext=(0, 2),
-                textcoords="offset points",
-                ha="center",
-                va="bottom",
-                fontsize=7.5,
-                color="0.35",
-                annotation_clip=False,
-            )
+            mark_frequency(ax, x, text, color=grey, fontsize=7.5)
         ax.set_xlim(0, 2)
         ax.set_xlabel("k (eigenvalue of the uniform Laplacian)")
         ax.grid(alpha=0.3)
@@ -125,20 +113,7 @@ def plot_designs(designs, path, *, kmax=2.0, db=False, title=None, marks=()):
         f = d.response(k)
         ax.plot(k, 20 * np.log10(np.maximum(np.abs(f), 1e-12)) if db else f, label=label, **style)
     for x, text in marks:
-        # the mark's label just above the plot area, where no curve is
-        ax.axvline(x, color="0.5", lw=0.8, ls=":")
-        ax.annotate(
-            text,
-            (x, 1.0),
-            xycoords=("data", "axes fraction"),
-            xytext=(0, 2),
-            textcoords="offset points",
-            ha="center",
-            va="bottom",
-            fontsize=8,
-            color="0.35",
-            annotation_clip=False,
-        )
+        mark_frequency(ax, x, text)
     ax.set_xlim(0, kmax)
     if not db:
         ax.axhline(0, color="0.7", lw=0.6)
