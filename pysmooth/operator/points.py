@@ -47,7 +47,7 @@ import numpy as np
 
 from .._core import validate as valid
 from . import build
-from .weighted import symmetric_pairs, weighted_operator
+from .weighted import weighted_operator
 
 WEIGHTS = ("uniform", "gaussian")
 
@@ -76,10 +76,11 @@ def points(x, name="X"):
 
 
 def neighbour_graph(x, *, k=None, radius=None):
-    """The symmetric neighbour graph of the points x: ``(lo, hi, mean_knn)``
-    with each undirected pair once (``lo < hi``) and ``mean_knn`` the mean
-    distance to the k nearest neighbours (with radius: the mean pair
-    length; None without pairs)."""
+    """The neighbour lists of the points x: ``(i, j, mean)``, directed pairs
+    whose union is the symmetric graph (j among the k nearest of i, or
+    within radius of it; no self pairs; a pair may come in both directions)
+    and ``mean`` the mean distance of a point to its k nearest neighbours
+    (with radius: the mean pair length; None without pairs)."""
     from scipy.spatial import cKDTree
 
     n = x.shape[0]
@@ -89,24 +90,24 @@ def neighbour_graph(x, *, k=None, radius=None):
     if k is not None:
         k = valid.count(k, "k", minimum=1)
         if k >= n:
-            raise ValueError(f"k = {k}, but there are only {n} points: k must be at most n - 1 = {n - 1}")
+            there = f"there is only {n} point" if n == 1 else f"there are only {n} points"
+            raise ValueError(f"k = {k}, but {there}: k must be at most n - 1 = {n - 1}")
         dist, idx = tree.query(x, k=k + 1, workers=-1)
         dist, idx = dist.reshape(n, k + 1), idx.reshape(n, k + 1)
         # drop each point itself; with more than k duplicates of a point it
         # may be missing from its own list: then drop the farthest instead
         keep = idx != np.arange(n)[:, None]
         keep[keep.all(axis=1), -1] = False
-        nbr = idx[keep].reshape(n, k)
-        mean_knn = float(np.mean(dist[keep]))
-        lo, hi = symmetric_pairs(np.repeat(np.arange(n), k), nbr.ravel(), n)
-        return lo, hi, mean_knn
+        return np.repeat(np.arange(n), k), idx[keep], float(np.mean(dist[keep]))
     r = valid.positive_number(radius, "radius")
     lists = tree.query_ball_point(x, r, workers=-1, return_sorted=False)
     count = np.fromiter((len(p) for p in lists), dtype=np.int64, count=n)
     j = np.fromiter((q for p in lists for q in p), dtype=np.int64, count=int(count.sum()))
-    lo, hi = symmetric_pairs(np.repeat(np.arange(n), count), j, n)
-    mean = float(np.mean(np.linalg.norm(x[lo] - x[hi], axis=1))) if lo.size else None
-    return lo, hi, mean
+    i = np.repeat(np.arange(n), count)
+    other = i != j
+    i, j = i[other], j[other]
+    mean = float(np.mean(np.linalg.norm(x[i] - x[j], axis=1))) if i.size else None
+    return i, j, mean
 
 
 def points_operator(X, *, k=None, radius=None, weights="uniform", sigma=None, fixed=None):
@@ -123,31 +124,40 @@ def points_operator(X, *, k=None, radius=None, weights="uniform", sigma=None, fi
         sigma = valid.positive_number(sigma, "sigma")
     if k is not None and radius is not None:
         raise ValueError("give exactly one of k (nearest neighbours) and radius, not both")
-    flags = valid.mask(fixed, n)
-    lo, hi, mean_knn = neighbour_graph(x, k=k, radius=radius)
-    none = np.zeros(n, dtype=bool)  # a cloud has no boundary edges
+    valid.mask(fixed, n)  # checked before the neighbour search
+    i, j, mean_knn = neighbour_graph(x, k=k, radius=radius)
+    # the C graph builder drops repeated edges: the kNN lists go in as they are
+    arrays = build.edges_operator(
+        n, np.column_stack([i, j]), weights="uniform", vertices=None, boundary="graph", fixed=fixed
+    )
+    arrays.boundary_vertices = np.zeros(n, dtype=bool)  # a cloud has no boundary edges
     if weights == "uniform":
-        arrays = build.edges_operator(
-            n, np.column_stack([lo, hi]), weights="uniform", vertices=None, boundary="graph", fixed=fixed
-        )
-        arrays.boundary_vertices = none
         return arrays
     if sigma is None:
         sigma = mean_knn if mean_knn else 1.0
-    # one weight per pair, mirrored: A is symmetric bit for bit
-    d2 = np.sum((x[lo] - x[hi]) ** 2, axis=1)
-    a = np.exp(-d2 / (2.0 * sigma * sigma))
-    return weighted_operator(
-        n,
-        np.concatenate([lo, hi]),
-        np.concatenate([hi, lo]),
-        np.concatenate([a, a]),
-        empty=None if flags is None else flags.astype(bool),
-        self_adjoint=flags is None or not flags.any(),
-        weights="gaussian",
-        boundary="graph",
-        boundary_vertices=none,
-    )
+    # Gaussian weights on the same entries: (x_i - x_j)^2 and (x_j - x_i)^2
+    # are the same doubles, so A is symmetric bit for bit
+    rows = np.repeat(np.arange(n), np.diff(arrays.rowptr))
+    gap = np.take(x, rows, axis=0)
+    gap -= np.take(x, arrays.col, axis=0)
+    gap *= gap
+    d2 = gap[:, 0].copy()
+    for c in range(1, gap.shape[1]):
+        d2 += gap[:, c]
+    a = np.exp(d2 * (-0.5 / (sigma * sigma)))
+    if np.any(a == 0):
+        # weights that underflow: drop those entries (rows may become empty)
+        return weighted_operator(
+            n, rows, arrays.col, a, empty=None, self_adjoint=arrays.mass is not None,
+            weights="gaussian", boundary="graph", boundary_vertices=arrays.boundary_vertices,
+        )  # fmt: skip
+    rowsum = np.bincount(rows, weights=a, minlength=n)
+    arrays.val = a / rowsum[rows]
+    arrays.weights = "gaussian"
+    arrays.trusted = False  # values computed here: let Laplacian check them in C
+    if arrays.mass is not None:
+        arrays.mass = np.where(np.diff(arrays.rowptr) > 0, rowsum, 1.0)
+    return arrays
 
 
 __all__ = ["WEIGHTS", "neighbour_graph", "points", "points_operator"]
