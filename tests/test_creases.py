@@ -219,3 +219,32 @@ def test_bad_input(kwargs, exc, message):
     F = kwargs.pop("faces", F)
     with pytest.raises(exc, match=message):
         pysmooth.Laplacian.from_mesh_with_features(V, F, **kwargs)
+
+
+def test_quad_faces():
+    """Polygon faces: a cube of 3 x 3 quads per side, its 12 edges found on
+    the (m, 4) array and on the same faces as lists."""
+    m = 3
+    g = np.stack(np.meshgrid(*[np.arange(m + 1)] * 3, indexing="ij"), -1).reshape(-1, 3)
+    on = np.any((g == 0) | (g == m), axis=1)
+    index = -np.ones(len(g), dtype=np.int64)
+    index[on] = np.arange(on.sum())
+    V = g[on] / m - 0.5
+    F = []
+    for axis in range(3):
+        a, b = [d for d in range(3) if d != axis]
+        for side in (0, m):
+            for u in range(m):
+                for v in range(m):
+                    quad = []
+                    for du, dv in ((0, 0), (1, 0), (1, 1), (0, 1)):
+                        p = [0, 0, 0]
+                        p[axis], p[a], p[b] = side, u + du, v + dv
+                        quad.append(index[(p[0] * (m + 1) + p[1]) * (m + 1) + p[2]])
+                    F.append(quad if side == m else quad[::-1])
+    F = np.array(F)
+    E, feat = feature_edges(V, F, 45.0, detect_on="input")
+    assert np.array_equal(feat, on_cube_edges(V, E)) and feat.sum() == 12 * m
+    assert np.array_equal(feature_edges(V, [list(f) for f in F], 45.0)[1], feat)
+    L = pysmooth.Laplacian.from_mesh_with_features(V, F, features=45.0)
+    assert L.fixed_vertices.sum() == 8
