@@ -403,6 +403,15 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
  * from OMP_NUM_THREADS, else the number of cores); it returns PS_EINVAL for
  * nthreads < 1 and is a no-op without OpenMP.  ps_get_num_threads returns
  * the number the calling thread would use (1 without OpenMP).
+ * Memory limits: libgomp ends the process ("libgomp: Thread creation
+ * failed") when it cannot start a thread, which under an address-space
+ * limit (ulimit -v) or strict overcommit happens when less than a thread's
+ * stack (OMP_STACKSIZE, else 8 MB) is left.  So before a parallel call the
+ * library maps and unmaps the stacks of the threads it may start (a few
+ * microseconds) and runs the call on one thread when they cannot be had:
+ * the same result, no exit.  Memory another thread takes between that
+ * check and the loop can still run out; OMP_NUM_THREADS=1 (or
+ * ps_set_num_threads(1)) rules libgomp's exit out entirely.
  */
 #define PS_PARALLEL_ROWS 65536
 int ps_set_num_threads(int nthreads);

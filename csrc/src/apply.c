@@ -5,6 +5,7 @@
  */
 #include "pysmooth.h"
 #include "checks.h"
+#include "threads.h"
 
 #include <float.h>
 #include <math.h>
@@ -14,15 +15,11 @@
 #endif
 
 /* Row loops run in parallel when the library is built with OpenMP (and the
- * operator is large enough to pay for it).  Each row is computed by one
- * thread in the same order as serially, so results are bitwise identical for
- * every thread count. */
-#ifdef _OPENMP
-#define PS_PRAGMA(x) _Pragma(#x)
-#define PS_PARALLEL_FOR(rows) PS_PRAGMA(omp parallel for schedule(static) if ((rows) > PS_PARALLEL_ROWS))
-#else
-#define PS_PARALLEL_FOR(rows)
-#endif
+ * operator is large enough to pay for it), on the threads
+ * ps_internal_parallel_threads allows (threads.c: one when the stacks of
+ * more cannot be had).  Each row is computed by one thread in the same
+ * order as serially, so results are bitwise identical for every thread
+ * count. */
 
 /* Signals wider than 3 are gathered PS_COLUMN_BLOCK columns at a time: one
  * sweep over a row's neighbours per block (probes of 16 columns: one). */
@@ -106,8 +103,9 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
         return err;
     if (x == y || check_aliasing(K, x, y, NULL, 0, (uint64_t)K->n * (uint64_t)d * sizeof(double)))
         return PS_EINVAL;
+    const int T = ps_internal_parallel_threads(K->n);
     if (d == 3) {
-        PS_PARALLEL_FOR(K->n)
+        PS_PARALLEL_FOR(T)
         for (int64_t i = 0; i < K->n; i++) {
             double g[3];
             gather3_f64(K, i, x, &g[0], &g[1], &g[2]);
@@ -116,7 +114,7 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
         }
         return PS_OK;
     }
-    PS_PARALLEL_FOR(K->n)
+    PS_PARALLEL_FOR(T)
     for (int64_t i = 0; i < K->n; i++) {
         double sum[PS_COLUMN_BLOCK];
         for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
@@ -261,7 +259,8 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
     double *work = (double *)work_buf;
     const int64_t n = K->n, nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
     /* each block of rows sums into its own slot of work, in row order */
-    PS_PARALLEL_FOR(n)
+    const int T = ps_internal_parallel_threads(n);
+    PS_PARALLEL_FOR(T)
     for (int64_t b = 0; b < nb; b++) {
         double *restrict part = work + b * 2 * d; /* overlaps neither signal */
         const int64_t r0 = b * PS_MOMENT_BLOCK;

@@ -93,10 +93,10 @@ static inline void FN(copy_row)(int64_t d, int64_t i, const REAL *x, REAL *y)
 
 /* One lambda-mu factor: y = x - s K x; empty rows are copied. */
 static void FN(product_step)(const ps_operator *K, int64_t d, double s,
-                             const REAL *x, REAL *y)
+                             const REAL *x, REAL *y, int T)
 {
     if (d == 3) {
-        PS_PARALLEL_FOR(K->n)
+        PS_PARALLEL_FOR(T)
         for (int64_t i = 0; i < K->n; i++) {
             if (empty_row(K, i)) {
                 FN(copy_row)(3, i, x, y);
@@ -112,7 +112,7 @@ static void FN(product_step)(const ps_operator *K, int64_t d, double s,
         }
         return;
     }
-    PS_PARALLEL_FOR(K->n)
+    PS_PARALLEL_FOR(T)
     for (int64_t i = 0; i < K->n; i++) {
         if (empty_row(K, i)) {
             FN(copy_row)(d, i, x, y);
@@ -137,10 +137,11 @@ static void FN(product_step)(const ps_operator *K, int64_t d, double s,
  *   t_new = 2 S t1 - t0   (written over t0),   acc += c t_new.
  * keep: empty rows take t_new = t1 and leave acc as it is. */
 static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
-                               double c, int keep, const REAL *t1, REAL *t0, REAL *acc)
+                               double c, int keep, const REAL *t1, REAL *t0, REAL *acc,
+                               int T)
 {
     if (d == 3) {
-        PS_PARALLEL_FOR(K->n)
+        PS_PARALLEL_FOR(T)
         for (int64_t i = 0; i < K->n; i++) {
             if (keep && empty_row(K, i)) {
                 FN(copy_row)(3, i, t1, t0);
@@ -160,7 +161,7 @@ static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
         }
         return;
     }
-    PS_PARALLEL_FOR(K->n)
+    PS_PARALLEL_FOR(T)
     for (int64_t i = 0; i < K->n; i++) {
         if (keep && empty_row(K, i)) {
             FN(copy_row)(d, i, t1, t0);
@@ -188,9 +189,9 @@ static void FN(chebyshev_step)(const ps_operator *K, int64_t d, double alpha,
  * keep: empty rows take t1 = t0 and acc = t0. */
 static void FN(chebyshev_first)(const ps_operator *K, int64_t d, double alpha,
                                 double cz, double c1, int keep, const REAL *t0,
-                                REAL *t1, REAL *acc)
+                                REAL *t1, REAL *acc, int T)
 {
-    PS_PARALLEL_FOR(K->n)
+    PS_PARALLEL_FOR(T)
     for (int64_t i = 0; i < K->n; i++) {
         if (keep && empty_row(K, i)) {
             FN(copy_row)(d, i, t0, t1);
@@ -222,6 +223,7 @@ static int FN(filter_product)(const ps_operator *K, int64_t d, int64_t nsteps,
 {
     const size_t bytes = (size_t)K->n * (size_t)d * sizeof(REAL);
     const REAL *src = x;
+    const int T = ps_internal_parallel_threads(K->n); /* once per call */
     if (nsteps == 0) {
         if (y != x)
             memmove(y, x, bytes);
@@ -238,7 +240,7 @@ static int FN(filter_product)(const ps_operator *K, int64_t d, int64_t nsteps,
     int to_y = (int)(nsteps % 2);
     for (int64_t j = 0; j < nsteps; j++) {
         REAL *dst = to_y ? y : work;
-        FN(product_step)(K, d, s[j], src, dst);
+        FN(product_step)(K, d, s[j], src, dst, T);
         src = dst;
         to_y = !to_y;
         if (progress != NULL && chunk > 0 && ((j + 1) % chunk == 0 || j + 1 == nsteps))
@@ -259,8 +261,9 @@ static int FN(filter_chebyshev)(const ps_operator *K, int64_t d,
 {
     const int64_t nd = K->n * d;
     REAL *t0 = work, *t1 = work + nd;
+    const int T = ps_internal_parallel_threads(K->n); /* once per call */
     if (degree == 0) {
-        PS_PARALLEL_FOR(K->n)
+        PS_PARALLEL_FOR(T)
         for (int64_t i = 0; i < K->n; i++) {
             if (keep && empty_row(K, i)) {
                 FN(copy_row)(d, i, x, y); /* a no-op in place */
@@ -272,9 +275,9 @@ static int FN(filter_chebyshev)(const ps_operator *K, int64_t d,
         return PS_OK;
     }
     memcpy(t0, x, (size_t)nd * sizeof(REAL)); /* y may alias x */
-    FN(chebyshev_first)(K, d, alpha, c[0], c[1], keep, t0, t1, y);
+    FN(chebyshev_first)(K, d, alpha, c[0], c[1], keep, t0, t1, y, T);
     for (int64_t j = 2; j <= degree; j++) {
-        FN(chebyshev_step)(K, d, alpha, c[j], keep, t1, t0, y);
+        FN(chebyshev_step)(K, d, alpha, c[j], keep, t1, t0, y, T);
         REAL *t = t0; t0 = t1; t1 = t; /* newest term becomes t1 */
         if (progress != NULL && chunk > 0 && (j % chunk == 0 || j == degree))
             if (progress(ctx, j, degree))

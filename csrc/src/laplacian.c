@@ -16,6 +16,7 @@
  */
 #include "pysmooth.h"
 #include "checks.h"
+#include "threads.h"
 
 #include <math.h>
 #include <string.h>
@@ -92,6 +93,7 @@ static int split_work(int64_t n, int64_t entries, void *work, size_t work_size,
     int t = entries < PS_BUILD_SERIAL ? 1 : build_threads_wanted();
     while (t > 1 && scratch_bytes(n, t) > work_size)
         t--;
+    t = ps_internal_threads_affordable(t); /* one when more stacks cannot be had */
     if (work_size < scratch_bytes(n, 1))
         return PS_ECAPACITY;
     if (work == NULL && scratch_bytes(n, 1) > 0)

@@ -9,6 +9,7 @@
  */
 #include "pysmooth.h"
 #include "checks.h"
+#include "threads.h"
 
 #include <string.h>
 
@@ -22,8 +23,10 @@ static int check_graph(int64_t n, const int64_t *rowptr, const int32_t *col, int
     if (rowptr[0] != 0)
         return PS_EINVAL;
     int bad = 0;
+    const int T = ps_internal_parallel_threads(n);
+    (void)T; /* without OpenMP */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(| : bad) if (n > PS_PARALLEL_ROWS)
+#pragma omp parallel for schedule(static) reduction(| : bad) num_threads(T) if (T > 1)
 #endif
     for (int64_t i = 0; i < n; i++)
         bad |= rowptr[i + 1] < rowptr[i];
@@ -34,8 +37,10 @@ static int check_graph(int64_t n, const int64_t *rowptr, const int32_t *col, int
         return PS_EINVAL; /* more entries than memory holds */
     if (m > 0 && col == NULL)
         return PS_ENULL;
+    const int Tm = m > n ? ps_internal_parallel_threads(m) : T;
+    (void)Tm; /* without OpenMP */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(| : bad) if (m > PS_PARALLEL_ROWS)
+#pragma omp parallel for schedule(static) reduction(| : bad) num_threads(Tm) if (Tm > 1)
 #endif
     for (int64_t k = 0; k < m; k++)
         bad |= col[k] < 0 || (int64_t)col[k] >= n;
@@ -224,8 +229,10 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
     /* order a permutation with inverse its inverse: inverse[order[r]] = r
      * for every r makes order one-to-one, so onto, and inverse the same */
     int bad_index = 0, bad_perm = 0;
+    const int T = ps_internal_parallel_threads(n);
+    (void)T; /* without OpenMP */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(| : bad_index, bad_perm) if (n > PS_PARALLEL_ROWS)
+#pragma omp parallel for schedule(static) reduction(| : bad_index, bad_perm) num_threads(T) if (T > 1)
 #endif
     for (int64_t r = 0; r < n; r++) {
         const int32_t old = order[r];
@@ -247,7 +254,7 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
     }
     /* rows are independent once their offsets are known */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > PS_PARALLEL_ROWS)
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
 #endif
     for (int64_t r = 0; r < n; r++) {
         const int32_t old = order[r];
@@ -283,8 +290,10 @@ int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
     if (!ps_apart(w, 1, r, 2))
         return PS_EINVAL; /* x == y included */
     int bad = 0;
+    const int T = ps_internal_parallel_threads(n);
+    (void)T; /* without OpenMP */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(| : bad) if (n > PS_PARALLEL_ROWS)
+#pragma omp parallel for schedule(static) reduction(| : bad) num_threads(T) if (T > 1)
 #endif
     for (int64_t r = 0; r < n; r++)
         bad |= index[r] < 0 || (int64_t)index[r] >= n;
@@ -294,7 +303,7 @@ int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
     char *dst = (char *)y;
     /* rows are independent; the parallel loop only splits the copying */
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) if (n > PS_PARALLEL_ROWS)
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
 #endif
     for (int64_t r = 0; r < n; r++) {
         const size_t i = (size_t)index[r];

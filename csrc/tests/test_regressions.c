@@ -374,7 +374,7 @@ static void unchecked_overlaps_grids(check_state *st)
     CHECK(st, ps_fft_r2c(plan, 1, 1, 0, 1, 0, a, 0, 1, 0, a + 8, 1.0, rw, rws) == PS_OK);
     CHECK(st, ps_fft_c2r(plan, 1, 1, 0, 1, 0, a, 0, 1, 0, a + 9, 1.0, rw, rws) == PS_EINVAL);
     CHECK(st, ps_fft_c2r(plan, 1, 1, 0, 1, 0, a, 0, 1, 0, a + 10, 1.0, rw, rws) == PS_OK);
-    CHECK(st, ps_fft_c2r(plan, 1, 1, 0, 1, 0, a, 0, 1, 0, b, 1.0, a + 12, rws) == PS_EINVAL);
+    CHECK(st, ps_fft_c2r(plan, 1, 1, 0, 1, 0, a, 0, 1, 0, b, 1.0, a + 4, rws) == PS_EINVAL);
     /* the Fourier prefilter's scratch inside its data */
     const size_t pws = ps_bspline_prefilter_fft_work_size(plan);
     double *big = calloc(8 + pws / sizeof(double) + 1, sizeof(double));
