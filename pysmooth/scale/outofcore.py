@@ -167,7 +167,8 @@ class _FaceIndex:
         del ids, offsets, cursor
 
     def faces_of(self, vertices):
-        """Sorted unique ids of the faces around the given vertices."""
+        """Ids of the faces around the given vertices (a face once per
+        corner among them: not unique, not sorted)."""
         offsets = np.load(self.offsets_path, mmap_mode="r")
         ids = np.load(self.faces_path, mmap_mode="r")
         a, b = offsets[vertices], offsets[vertices + 1]
@@ -175,7 +176,7 @@ class _FaceIndex:
         if total == 0:
             return np.zeros(0, dtype=np.int64)
         starts = np.repeat(a - np.cumsum(b - a) + (b - a), b - a) + np.arange(total)
-        out = np.unique(np.asarray(ids[starts], dtype=np.int64))
+        out = np.asarray(ids[starts], dtype=np.int64)
         del offsets, ids
         return out
 
@@ -238,23 +239,36 @@ def smooth_ply(
         out_path = os.path.join(folder, "result.npy")
         np.lib.format.open_memmap(out_path, mode="w+", dtype=np.float64, shape=(n, 3)).flush()
         local_total = 0
+        # markers of the vertices and faces a part has reached (n + m bytes,
+        # cleared after each part): ring growth without sorting whole sets
+        vmark = np.zeros(n, dtype=bool)
+        fmark = np.zeros(m, dtype=bool)
         for p in range(parts):
             own = np.sort(order[p * part_size : (p + 1) * part_size])
-            inner = own
+            vmark[own] = True
+            reached = [own]
             frontier = own
-            for _ in range(max(rings - 1, 0)):
-                ring_faces = index.faces_of(frontier)
-                touched = np.unique(np.asarray(faces.take(ring_faces), dtype=np.int64))
-                frontier = np.setdiff1d(touched, inner, assume_unique=True)
+            for ring in range(rings):
+                fids = index.faces_of(frontier)
+                fids = fids[~fmark[fids]]
+                fmark[fids] = True  # faces touching rings 0 .. N - 1
+                if ring == rings - 1:
+                    break
+                vs = np.asarray(faces.take(np.unique(fids)), dtype=np.int64).reshape(-1)
+                frontier = np.unique(vs[~vmark[vs]])
                 if frontier.size == 0:
                     break
-                inner = np.union1d(inner, frontier)
-            keep = index.faces_of(inner) if rings > 0 else np.zeros(0, dtype=np.int64)
+                vmark[frontier] = True
+                reached.append(frontier)
+            keep = np.flatnonzero(fmark)  # in the file's order
+            fmark[keep] = False
+            for r in reached:
+                vmark[r] = False
+            del reached
             local_faces = np.asarray(faces.take(keep), dtype=np.int64)
-            local = np.union1d(own, np.unique(local_faces))
+            local = np.union1d(own, local_faces.reshape(-1))
             local_total += local.size
             F = np.searchsorted(local, local_faces)
-            V = np.concatenate([xyz(int(v), int(v) + 1) for v in []] or [np.empty((0, 3))])
             V = _gather_xyz(vert, local)
             L = Laplacian.from_mesh(V, F, weights=weights, boundary=boundary)
             Y = apply_filter(L, V, design)
