@@ -254,19 +254,22 @@ def smooth_ply(
                 fmark[fids] = True  # faces touching rings 0 .. N - 1
                 if ring == rings - 1:
                     break
-                vs = np.asarray(faces.take(np.unique(fids)), dtype=np.int64).reshape(-1)
-                frontier = np.unique(vs[~vmark[vs]])
+                # a face may come up to three times here: cheaper than sorting it out
+                vs = np.asarray(faces.take(fids), dtype=np.int64).reshape(-1)
+                frontier = _distinct(vs[~vmark[vs]])
                 if frontier.size == 0:
                     break
                 vmark[frontier] = True
                 reached.append(frontier)
             keep = np.flatnonzero(fmark)  # in the file's order
             fmark[keep] = False
+            local_faces = np.asarray(faces.take(keep), dtype=np.int64)
+            vs = local_faces.reshape(-1)
+            outer = _distinct(vs[~vmark[vs]])  # ring N: on kept faces, not reached
             for r in reached:
                 vmark[r] = False
-            del reached
-            local_faces = np.asarray(faces.take(keep), dtype=np.int64)
-            local = np.union1d(own, local_faces.reshape(-1))
+            local = np.sort(np.concatenate(reached + [outer]))
+            del reached, vs
             local_total += local.size
             F = np.searchsorted(local, local_faces)
             V = _gather_xyz(vert, local)
@@ -289,6 +292,15 @@ def smooth_ply(
         }
     finally:
         shutil.rmtree(folder, ignore_errors=True)
+
+
+def _distinct(a):
+    """The distinct values of an integer array, sorted (a sort, which beats
+    hashing for these sizes)."""
+    if a.size == 0:
+        return a
+    a = np.sort(a)
+    return a[np.r_[True, a[1:] != a[:-1]]]
 
 
 def _gather_xyz(vert, idx):
