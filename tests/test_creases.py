@@ -248,3 +248,18 @@ def test_quad_faces():
     assert np.array_equal(feature_edges(V, [list(f) for f in F], 45.0)[1], feat)
     L = pysmooth.Laplacian.from_mesh_with_features(V, F, features=45.0)
     assert L.fixed_vertices.sum() == 8
+
+
+def test_from_mesh_takes_features():
+    import pymeshlab
+
+    ms = pymeshlab.MeshSet()
+    ms.create_cube()
+    ms.meshing_surface_subdivision_midpoint(iterations=2)
+    V, F = ms.current_mesh().vertex_matrix(), ms.current_mesh().face_matrix()
+    a = pysmooth.Laplacian.from_mesh(V, F, features=45.0)
+    b = pysmooth.Laplacian.from_mesh_with_features(V, F, features=45.0)
+    assert (a.to_scipy() != b.to_scipy()).nnz == 0
+    assert a.fixed_vertices.sum() == 8  # the cube's corners
+    with pytest.raises(ValueError, match="crease rule"):
+        pysmooth.Laplacian.from_mesh(V, F, features=45.0, weights="cotangent")

@@ -220,7 +220,15 @@ class Laplacian:
     # ------------------------------------------------------------ builders
     @classmethod
     def from_mesh(
-        cls, vertices, faces=None, *, weights="uniform", boundary="graph", fixed=None, reorder="auto"
+        cls,
+        vertices,
+        faces=None,
+        *,
+        weights="uniform",
+        boundary="graph",
+        fixed=None,
+        features=None,
+        reorder="auto",
     ):
         """The Laplacian of a polygon mesh.
 
@@ -249,6 +257,12 @@ class Laplacian:
             a boundary edge averages itself and its boundary neighbours).
         fixed : boolean mask (n,) or index array of vertices that must not
             move (their neighbourhood is emptied).
+        features : None (default), or an angle in degrees: edges whose
+            dihedral angle exceeds it (and boundary edges) are creases; a
+            vertex on two crease edges is smoothed along its crease only, a
+            vertex on one or three or more is fixed, the others are
+            smoothed as usual (uniform weights; ``from_mesh_with_features``
+            has the detection options, ``docs/domains.md`` the rule).
         reorder : "auto" (default), True or False: store the operator in a
             breadth-first vertex order when the mesh's own order has poor
             locality (e.g. after subdivision), which makes each mat-vec
@@ -271,6 +285,15 @@ class Laplacian:
         (4, [2.0, 3.0, 3.0, 2.0])
         """
         vertices, faces = mesh_arrays(vertices, faces)
+        if features is not None:
+            if weights != "uniform" or boundary != "graph":
+                raise ValueError(
+                    "features= is the uniform crease rule (boundary edges are creases): use "
+                    'weights="uniform", boundary="graph"'
+                )
+            return cls.from_mesh_with_features(
+                vertices, faces, features=features, fixed=fixed, reorder=reorder
+            )
         arrays = build.faces_operator(vertices, faces, weights=weights, boundary=boundary, fixed=fixed)
         return cls._from_arrays(arrays, reorder)
 
