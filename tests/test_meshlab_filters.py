@@ -188,13 +188,18 @@ def test_missing_signal_and_bad_parameters_leave_meshset_alone():
     assert np.array_equal(ms.current_mesh().vertex_matrix(), V)
 
 
-def test_point_cloud_is_refused_and_polyline_smoothed():
+def test_point_cloud_and_polyline_smoothed():
     ms = pymeshlab.MeshSet()
     pts = np.random.default_rng(1).normal(size=(50, 3))
     ms.add_mesh(pymeshlab.Mesh(pts))
-    with pytest.raises(ValueError, match="neither faces nor edges"):
-        psm.apply_coord_chebyshev_smoothing(ms)
-    assert ms.mesh_number() == 1
+    # a layer with neither faces nor edges is a cloud: its kNN graph's operator
+    psm.apply_coord_chebyshev_smoothing(ms)
+    L = pysmooth.Laplacian.from_points(pts, k=16)
+    want = pysmooth.filter(L, pts, pysmooth.window(k_pb=0.1, degree=20, kmax=2.0))
+    assert ms.mesh_number() == 2
+    assert np.allclose(ms.current_mesh().vertex_matrix(), want, atol=1e-12)
+    with pytest.raises(ValueError, match="point cloud has no edges"):
+        psm.apply_coord_lambda_mu_smoothing(ms, weights="cotangent", boundary="graph")
     t = np.linspace(0, 2 * np.pi, 60)
     P = np.c_[np.cos(t), np.sin(t), 0.05 * np.random.default_rng(2).normal(size=t.size)]
     E = np.c_[np.arange(59), np.arange(1, 60)].astype(np.int32)

@@ -75,9 +75,15 @@ def write_signal(ms, Y, signal):
         ms.compute_scalar_by_function_per_vertex(q=name, normalize=False, map=False, onselected=False)
 
 
+# neighbours of each point of a cloud (a layer with neither faces nor edges)
+CLOUD_NEIGHBOURS = 16
+
+
 def mesh_operator(mesh, V, weights, boundary, fixed):
     """The Laplacian of a ``pymeshlab.Mesh``: of its faces, else of its
-    edges (polylines; MeshLab's boundary rule then means "graph")."""
+    edges (polylines; MeshLab's boundary rule then means "graph"), else of
+    its points (a cloud: the symmetric ``CLOUD_NEIGHBOURS``-nearest-neighbour
+    graph, uniform or Gaussian weights; ``Laplacian.from_points``)."""
     F = mesh.face_matrix()
     if len(F):
         return Laplacian.from_mesh(V, F, weights=weights, boundary=boundary, fixed=fixed)
@@ -86,10 +92,13 @@ def mesh_operator(mesh, V, weights, boundary, fixed):
         if boundary == "meshlab":
             boundary = "graph"  # MeshLab's rule is about faces; a polyline has none
         return Laplacian.from_edges(len(V), E, weights=weights, vertices=V, boundary=boundary, fixed=fixed)
-    raise ValueError(
-        "the current mesh has neither faces nor edges: nothing defines neighbours "
-        "(a point cloud cannot be smoothed by a mesh Laplacian)"
-    )
+    if weights not in ("uniform", "gaussian"):
+        raise ValueError(
+            f'a point cloud has no edges for weights="{weights}": use weights="uniform" or "gaussian"'
+        )
+    if len(V) < 2:
+        raise ValueError("the current layer has fewer than two points: nothing defines neighbours")
+    return Laplacian.from_points(V, k=min(CLOUD_NEIGHBOURS, len(V) - 1), weights=weights, fixed=fixed)
 
 
 def fixed_mask(mesh, n, selected, fixed):
