@@ -1,10 +1,26 @@
 """Mesh files and output files, shared by the command line, the demo and
-the reports: pymeshlab's sample meshes, loading meshes as numpy arrays, and
-writing outputs atomically (a target is complete or untouched)."""
+the reports: pymeshlab's sample meshes, loading meshes as numpy arrays
+(every file checked by ``pysmooth.filecheck`` before pymeshlab reads it),
+and writing outputs atomically (a target is complete or untouched; what an
+interrupted or killed write can leave is in docs/files.md)."""
 
+import contextlib
 import os
+import re
+import signal
+import threading
+import time
 
 from ._core.optional import require
+from .filecheck import MeshFileError, check_file_name, check_mesh_file, printable_name
+
+# temporaries of the atomic writers: .pysmooth-<pid>-<host>-<8 hex>[.ext],
+# a file or a folder beside the target
+TEMP_PREFIX = ".pysmooth-"
+_TEMP_NAME = re.compile(r"\.pysmooth-(\d+)-([A-Za-z0-9_.]+)-[0-9a-f]{8}(?:\.[^/]*)?\Z")
+# a temporary older than this whose process is gone is removed by the next
+# write into its folder (seconds)
+STALE_AGE = 3600.0
 
 
 def sample_mesh_path(name="bunny.obj"):
@@ -56,6 +72,7 @@ def check_output_path(path, *, inputs=(), force=False, formats=SAVE_FORMATS):
     ``force``).  Returns the absolute path."""
     if not path:
         raise ValueError("no output path given")
+    _check_output_name(path)
     full = os.path.abspath(path)
     ext = os.path.splitext(full)[1].lower().lstrip(".")
     if formats is not None and ext not in formats:
@@ -84,50 +101,140 @@ def _replace_from(tmpdir, target_dir, main_name):
         os.replace(os.path.join(tmpdir, name), os.path.join(target_dir, name))
 
 
+@contextlib.contextmanager
+def signals_deferred():
+    """Hold SIGINT, SIGTERM and SIGHUP back while the block runs (in the
+    main thread, where Python runs its signal handlers): a signal arriving
+    meanwhile takes effect when it ends.  The atomic writers commit their
+    renames and remove their temporaries inside it, so an interrupt cannot
+    stop either half-way."""
+    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM} | ({signal.SIGHUP} if hasattr(signal, "SIGHUP") else set())
+    before = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, before)
+
+
+def _host():
+    import socket
+
+    return re.sub(r"[^A-Za-z0-9_.]", "_", socket.gethostname())[:64] or "host"
+
+
+def temporary_name(parent, suffix=""):
+    """A new name for a temporary in ``parent``: it carries this process's
+    id and host, so that ``remove_stale_temporaries`` can tell a dead
+    writer's leftovers from a running one's."""
+    import secrets
+
+    return os.path.join(parent, f"{TEMP_PREFIX}{os.getpid()}-{_host()}-{secrets.token_hex(4)}{suffix}")
+
+
+def _alive(pid):
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # EPERM: it exists, another user's
+        return True
+    return True
+
+
+def remove_stale_temporaries(parent, *, age=STALE_AGE, now=None):
+    """Remove the temporaries a killed pysmooth left in ``parent``: names
+    ``.pysmooth-<pid>-<host>-<hex>`` of this host, owned by this user,
+    untouched for ``age`` seconds, whose process no longer exists.
+    Returns the names removed (POSIX only; elsewhere nothing is removed)."""
+    import shutil
+
+    if os.name != "posix":
+        return []
+    now = time.time() if now is None else now
+    host, uid, removed = _host(), os.getuid(), []
+    try:
+        entries = list(os.scandir(parent))
+    except OSError:
+        return []
+    for entry in entries:
+        m = _TEMP_NAME.match(entry.name)
+        if not m or m.group(2) != host:
+            continue
+        try:
+            st = entry.stat(follow_symlinks=False)
+        except OSError:
+            continue
+        if st.st_uid != uid or now - st.st_mtime < age or _alive(int(m.group(1))):
+            continue
+        try:
+            if entry.is_dir(follow_symlinks=False):
+                shutil.rmtree(entry.path)
+            else:
+                os.unlink(entry.path)
+            removed.append(entry.name)
+        except OSError:
+            continue
+    return removed
+
+
 def save_mesh_atomic(ms, path, **save_kw):
     """Save the current mesh of ``ms`` to ``path`` atomically: it is written
     in a temporary folder beside the target (so side files such as an
     OBJ's .mtl keep their names), then renamed into place, main file last.
-    A failure leaves no partial file at ``path``."""
+    A failure or an interrupt (any exception, KeyboardInterrupt and
+    SystemExit included) leaves no partial file at ``path`` and removes
+    the folder."""
     import shutil
-    import tempfile
 
     pymeshlab = require("pymeshlab", "meshlab")
 
     full = os.path.abspath(path)
     parent, name = os.path.split(full)
+    _check_output_name(path)
+    remove_stale_temporaries(parent)
+    tmpdir = temporary_name(parent)
     try:
-        tmpdir = tempfile.mkdtemp(prefix=".pysmooth-", dir=parent)
-    except OSError as exc:
-        raise OSError(f"cannot write {path}: {exc.strerror or exc}") from exc
-    try:
+        try:
+            os.mkdir(tmpdir, 0o700)
+        except OSError as exc:
+            raise OSError(f"cannot write {printable_name(path)}: {exc.strerror or exc}") from exc
         try:
             ms.save_current_mesh(os.path.join(tmpdir, name), **save_kw)
         except pymeshlab.PyMeshLabException as exc:
-            raise OSError(f"cannot write {path}: {one_line(exc)}") from exc
-        _replace_from(tmpdir, parent, name)
+            raise OSError(f"cannot write {printable_name(path)}: {one_line(exc)}") from exc
+        with signals_deferred():
+            _replace_from(tmpdir, parent, name)
     finally:
-        shutil.rmtree(tmpdir, ignore_errors=True)
+        with signals_deferred():
+            shutil.rmtree(tmpdir, ignore_errors=True)
     return full
 
 
 def write_atomic(path, data):
     """Write bytes or text to ``path`` through a temporary file in the same
-    directory and ``os.replace``."""
-    import tempfile
-
+    directory and ``os.replace``; on any exception (interrupts included)
+    the temporary is removed and ``path`` is untouched."""
     full = os.path.abspath(path)
     parent = os.path.dirname(full)
-    mode = "wb" if isinstance(data, (bytes, bytearray)) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=".pysmooth-", suffix=os.path.splitext(full)[1], dir=parent)
+    binary = isinstance(data, (bytes, bytearray, memoryview))
+    remove_stale_temporaries(parent)
+    tmp = temporary_name(parent, os.path.splitext(full)[1])
     try:
-        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8"})) as fh:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o600)
+        with os.fdopen(fd, "wb" if binary else "w", **({} if binary else {"encoding": "utf-8"})) as fh:
             fh.write(data)
-        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual permissions
-        os.replace(tmp, full)
+        os.chmod(tmp, 0o666 & ~_umask())  # created 0600; give the usual permissions
+        with signals_deferred():
+            os.replace(tmp, full)
     except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+        with signals_deferred():
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(tmp)
         raise
     return full
 
@@ -154,22 +261,40 @@ def one_line(exc):
     return text or type(exc).__name__
 
 
+def _check_output_name(path):
+    try:
+        check_file_name(path)
+    except MeshFileError as exc:
+        raise ValueError(f"cannot write {printable_name(path)}: {exc.detail}") from None
+
+
 def load_meshset(path):
     """A MeshSet with the mesh at ``path`` loaded, or a one-line
-    FileNotFoundError / ValueError saying why not."""
+    FileNotFoundError / OSError / ValueError saying why not.  This is the
+    one way pysmooth reads a mesh file: the file is checked first
+    (``pysmooth.filecheck``), because pymeshlab's importers crash the
+    process on files whose counts or indices lie (docs/files.md)."""
     pymeshlab = require("pymeshlab", "meshlab")
 
+    path = os.fsdecode(os.fspath(path))
+    name = printable_name(path)
     if not os.path.exists(path):
-        raise FileNotFoundError(f"no such mesh file: {path}")
+        raise FileNotFoundError(f"no such mesh file: {name}")
     if not os.path.isfile(path):
-        raise ValueError(f"not a mesh file: {path}")
+        raise ValueError(f"not a mesh file: {name}")
+    try:
+        check_mesh_file(path)
+    except MeshFileError as exc:
+        raise ValueError(f"cannot read mesh {name}: {exc.detail}") from None
+    except OSError as exc:
+        raise OSError(f"cannot read mesh {name}: {exc.strerror or exc}") from None
     ms = pymeshlab.MeshSet()
     try:
         ms.load_new_mesh(os.path.abspath(path))
     except pymeshlab.PyMeshLabException as exc:
-        raise ValueError(f"cannot read mesh {path}: {one_line(exc)}") from exc
+        raise ValueError(f"cannot read mesh {name}: {one_line(exc)}") from exc
     if ms.current_mesh().vertex_number() == 0:
-        raise ValueError(f"cannot read mesh {path}: it has no vertices")
+        raise ValueError(f"cannot read mesh {name}: it has no vertices")
     return ms
 
 
