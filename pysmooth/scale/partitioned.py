@@ -115,7 +115,12 @@ def smooth_partitioned(
     else:
         from distributed import as_completed
 
-        futures = {client.submit(filter_part, *job, pure=False): part for job, part in zip(jobs, pieces)}
+        futures = {}
+        for job, part in zip(jobs, pieces):
+            # the arrays go to the workers as data, not inside the task graph
+            *arrays, design_, options = job
+            data = client.scatter(arrays, hash=False)
+            futures[client.submit(filter_part, *data, design_, options, pure=False)] = part
         for fut in as_completed(list(futures)):
             keep(futures[fut], fut.result())
     return out.reshape(n) if was_1d else out
