@@ -106,7 +106,11 @@ BAD = {
     "ply_vertices_undercounted": ("bad.ply", PLY_HEAD.format(nv=3, nf=2, extra="") + SQUARE_V + SQUARE_F, 13),
     # one face too many for the header
     "ply_faces_undercounted": ("bad.ply", PLY_HEAD.format(nv=4, nf=1, extra="") + SQUARE_V + SQUARE_F, 15),
-    "ply_trailing_garbage": ("bad.ply", PLY_HEAD.format(nv=4, nf=2, extra="") + SQUARE_V + SQUARE_F + "x\n", 16),
+    "ply_trailing_garbage": (
+        "bad.ply",
+        PLY_HEAD.format(nv=4, nf=2, extra="") + SQUARE_V + SQUARE_F + "x\n",
+        16,
+    ),
     # a face property the record lacks, and one it has twice
     "ply_face_property_missing": (
         "bad.ply",
