@@ -9,8 +9,9 @@ says why that is exact) and its rows are written into the output file.
 The result equals ``pysmooth.filter`` of the whole mesh, bit for bit, then
 rounded to the file's coordinate type as any writer does.
 
-Peak memory: about ``28 n`` bytes for the order of the vertices (n
-vertices) plus the largest part's local mesh; the budget sets the part size.
+Peak memory: about ``8 n + m`` bytes for the order of the vertices and the
+markers (n vertices, m faces), plus the largest part's local mesh (about
+900 bytes per vertex); the budget sets the part size.
 """
 
 import os
@@ -25,10 +26,13 @@ from ..apply import filter as apply_filter
 from ..design import Design
 from ..operator import Laplacian
 
-# bytes one local vertex costs while its part is filtered: coordinates,
-# signal, result and work in float64 (24 d x 4), operator rows (about 6
-# neighbours x 12 bytes + 40), local faces (2 x 12) and index arrays
-BYTES_PER_LOCAL_VERTEX = 420
+# bytes one local vertex costs while its part is filtered, measured (VmHWM of
+# a 10^8-vertex run): coordinates, signal, result and work in float64, the
+# operator and its build scratch, local faces, index and marker arrays
+BYTES_PER_LOCAL_VERTEX = 900
+# local vertices per own vertex the part size allows for (a part of a few
+# million vertices has a 20-ring halo of a few per cent; docs/scale.md)
+HALO_ALLOWANCE = 1.2
 CHUNK = 1 << 22  # elements per chunk of a streaming pass
 
 
@@ -229,11 +233,12 @@ def smooth_ply(
     try:
         index = _FaceIndex(faces, n, folder, arity)
         order = _morton_order(chunks, n)
-        fixed_cost = order.nbytes + 8 * n  # the order and the caller's other arrays
+        # held through the part loop: the order, the vertex and face markers
+        fixed_cost = order.nbytes + n + m
         budget = max(max_memory - fixed_cost, 64 << 20)
         rings = design.degree
         if part_size is None:
-            part_size = max(1024, int(budget / (BYTES_PER_LOCAL_VERTEX * 1.5)))
+            part_size = max(1024, int(budget / (BYTES_PER_LOCAL_VERTEX * HALO_ALLOWANCE)))
         part_size = valid.count(part_size, "part_size", minimum=1)
         parts = max(1, -(-n // part_size))
         out_path = os.path.join(folder, "result.npy")
