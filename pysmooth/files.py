@@ -21,6 +21,10 @@ _TEMP_NAME = re.compile(r"\.pysmooth-(\d+)-([A-Za-z0-9_.]+)-[0-9a-f]{8}(?:\.[^/]
 # a temporary older than this whose process is gone is removed by the next
 # write into its folder (seconds)
 STALE_AGE = 3600.0
+# folders this process looked for stale temporaries in, and when: a folder
+# receiving many outputs is looked at again only after a while
+_SWEPT: dict = {}
+_SWEEP_EVERY = 600.0
 
 
 def sample_mesh_path(name="bunny.obj"):
@@ -146,11 +150,24 @@ def _alive(pid):
     return True
 
 
+def _sweep_due(parent):
+    """Whether the writers should look for stale temporaries in ``parent``
+    now (once per folder every few minutes, not before every write)."""
+    key, now = os.path.abspath(parent), time.monotonic()
+    last = _SWEPT.get(key)
+    if last is not None and now - last < _SWEEP_EVERY:
+        return False
+    _SWEPT[key] = now
+    return True
+
+
 def remove_stale_temporaries(parent, *, age=STALE_AGE, now=None):
     """Remove the temporaries a killed pysmooth left in ``parent``: names
     ``.pysmooth-<pid>-<host>-<hex>`` of this host, owned by this user,
     untouched for ``age`` seconds, whose process no longer exists.
-    Returns the names removed (POSIX only; elsewhere nothing is removed)."""
+    Returns the names removed (POSIX only; elsewhere nothing is removed).
+    The atomic writers call it before writing into a folder (at most once
+    every few minutes per folder)."""
     import shutil
 
     if os.name != "posix":
@@ -162,7 +179,7 @@ def remove_stale_temporaries(parent, *, age=STALE_AGE, now=None):
     except OSError:
         return []
     for entry in entries:
-        m = _TEMP_NAME.match(entry.name)
+        m = _TEMP_NAME.match(entry.name) if entry.name.startswith(TEMP_PREFIX) else None
         if not m or m.group(2) != host:
             continue
         try:
@@ -196,7 +213,8 @@ def save_mesh_atomic(ms, path, **save_kw):
     full = os.path.abspath(path)
     parent, name = os.path.split(full)
     _check_output_name(path)
-    remove_stale_temporaries(parent)
+    if _sweep_due(parent):
+        remove_stale_temporaries(parent)
     tmpdir = temporary_name(parent)
     try:
         try:
@@ -222,7 +240,8 @@ def write_atomic(path, data):
     full = os.path.abspath(path)
     parent = os.path.dirname(full)
     binary = isinstance(data, (bytes, bytearray, memoryview))
-    remove_stale_temporaries(parent)
+    if _sweep_due(parent):
+        remove_stale_temporaries(parent)
     tmp = temporary_name(parent, os.path.splitext(full)[1])
     try:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_BINARY", 0), 0o600)
