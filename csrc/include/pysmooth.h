@@ -26,7 +26,8 @@
  *    comment allows it (such as "x may equal y", which means the same
  *    array, not a shifted one).  This is checked, in O(1) from the
  *    addresses and sizes, and refused with PS_EINVAL (for strided views the
- *    range from the lowest to the highest element counts).
+ *    range from the lowest to the highest element counts); single values
+ *    written through a pointer (a count, a bound, a plan) are not checked.
  *  - Arguments are checked before anything is written: on an argument
  *    error the outputs are left as they were (exceptions are named).
  *  - There is no global mutable state: every function is reentrant and

@@ -83,17 +83,21 @@ static int check_coefficients(int64_t count, const double *c)
 
 /* The aliasing rules of the filters, for signals of `bytes` bytes: y is x
  * or apart from it, the work of `nwork` signals (0: none is used) overlaps
- * neither, and neither output overlaps an array of K. */
+ * neither, and neither output overlaps an array of K or the ncoef
+ * coefficients c. */
 static int check_aliasing(const ps_operator *K, const void *x, const void *y,
-                          const void *work, int nwork, uint64_t bytes)
+                          const void *work, int nwork, uint64_t bytes, const double *c,
+                          int64_t ncoef)
 {
-    ps_range w[2] = {{y, bytes}, {work, (uint64_t)nwork * bytes}}, r[5];
+    ps_range w[2] = {{y, bytes}, {work, (uint64_t)nwork * bytes}}, r[6];
     const int nk = ps_operator_ranges(K, r);
     if (nk < 0)
         return PS_EINVAL;
     r[nk].p = x != y ? x : NULL;
     r[nk].bytes = bytes;
-    return ps_apart(w, 2, r, nk + 1) ? PS_OK : PS_EINVAL;
+    r[nk + 1].p = c;
+    r[nk + 1].bytes = (uint64_t)ncoef * sizeof(double);
+    return ps_apart(w, 2, r, nk + 2) ? PS_OK : PS_EINVAL;
 }
 
 int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
@@ -101,7 +105,8 @@ int ps_matvec(const ps_operator *K, int64_t d, const double *x, double *y)
     int err = check_signal(K, d, sizeof(double), x, y);
     if (err)
         return err;
-    if (x == y || check_aliasing(K, x, y, NULL, 0, (uint64_t)K->n * (uint64_t)d * sizeof(double)))
+    const uint64_t bytes = (uint64_t)K->n * (uint64_t)d * sizeof(double);
+    if (x == y || check_aliasing(K, x, y, NULL, 0, bytes, NULL, 0))
         return PS_EINVAL;
     const int T = ps_internal_parallel_threads(K->n);
     if (d == 3) {
@@ -140,7 +145,7 @@ static int check_product(const ps_operator *K, int64_t d, int64_t nsteps,
         err = PS_ENULL;
     if (!err)
         err = check_aliasing(K, x, y, work, nsteps > 0 ? 1 : 0,
-                             (uint64_t)K->n * (uint64_t)d * elem);
+                             (uint64_t)K->n * (uint64_t)d * elem, s, nsteps);
     return err;
 }
 
@@ -163,7 +168,7 @@ static int check_chebyshev(const ps_operator *K, int64_t d, int64_t degree,
         err = PS_EINVAL; /* the two signals of work */
     if (!err)
         err = check_aliasing(K, x, y, work, degree > 0 ? 2 : 0,
-                             (uint64_t)K->n * (uint64_t)d * elem);
+                             (uint64_t)K->n * (uint64_t)d * elem, c, degree + 1);
     return err;
 }
 

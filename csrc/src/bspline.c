@@ -524,9 +524,11 @@ int ps_bspline_evaluate(int degree, const int *boundary, int ndim,
     if (!coeffs || !u || !out)
         return PS_ENULL;
     const ps_range wr[1] = {{out, (uint64_t)(npts * nchan) * sizeof(double)}};
-    const ps_range rr[2] = {{coeffs, (uint64_t)ncoef * sizeof(double)},
-                            {u, (uint64_t)(npts * ndim) * sizeof(double)}};
-    if (!ps_apart(wr, 1, rr, 2))
+    const ps_range rr[4] = {{coeffs, (uint64_t)ncoef * sizeof(double)},
+                            {u, (uint64_t)(npts * ndim) * sizeof(double)},
+                            {shape, (uint64_t)ndim * sizeof(int64_t)},
+                            {boundary, (uint64_t)ndim * sizeof(int)}};
+    if (!ps_apart(wr, 1, rr, 4))
         return PS_EINVAL;
     int err = params_ok(npts * ndim, u);
     if (err)

@@ -325,6 +325,10 @@ static void unchecked_conditions(check_state *st)
                   == PS_EINVAL);
     CHECK(st, ps_matvec(&f.K, 3, buf, buf + 1) == PS_EINVAL);
     CHECK(st, ps_matvec(&f.K, 3, x, y) == PS_OK);
+    /* an output over the coefficients it reads */
+    double cy[20];
+    memcpy(cy + 2, s, sizeof s);
+    CHECK(st, ps_filter_product(&f.K, 3, 2, cy + 2, x, cy, buf, NULL, NULL, 0) == PS_EINVAL);
     /* the work of a filter that needs none may be anything */
     CHECK(st, ps_filter_product(&f.K, 3, 0, s, x, y, y, NULL, NULL, 0) == PS_OK);
     CHECK(st, memcmp(x, y, sizeof x) == 0);
@@ -401,6 +405,9 @@ static void unchecked_overlaps_grids(check_state *st)
     CHECK(st, ps_bspline_evaluate(3, bnd, 1, shape, 1, c, 4, u, c + 7) == PS_EINVAL);
     CHECK(st, ps_bspline_evaluate(3, bnd, 1, shape, 1, c, 4, u, u + 1) == PS_EINVAL);
     CHECK(st, ps_bspline_evaluate(3, bnd, 1, shape, 1, c, 4, u, out) == PS_OK);
+    int64_t shape_in_out[8] = {8};
+    CHECK(st, ps_bspline_evaluate(3, bnd, 1, shape_in_out, 1, c, 4, u,
+                                  (double *)(void *)shape_in_out) == PS_EINVAL);
     /* the symbol may be computed in place, not shifted */
     double f[4] = {0.0, 0.1, 0.2, 0.3};
     CHECK(st, ps_bspline_symbol(3, 3, f, f + 1) == PS_EINVAL);
