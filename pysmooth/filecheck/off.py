@@ -87,13 +87,14 @@ def check(src):
 def _no_inner_returns(a, starts, raw_ends, data):
     """The importer keeps a carriage return inside a token: only one right
     before the newline (or the end of the file) is harmless."""
+    is_data = np.zeros(len(starts), bool)
+    is_data[data] = True
     for lo in range(0, len(a), 1 << 24):
         cr = np.flatnonzero(a[lo : lo + (1 << 24)] == 13) + lo
         if not len(cr):
             continue
         line = np.searchsorted(starts, cr, "right") - 1
-        inner = cr != raw_ends[line] - 1
-        inner &= np.isin(line, data)
+        inner = (cr != raw_ends[line] - 1) & is_data[line]
         if inner.any():
             i = int(line[np.argmax(inner)])
             raise MeshFileError(f"line {i + 1}: a carriage return inside the line")
