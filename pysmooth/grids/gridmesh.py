@@ -406,7 +406,13 @@ def load_rangemap(path, *, camera=None, fill=True, tol=0.3):
     file has one and ``camera`` is not given)."""
     pymeshlab = require("pymeshlab", "meshlab")
 
+    from ..filecheck import MeshFileError, check_mesh_file
+
     path = str(path)
+    try:
+        check_mesh_file(path)  # what pymeshlab's importers would crash on
+    except MeshFileError as exc:
+        raise ValueError(f"cannot read mesh {path}: {exc}") from None
     if camera is None and path.lower().endswith(".ply"):
         camera = read_ply_camera(path)
     ms = pymeshlab.MeshSet()
