@@ -1049,11 +1049,14 @@ static void test_threads(check_state *st)
     CHECK(st, ps_set_num_threads(0) == PS_EINVAL && ps_set_num_threads(-3) == PS_EINVAL);
     CHECK(st, ps_get_num_threads() == before);
     CHECK(st, ps_set_num_threads(2) == PS_OK);
-#ifdef _OPENMP
-    CHECK(st, ps_get_num_threads() == 2);
-#else
-    CHECK(st, ps_get_num_threads() == 1);
-#endif
+    /* 2 with a library built with OpenMP, else 1: the test program's own
+     * flags (a CMake test target may be compiled without -fopenmp) do not
+     * say which, so ask the library for a third count as well */
+    const int two = ps_get_num_threads();
+    CHECK(st, ps_set_num_threads(3) == PS_OK);
+    const int three = ps_get_num_threads();
+    CHECK(st, (two == 2 && three == 3) || (two == 1 && three == 1));
+    CHECK(st, ps_set_num_threads(2) == PS_OK);
     const int64_t n = PS_PARALLEL_ROWS + 1000, ne = n - 1;
     int32_t *e = malloc(sizeof(int32_t) * (size_t)(2 * ne));
     int64_t *rowptr = malloc(sizeof(int64_t) * (size_t)(n + 1));
