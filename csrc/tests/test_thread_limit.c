@@ -8,8 +8,8 @@
  * kernel's result on one thread, then asks for two threads, limits its
  * address space (RLIMIT_AS) to what it already uses plus 1 MB, and runs the
  * builder and the kernels again: they must succeed and give the same bits.
- * Linux with OpenMP only (the limit is set from /proc/self/statm), and not
- * under valgrind. */
+ * Linux only (the limit is set from /proc/self/statm), with a library built
+ * with OpenMP, and not under valgrind. */
 #if defined(__linux__)
 #define _DEFAULT_SOURCE 1
 #include <sys/resource.h>
@@ -23,7 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#if defined(__linux__) && defined(_OPENMP)
+#if defined(__linux__)
 #define N ((int64_t)(1 << 19) + 1000) /* rows and 2^20 + half-edges: every loop may go parallel */
 
 static void say(const char *s)
@@ -139,7 +139,15 @@ static void child(void)
 int main(void)
 {
     check_state st = {0, 0};
-#if defined(__linux__) && defined(_OPENMP)
+#if defined(__linux__)
+    /* a library built without OpenMP has nothing to test (the test itself
+     * may be compiled without it, as CMake does: ask the library) */
+    const int before = ps_get_num_threads();
+    if (ps_set_num_threads(2) != PS_OK || ps_get_num_threads() != 2) {
+        puts("thread limit test: skipped (the library has no OpenMP)");
+        return 0;
+    }
+    ps_set_num_threads(before);
     /* valgrind runs in the process's own address space and needs room
      * there: the limit would stop it, not the library */
     const char *pre = getenv("LD_PRELOAD");
@@ -160,7 +168,7 @@ int main(void)
                 WIFEXITED(status) ? WEXITSTATUS(status) : WTERMSIG(status));
     CHECK(&st, WIFEXITED(status) && WEXITSTATUS(status) == 0);
 #else
-    puts("thread limit test: skipped (needs Linux and OpenMP)");
+    puts("thread limit test: skipped (needs Linux)");
 #endif
     return check_summary(&st, "thread limit test");
 }
