@@ -473,11 +473,12 @@ def test_wrong_root_and_failures_on_the_mesh(tmp_path):
     path.write_text("<MeshLabProject/>")
     with pytest.raises(ValueError, match="notes.mlx: not a MeshLab filter script"):
         psm.read_script(str(path))
-    # valid scripts whose second filter cannot work on a point cloud: named, the first applied
+    # valid scripts whose second filter cannot work on a point cloud (clouds have
+    # no edges for cotangent weights): named, the first applied
     path = psm.write_script(
         [
             ("compute_matrix_from_translation_rotation_scale", {"translationx": 1.0}),
-            ("apply_coord_lambda_mu_smoothing", {}),
+            ("apply_coord_lambda_mu_smoothing", {"weights": "cotangent", "boundary": "graph"}),
         ],
         str(tmp_path / "cloud.mlx"),
     )

@@ -46,7 +46,7 @@ def run(args):
     signal = SIGNALS[args.signal]
     if args.filter != "window":
         make_design(args)  # fail on bad parameters before reading the mesh
-    if args.max_memory is not None:
+    if getattr(args, "max_memory", None) is not None:
         return _out_of_core(args, src, out, dst)
 
     with Stages(args, "smooth", ("load", "build and filter", "save")) as stages:
