@@ -139,22 +139,36 @@ class _FaceIndex:
     """Faces of each vertex, as CSR in two temporary files."""
 
     def __init__(self, faces, n, folder, arity):
+        # One array of n int64 is held (the counts, then the write cursors);
+        # the two files are written through maps opened per chunk, so their
+        # pages do not pile up in the process.
         m = len(faces)
         counts = np.zeros(n, dtype=np.int64)
         for s in range(0, m, CHUNK):
             block = np.asarray(faces.chunk(s, min(s + CHUNK, m))).reshape(-1)
-            if block.size and (block.min() < 0 or block.max() >= n):
+            if block.size == 0:
+                continue
+            lo, hi = int(block.min()), int(block.max())
+            if lo < 0 or hi >= n:
                 bad = s + int(np.flatnonzero((block < 0) | (block >= n))[0]) // arity
                 raise ValueError(f"face {bad} names a vertex outside 0 .. {n - 1}")
-            counts += np.bincount(block, minlength=n)
+            counts[lo : hi + 1] += np.bincount(block - lo, minlength=hi - lo + 1)
         self.offsets_path = os.path.join(folder, "vertex_faces.offsets")
         self.faces_path = os.path.join(folder, "vertex_faces.ids")
-        offsets = np.lib.format.open_memmap(self.offsets_path, mode="w+", dtype=np.int64, shape=(n + 1,))
-        offsets[0] = 0
-        np.cumsum(counts, out=offsets[1:])
-        cursor = np.array(offsets[:-1])
-        del counts
-        ids = np.lib.format.open_memmap(self.faces_path, mode="w+", dtype=np.int32, shape=(m * arity,))
+        np.cumsum(counts, out=counts)  # inclusive ends, in place
+        np.lib.format.open_memmap(self.offsets_path, mode="w+", dtype=np.int64, shape=(n + 1,)).flush()
+        for s in range(0, n, CHUNK):
+            offsets = np.load(self.offsets_path, mmap_mode="r+")
+            offsets[0] = 0
+            offsets[s + 1 : min(s + CHUNK, n) + 1] = counts[s : min(s + CHUNK, n)]
+            offsets.flush()
+            del offsets
+        for e in range(n, 0, -CHUNK):  # inclusive ends -> starts (the cursors), in place
+            s = max(e - CHUNK, 0)
+            counts[s + 1 : e] = counts[s : e - 1].copy()
+            counts[s] = counts[s - 1] if s > 0 else 0
+        cursor = counts
+        np.lib.format.open_memmap(self.faces_path, mode="w+", dtype=np.int32, shape=(m * arity,)).flush()
         for s in range(0, m, CHUNK):
             block = np.asarray(faces.chunk(s, min(s + CHUNK, m))).reshape(-1)
             fid = np.repeat(np.arange(s, s + len(block) // arity, dtype=np.int32), arity)
@@ -163,12 +177,13 @@ class _FaceIndex:
             first = np.r_[True, v[1:] != v[:-1]]
             group_start = np.flatnonzero(first)
             rank = np.arange(v.size) - np.repeat(group_start, np.diff(np.r_[group_start, v.size]))
+            ids = np.load(self.faces_path, mmap_mode="r+")
             ids[cursor[v] + rank] = fid[order]
+            ids.flush()
+            del ids
             uniq = v[group_start]
             cursor[uniq] += np.diff(np.r_[group_start, v.size])
-        ids.flush()
-        offsets.flush()
-        del ids, offsets, cursor
+        del cursor, counts
 
     def faces_of(self, vertices):
         """Ids of the faces around the given vertices (a face once per
