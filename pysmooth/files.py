@@ -111,16 +111,34 @@ def signals_deferred():
     main thread, where Python runs its signal handlers): a signal arriving
     meanwhile takes effect when it ends.  The atomic writers commit their
     renames and remove their temporaries inside it, so an interrupt cannot
-    stop either half-way."""
-    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not threading.main_thread():
+    stop either half-way.
+
+    The handlers are swapped for ones that only note the signal, rather than
+    the signal being masked: a process-directed signal goes to any thread
+    that does not mask it (OpenMP's, a thread pool's), and Python would still
+    run its handler in the main thread.  At the end the first noted signal is
+    raised again, to the handlers that were in place."""
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    held = {signal.SIGINT, signal.SIGTERM} | ({signal.SIGHUP} if hasattr(signal, "SIGHUP") else set())
-    before = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    held = [signal.SIGINT, signal.SIGTERM] + ([signal.SIGHUP] if hasattr(signal, "SIGHUP") else [])
+    pending = []
+
+    def note(signum, frame):
+        pending.append(signum)
+
+    before = {}
+    for signum in held:
+        if signal.getsignal(signum) is signal.SIG_IGN:
+            continue  # ignored (e.g. under nohup): stays ignored
+        before[signum] = signal.signal(signum, note)
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, before)
+        for signum, handler in before.items():
+            signal.signal(signum, handler)
+        if pending:
+            signal.raise_signal(pending[0])
 
 
 def _host():
