@@ -12,8 +12,10 @@ for t in "$OUT"/test_*; do
     [ -x "$t" ] || continue
     echo "== valgrind $(basename "$t")"
     # libgomp keeps its thread pool until exit: only definite leaks count
-    if ! valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
-            --track-origins=yes "$t" > "$OUT/$(basename "$t").valgrind.log" 2>&1; then
+    # from csrc/, as `make test` runs them (test_fuzz_coverage reads the header
+    # by the relative path the compiler saw)
+    if ! (cd "$ROOT/csrc" && valgrind -q --error-exitcode=99 --leak-check=full --errors-for-leak-kinds=definite \
+            --track-origins=yes "$t") > "$OUT/$(basename "$t").valgrind.log" 2>&1; then
         echo "   FAILED: $OUT/$(basename "$t").valgrind.log"; tail -20 "$OUT/$(basename "$t").valgrind.log"
         status=1
     else
