@@ -1,6 +1,6 @@
 """Parameter-free spectral Wiener denoising of per-vertex signals
 (*Wiener Splines* section 4, carried from Fourier space to the spectrum of
-the mesh operator K).
+the mesh operator K; docs/spectrum.md, "Wiener denoising").
 
 ``denoise(L, X)``:
 
@@ -11,37 +11,49 @@ the mesh operator K).
 2. estimates the spectral shape of white noise on this operator, ``w_j =
    E||P_j z||_M^2`` for unit white noise z (not flat unless the mass is:
    vertex degrees vary), from the moments of a few seeded random probes
-   (Hutchinson's trace estimator);
-3. estimates the noise level sigma from the high-frequency bands: the
-   noise-normalised spectrum ``r_j = E_j / (d w_j)`` tends to sigma^2 where
-   the smooth signal has died out (the asymptotic regression of section
-   4.2, with the white-noise shape instead of a flat line): the robust
-   minimum of ``r_j`` over the upper half of the spectrum;
+   (Hutchinson's trace estimator; ``pysmooth.analysis.risk.probe_moments``);
+3. estimates the noise level sigma (``pysmooth.analysis.noise``): from the
+   high bands of the spectrum, and for vertex coordinates also from the
+   residuals of local cubic fits, whichever is smaller (both err upwards,
+   by whatever the clean signal holds at high frequency);
 4. forms the Wiener gain per band ``G_j = S_j / (S_j + N_j) = max(0, 1 -
    sigma^2 d w_j / E_j)``, interpolates it smoothly in the angle with
    ``G(0) = 1``, fits it by a Chebyshev polynomial and applies it with the C
-   kernel (``pysmooth.filter``).
+   kernel (``pysmooth.filter``).  Among filters of this degree it is, by
+   Stein's unbiased risk estimate (``pysmooth.analysis.risk``), as good as
+   the best band gains; SURE of the applied filter is returned in the info.
+
+With ``split=True`` (vertex coordinates) the displacement is cut into its
+parts along and across the normals of the Wiener result, and each part gets
+its own band gains, those that minimise SURE for that part: the tangential
+part (the sampling of the surface) and the normal part (its shape) have
+different spectra.
 
 One gain is used for all columns (rotating the coordinates rotates the
 result) unless ``per_column=True``.
 """
 
 import numpy as np
+from numpy.polynomial import chebyshev as cheb
 
 from .._core import validate as check
 from ..apply import filter as apply_filter
 from ..design import ChebyshevDesign
-from .common import as_laplacian
+from . import noise as noise_estimators
+from . import risk
+from .common import as_laplacian, mass_of
 from .moments import band_energies, chebyshev_interval, chebyshev_moments, theta_edges
+
+LARGE = 250_000  # vertices above which the defaults cut the work (degree 128, 4 probes)
+PILOT_DEGREE = 64  # degree of the Wiener pilot whose normals the local estimator uses
+LOCAL_VALID = 0.6  # the local estimate is used while sigma_spectral <= this x the median edge length
 
 
 def noise_shape(L, edges, *, degree, kmax, probes=16, seed=0, mass=None):
     """Expected energy per band of unit-variance white noise (one column),
     estimated from ``probes`` seeded Rademacher vectors."""
-    rng = np.random.default_rng(seed)
-    Z = rng.choice([-1.0, 1.0], size=(L.n, probes))
-    mu, _ = chebyshev_moments(L, Z, degree, kmax=kmax, mass=mass, per_column=True)
-    return band_energies(mu, edges, kmax).mean(axis=1)
+    tau = risk.probe_moments(L, degree, kmax=kmax, probes=probes, seed=seed, mass=mass)
+    return band_energies(tau[:, None], edges, kmax)[:, 0]
 
 
 def estimate_noise(E, w, d):
@@ -49,7 +61,10 @@ def estimate_noise(E, w, d):
     shape w: the noise-normalised spectrum r_j = E_j / (d w_j) over the
     upper half of the bands holding eigenvalues; its asymptote towards high
     frequency is sigma^2.  A low quantile (not the minimum, which one noisy
-    band would bias low) estimates it."""
+    band would bias low) estimates it.  (``pysmooth.choose_passband`` uses
+    this rule; ``denoise`` uses ``pysmooth.analysis.noise.spectral_noise``,
+    whose median over the top quarter is not biased low by the scatter of
+    the band estimates.)"""
     w = np.asarray(w, float)
     valid = w > 1e-3 * w.max()
     idx = np.flatnonzero(valid)
@@ -70,20 +85,153 @@ def wiener_gain(E, w, sigma, d):
     return np.clip(G, 0.0, 1.0)
 
 
+def isotonic_decreasing(y, weights):
+    """The non-increasing sequence nearest to y in the weighted least-squares
+    sense (pool adjacent violators)."""
+    vals, wts, cnts = [], [], []
+    for yi, wi in zip(np.asarray(y, float), np.maximum(np.asarray(weights, float), 1e-300)):
+        vals.append(yi)
+        wts.append(wi)
+        cnts.append(1)
+        while len(vals) > 1 and vals[-2] < vals[-1]:
+            wsum = wts[-2] + wts[-1]
+            v = (vals[-2] * wts[-2] + vals[-1] * wts[-1]) / wsum
+            c = cnts[-2] + cnts[-1]
+            del vals[-1], wts[-1], cnts[-1]
+            vals[-1], wts[-1], cnts[-1] = v, wsum, c
+    return np.repeat(vals, cnts)
+
+
+def monotone_gain(E, w, sigma, d):
+    """The non-increasing band gains of least risk: with a gain constant on
+    each band SURE is ``sum_j E_j (G_j - G*_j)^2 + const``, ``G*_j = 1 -
+    sigma^2 d w_j / E_j`` the unclipped Wiener gain, so the best
+    non-increasing gains in [0, 1] are the isotonic regression of G* with
+    weights E_j, clipped.  Pure-noise bands whose energy came out a little
+    above the noise's keep no spurious gain (``wiener_gain`` gives them
+    ``1 - 1/(1 + eps)``), and a gain never rises again towards high
+    frequency."""
+    E = np.asarray(E, float)
+    w = np.asarray(w, float)
+    valid = (E > 0) & (w > 1e-3 * w.max())
+    with np.errstate(divide="ignore", invalid="ignore"):
+        g = np.where(valid, 1.0 - (sigma**2) * d * w / np.where(valid, E, 1.0), 0.0)
+    return np.clip(isotonic_decreasing(g, np.where(valid, E, 0.0)), 0.0, 1.0)
+
+
+def _nodes(edges, kmax):
+    """Interpolation nodes of the gains in the angle: 0, the band centres."""
+    th_e = np.arccos(np.clip(1 - 2 * np.asarray(edges) / kmax, -1, 1))
+    return np.concatenate([[0.0], 0.5 * (th_e[:-1] + th_e[1:])])
+
+
+def _fit(xs, ys, degree):
+    """Chebyshev coefficients (in t = cos theta) of degree ``degree`` of the
+    function linear in theta through (xs, ys), constant after the last
+    node; by interpolation at Chebyshev nodes."""
+    M = 2 * degree + 2
+    nodes = np.pi * (np.arange(M) + 0.5) / M
+    vals = np.interp(nodes, np.concatenate([xs, [np.pi]]), np.concatenate([ys, [ys[-1]]]))
+    return cheb.chebfit(np.cos(nodes), vals, degree)
+
+
 def gain_design(edges, G, kmax, degree):
     """A Chebyshev design of ``degree`` through the band gains: G_j at the
     band centres (in angle), linear in angle between them, ``G(0) = 1``;
     fitted by interpolation at Chebyshev nodes, then ``f(0) = 1`` exactly."""
-    th_e = np.arccos(np.clip(1 - 2 * np.asarray(edges) / kmax, -1, 1))
-    centres = 0.5 * (th_e[:-1] + th_e[1:])
-    xs = np.concatenate([[0.0], centres, [np.pi]])
-    ys = np.concatenate([[1.0], G, [G[-1]]])
-    M = 2 * degree + 2
-    nodes = np.pi * (np.arange(M) + 0.5) / M
-    vals = np.interp(nodes, xs, ys)
-    c = np.polynomial.chebyshev.chebfit(np.cos(nodes), vals, degree)
+    xs = _nodes(edges, kmax)
+    c = _fit(xs, np.concatenate([[1.0], G]), degree)
     c[0] = 1.0 - c[1:].sum()
     return ChebyshevDesign(c, kmax=kmax, name=f"wiener(bands={len(G)}, N={degree})")
+
+
+def hat_coefficients(edges, kmax, degree):
+    """(bands + 1, degree + 1) Chebyshev coefficients of the hat functions
+    of ``gain_design``'s interpolation (node 0 at k = 0, then the band
+    centres): ``gain_design(edges, G, ...)`` is ``[1, G] @ hats`` up to the
+    final ``f(0) = 1`` correction, and the hats sum to one."""
+    xs = _nodes(edges, kmax)
+    eye = np.eye(xs.size)
+    return np.array([_fit(xs, eye[j], degree) for j in range(xs.size)])
+
+
+def _monotone_qp(C, q, G0):
+    """argmin over non-increasing G in [0, 1] of (G - 1)^T C (G - 1) + 2 q^T G
+    (C symmetric positive semi-definite): with ``G_j = sum_{l >= j} delta_l``,
+    ``delta >= 0``, a bounded least-squares problem; a small ridge towards
+    G0 settles directions C cannot see (bands holding no eigenvalue)."""
+    from scipy.optimize import lsq_linear
+
+    m = C.shape[0]
+    C = 0.5 * (C + C.T)
+    scale = max(float(np.trace(C)) / max(m, 1), 1e-300)
+    ridge = 1e-8 * scale
+    # (G - 1)^T C (G - 1) + 2 q^T G + ridge |G - G0|^2 = |R G - b|^2 + const
+    R = np.linalg.cholesky(C + ridge * np.eye(m)).T
+    b = np.linalg.solve(R.T, C @ np.ones(m) - q + ridge * G0)
+    U = np.triu(np.ones((m, m)))
+    delta = lsq_linear(R @ U, b, bounds=(0.0, 1.0), method="bvls").x
+    return np.clip(U @ delta, 0.0, 1.0)
+
+
+def _split_gains(L, x, Y, edges, kint, tau, sigma, degree, mass, split_bands=None, split_degree=None):
+    """Band gains for the normal and the tangential part of the displacement
+    (SURE, in the mass norm): the hats H_j = h_j(K) x, the normals of Y, and
+    for each part the box-constrained quadratic SURE of ``sum_j (G_j - 1)
+    P H_j`` with divergence ``tr(M h_j)`` (normal part) or twice it."""
+    large = x.shape[0] > LARGE
+    edges = theta_edges((16 if large else len(edges) - 1) if split_bands is None else split_bands, kint)
+    degree = min(degree, 32 if large else 64) if split_degree is None else min(split_degree, degree)
+    nh = len(edges)
+    Hc = hat_coefficients(edges, kint, degree)
+    m = mass_of(L, mass)
+    nrm = noise_estimators.vertex_normals(L, Y)
+    H = np.empty((nh, x.shape[0], 3))
+    for j in range(nh):
+        H[j] = apply_filter(L, x, ChebyshevDesign(Hc[j], kmax=kint))
+    Hn = np.einsum("jni,ni->jn", H, nrm)
+    Cn = (Hn * m[None, :]) @ Hn.T
+    Cf = np.einsum("jni,kni->jk", H * m[None, :, None], H)
+    Ct = Cf - Cn
+    t = np.array([risk.trace(tau, Hc[j]) for j in range(nh)])
+    s2 = float(sigma) ** 2
+    # node 0 (k = 0) keeps gain 1: solve for the others
+    G0 = np.ones(nh - 1)
+    gn = _monotone_qp(Cn[1:, 1:], s2 * t[1:], G0)
+    gt = _monotone_qp(Ct[1:, 1:], 2 * s2 * t[1:], G0)
+    Gn = np.concatenate([[1.0], gn])
+    Gt = np.concatenate([[1.0], gt])
+    Dn = np.tensordot(Gn - 1.0, Hn, 1)  # normal displacement (scalar per vertex)
+    Dfull = np.tensordot(Gt - 1.0, H, 1)
+    Dt = Dfull - np.einsum("ni,ni->n", Dfull, nrm)[:, None] * nrm
+    out = x + Dn[:, None] * nrm + Dt
+    sure = (
+        float((Gn - 1) @ Cn @ (Gn - 1) + (Gt - 1) @ Ct @ (Gt - 1))
+        + 2 * s2 * float(t @ (Gn - 1) + 2 * t @ (Gt - 1))
+        + 3 * s2 * float(tau[0])
+    )
+    return out, Gn[1:], Gt[1:], sure
+
+
+def _denoise_in_noise_axes(L, x, was_1d, *, noise, return_info, **kw):
+    """``per_column=True`` in the principal axes of the residual of a Wiener
+    pilot (its M-weighted covariance), rotated back."""
+    if noise is not None:
+        raise ValueError("per_column='axes' estimates the noise itself: give noise=None")
+    kw.pop("seed", None)
+    _, s0, info0 = denoise(L, x, geometry=False, return_info=True, **kw)
+    pilot = apply_filter(L, x, info0["design"])
+    m = mass_of(L, kw.get("mass"))
+    R = x - pilot
+    _, Q = np.linalg.eigh((R * m[:, None]).T @ R)
+    Q = Q[:, ::-1]  # strongest noise first
+    Yq, sq, info = denoise(L, x @ Q, per_column=True, geometry=False, return_info=True, **kw)
+    Y = Yq @ Q.T
+    out = Y.reshape(-1) if was_1d else Y
+    if return_info:
+        info.update(axes=Q)
+        return out, sq, info
+    return out, sq
 
 
 def denoise(
@@ -92,14 +240,18 @@ def denoise(
     *,
     noise=None,
     bands=32,
-    degree=256,
+    degree=None,
     filter_degree=None,
     per_column=False,
     kmax=None,
     mass=None,
-    probes=16,
+    probes=None,
     seed=0,
     return_info=False,
+    geometry="auto",
+    split=False,
+    split_bands=None,
+    split_degree=None,
 ):
     """Spectral Wiener denoising of X on the operator L.
 
@@ -107,48 +259,128 @@ def denoise(
         weights recommended: they do not depend on the noisy geometry).
     X : (n,) or (n, d) signal: coordinates, colours, any per-vertex data.
     noise : the noise standard deviation per component (same units as X),
-        or None to estimate it from the high-frequency bands.
+        or None to estimate it.
     bands : bands of the spectrum estimate (uniform in the Chebyshev angle).
-    degree : mat-vecs of the moment estimates (2 degree moments).
+    degree : mat-vecs of the moment estimates (2 degree moments); default
+        256, or 128 above 250,000 vertices.
     filter_degree : degree of the applied gain polynomial (default degree).
-    per_column : one gain per column instead of one shared gain.
+    per_column : one gain and one noise level per column instead of one
+        shared gain (then ``noise`` may hold one level per column, and the
+        returned sigma does); "axes": the same in the principal axes of the
+        noise (of the high-frequency residual ``X - pilot``), for noise that
+        is stronger along some direction (a scanner's view direction).
     kmax : Chebyshev interval, default ``L.kmax`` (must bound the spectrum).
     mass : inner product when ``L.mass`` is None (default Euclidean).
+    probes : Hutchinson probes of the white-noise shape and the traces;
+        default 16, or 4 above 250,000 vertices (each band then holds so
+        many eigenvalues that 4 probes estimate its trace as well).
+    geometry : "auto" (default), True or False: whether X holds the vertex
+        coordinates of the mesh L was built from, so that the noise level
+        may also be estimated from local surface fits
+        (``pysmooth.analysis.noise.local_noise``).  "auto": when X has 3
+        columns, one gain is shared and most vertices have a well-defined
+        tangent plane.
+    split : filter the normal and tangential parts of the displacement with
+        separate SURE-optimal band gains (X must be vertex coordinates; the
+        result is then no longer one polynomial filter of X).
 
     Returns ``(Y, sigma)``: the denoised signal (X's shape) and the noise
-    level used; with ``return_info=True`` also a dict with the edges, band
-    energies, white-noise shape, gains and the design.
+    level used (with ``per_column=True`` one per column); with ``return_info=True`` also a dict with the edges, band
+    energies, white-noise shape, gains, the design, both noise estimates
+    (``sigma_spectral``, ``sigma_local``) and ``sure``, the risk estimate of
+    the result in the mass norm (summed over columns).
     """
     as_laplacian(L)
     x, was_1d = check.signal(X, L.n, name="X")
     n, d = x.shape
-    degree = check.count(degree, "degree", minimum=4)
+    if per_column == "axes":
+        return _denoise_in_noise_axes(
+            L,
+            x,
+            was_1d,
+            noise=noise,
+            bands=bands,
+            degree=degree,
+            filter_degree=filter_degree,
+            kmax=kmax,
+            mass=mass,
+            probes=probes,
+            seed=seed,
+            return_info=return_info,
+        )
+    if per_column not in (False, True):
+        raise ValueError(f"per_column must be False, True or 'axes', got {per_column!r}")
+    large = n > LARGE
+    degree = (128 if large else 256) if degree is None else check.count(degree, "degree", minimum=4)
+    probes = (4 if large else 16) if probes is None else check.count(probes, "probes", minimum=1)
     nb = check.count(bands, "bands", minimum=2)
     fdeg = degree if filter_degree is None else check.count(filter_degree, "filter_degree", minimum=1)
+    if fdeg > degree:
+        raise ValueError(f"filter_degree ({fdeg}) must not exceed degree ({degree}): SURE needs its square")
+    if geometry not in ("auto", True, False):
+        raise ValueError(f"geometry must be 'auto', True or False, got {geometry!r}")
+    if split and (d != 3 or per_column):
+        raise ValueError("split=True needs (n, 3) vertex coordinates and one shared gain")
     kint = chebyshev_interval(L, kmax)
     edges = theta_edges(nb, kint)
     mu, _ = chebyshev_moments(L, x, degree, kmax=kint, mass=mass, per_column=True)
     E = band_energies(mu, edges, kint)  # (bands, d)
-    w = noise_shape(L, edges, degree=degree, kmax=kint, probes=probes, seed=seed, mass=mass)
+    tau = risk.probe_moments(L, degree, kmax=kint, probes=probes, seed=seed, mass=mass)
+    w = band_energies(tau[:, None], edges, kint)[:, 0]
+    Es = E.sum(axis=1)
+    sigma_spec = noise_estimators.spectral_noise(Es, w, d)
+    sigma_local = None
     if noise is None:
-        sigma = estimate_noise(E.sum(axis=1), w, d)
+        sigma = sigma_spec
+        use_geometry = geometry is True or (geometry == "auto" and d == 3 and not per_column)
+        if use_geometry and d == 3:
+            pilot = apply_filter(
+                L, x, gain_design(edges, wiener_gain(Es, w, sigma_spec, d), kint, min(PILOT_DEGREE, fdeg))
+            )
+            est = noise_estimators.local_noise(L, x, pilot=pilot, seed=seed, return_info=True)
+            sigma_local, linfo = est
+            usable = (
+                sigma_local is not None
+                and linfo["fraction"] >= (0.0 if geometry is True else 0.5)
+                and sigma_spec <= LOCAL_VALID * linfo["edge"]
+            )
+            if usable:
+                sigma = min(sigma_spec, sigma_local)
+    elif per_column and np.ndim(noise) == 1:
+        sigma = np.array([check.positive_number(v, "noise", allow_zero=True) for v in noise])
+        if sigma.size != d:
+            raise ValueError(f"noise must be one number or {d} (one per column), got {sigma.size}")
     else:
         sigma = check.positive_number(noise, "noise", allow_zero=True)
+    if per_column and noise is None:
+        # one level per column: colour channels, or scanner noise along an axis
+        sigma = np.array([noise_estimators.spectral_noise(E[:, j], w, 1) for j in range(d)])
+    info = dict(edges=edges, energy=E, noise_shape=w, sigma_spectral=sigma_spec, sigma_local=sigma_local)
     if per_column:
         Y = np.empty_like(x)
         designs = []
+        sure = 0.0
+        sig = np.broadcast_to(np.asarray(sigma, float), (d,))
         for j in range(d):
-            G = wiener_gain(E[:, j], w, sigma, 1)
+            G = monotone_gain(E[:, j], w, sig[j], 1)
             dj = gain_design(edges, G, kint, fdeg)
             Y[:, j] = apply_filter(L, x[:, j], dj)
             designs.append(dj)
+            sure += risk.sure(mu[:, j], tau, dj.coeffs, sig[j], 1)
         gains = None
         design = designs
     else:
-        gains = wiener_gain(E.sum(axis=1), w, sigma, d)
+        gains = monotone_gain(Es, w, sigma, d)
         design = gain_design(edges, gains, kint, fdeg)
         Y = apply_filter(L, x, design)
+        sure = risk.sure(mu.sum(axis=1), tau, design.coeffs, sigma, d)
+        if split:
+            Y, gn, gt, sure = _split_gains(
+                L, x, Y, edges, kint, tau, sigma, fdeg, mass, split_bands, split_degree
+            )
+            info.update(gain_normal=gn, gain_tangential=gt)
     out = Y.reshape(n) if was_1d else Y
     if return_info:
-        return out, sigma, dict(edges=edges, energy=E, noise_shape=w, gain=gains, design=design)
+        info.update(gain=gains, design=design, sure=sure)
+        return out, sigma, info
     return out, sigma

@@ -1,0 +1,252 @@
+"""Noise level estimators for per-vertex signals (``pysmooth.denoise``).
+
+Two estimators of the standard deviation sigma of white noise added to a
+signal X (the same sigma for every vertex and column):
+
+``spectral_noise(E, w, d)``
+    from the power spectrum: the noise-normalised band energies
+    ``r_j = E_j / (d w_j)`` (``w_j`` the energy per band of unit white noise,
+    ``noise_shape``) tend to sigma^2 at high frequency; the median over the
+    top quarter of the bands holding eigenvalues estimates it.  Works for
+    any signal; whatever the clean signal holds at high frequency is read
+    as noise, so it is an upper bound (up to its scatter) and too high on
+    coarse meshes, whose own geometry is rough at the vertex scale.
+``local_noise(L, X)``
+    for vertex coordinates only: at each vertex a cubic height function
+    over the tangent plane is fitted to its two-ring (the vertex itself left
+    out) and the vertex's height is predicted; the prediction residual is
+    noise (variance known from the fit) plus the surface's deviation from a
+    cubic at the two-ring scale.  A robust median over vertices ignores
+    creases and tips; the surface's own deviation at the median vertex (the
+    "geometric floor", measured on clean meshes in ``docs/spectrum.md``) is
+    what it cannot tell from noise.
+
+``estimate_sigma`` combines them: the smaller (both err upwards), the local
+one only where it applies (``geometry``).
+"""
+
+import numpy as np
+
+MAD_SCALE = 0.6744897501960817  # median |N(0, 1)|
+
+
+def spectral_noise(E, w, d):
+    """sigma from band energies E (summed over d columns) and the white-noise
+    shape w (``noise_shape``): the median of ``E_j / (d w_j)`` over the top
+    quarter (at least 4) of the bands that hold eigenvalues."""
+    E = np.asarray(E, float)
+    w = np.asarray(w, float)
+    valid = w > 1e-3 * w.max()
+    idx = np.flatnonzero(valid)
+    top = idx[-max(4, idx.size // 4) :]
+    r = E[top] / (d * w[top])
+    return float(np.sqrt(max(np.median(r), 0.0)))
+
+
+# ------------------------------------------------------------ neighbourhoods
+def _pattern(L):
+    """The operator's graph (off-diagonal non-zeros) as a 0/1 CSR matrix."""
+    import scipy.sparse as sp
+
+    K = L.to_scipy(copy=False).tocoo()
+    off = (K.row != K.col) & (K.data != 0)
+    return sp.csr_matrix((np.ones(int(off.sum())), (K.row[off], K.col[off])), shape=K.shape)
+
+
+def _padded(R, width):
+    """Rows of a CSR pattern as a padded (rows, width) index array and mask;
+    rows longer than ``width`` are dropped (returned mask ``keep``)."""
+    cnt = np.diff(R.indptr)
+    keep = cnt <= width
+    R = R[keep]
+    cnt = cnt[keep]
+    m = int(cnt.max()) if cnt.size else 0
+    idx = np.zeros((R.shape[0], m), np.int64)
+    mask = np.arange(m)[None, :] < cnt[:, None]
+    idx[mask] = R.indices
+    return idx, mask, keep
+
+
+def _rings(A, rows, rings):
+    """Padded neighbourhoods (the vertex itself excluded) of ``rows`` up to
+    ``rings`` edges away."""
+    import scipy.sparse as sp
+
+    R = A[rows]
+    P = R
+    for _ in range(rings - 1):
+        P = P @ A
+        R = R + P
+    R = R.tocsr()
+    R.data[:] = 1.0
+    # drop the vertex itself
+    R = R - sp.csr_matrix((np.ones(len(rows)), (np.arange(len(rows)), rows)), shape=R.shape)
+    R.data = np.where(R.data > 0.5, 1.0, 0.0)
+    R.eliminate_zeros()
+    R.sort_indices()
+    return R
+
+
+def _normals(P, idx, mask, rows):
+    """Unit normals at ``rows``: the least principal axis of each vertex and
+    its neighbours (points P); also the ratio of the two smaller principal
+    variances (small = a well-defined tangent plane)."""
+    pts = np.concatenate([P[rows][:, None, :], P[idx]], axis=1)
+    msk = np.concatenate([np.ones((len(rows), 1), bool), mask], axis=1)
+    cnt = msk.sum(1)[:, None]
+    c = (pts * msk[..., None]).sum(1) / cnt
+    D = (pts - c[:, None, :]) * msk[..., None]
+    C = np.einsum("nki,nkj->nij", D, D)
+    lam, vec = np.linalg.eigh(C)
+    return vec[:, :, 0], lam[:, 0] / np.maximum(lam[:, 1], 1e-300)
+
+
+def _frames(nrm):
+    a = np.where(np.abs(nrm[:, [0]]) < 0.9, np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]))
+    t1 = np.cross(nrm, a)
+    t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
+    return t1, np.cross(nrm, t1)
+
+
+def _basis(u, v, order):
+    cols = [np.ones_like(u), u, v]
+    if order >= 2:
+        cols += [u * u, u * v, v * v]
+    if order >= 3:
+        cols += [u**3, u * u * v, u * v * v, v**3]
+    return np.stack(cols, -1)
+
+
+def _gradient(c, u, v, order):
+    du = c[:, None, 1] + 0 * u
+    dv = c[:, None, 2] + 0 * u
+    if order >= 2:
+        du = du + 2 * c[:, None, 3] * u + c[:, None, 4] * v
+        dv = dv + c[:, None, 4] * u + 2 * c[:, None, 5] * v
+    if order >= 3:
+        du = du + 3 * c[:, None, 6] * u * u + 2 * c[:, None, 7] * u * v + c[:, None, 8] * v * v
+        dv = dv + c[:, None, 7] * u * u + 2 * c[:, None, 8] * u * v + 3 * c[:, None, 9] * v * v
+    return du, dv
+
+
+def local_residuals(L, X, *, pilot=None, rings=2, order=3, sample=20000, seed=0, width=64, return_info=False):
+    """Normalised leave-one-out residuals of a polynomial height fit.
+
+    At each (sampled) vertex i: the frame's normal is the least principal
+    axis of i's one-ring in ``pilot`` (a smoothed copy of X; default X), the
+    neighbours up to ``rings`` edges away (i left out) give heights
+    ``h = n . (x_k - x_i)`` over tangent coordinates (u, v), a polynomial of
+    ``order`` is fitted by least squares and evaluated at i.  With white
+    noise of level sigma the residual has variance
+    ``sigma^2 (1 + |g_0|^2 + sum_k w_k^2 (1 + |g_k|^2))`` (w the fit's weights
+    for the value at i, g the slope of the same fit to the pilot: tangential
+    noise moves a point along a sloped surface); returned divided by the
+    square root of that factor, so that it is N(0, sigma^2) for noise on a
+    surface that is locally such a polynomial.  Vertices whose neighbourhood
+    is too small for the fit (boundaries, fewer than ``#coefficients + 3``
+    neighbours) or has no well-defined tangent plane in the pilot (least
+    principal variance above a quarter of the middle one) are left out.
+
+    Returns ``(r, rows)``: the residuals and the vertices they belong to;
+    with ``return_info=True`` also a dict: ``fraction`` (of the sampled
+    vertices that qualified) and ``edge`` (the median distance from a
+    vertex to its neighbours in the pilot).
+    """
+    x = np.ascontiguousarray(X, dtype=np.float64)
+    if x.ndim != 2 or x.shape[1] != 3:
+        raise ValueError("local_residuals needs (n, 3) vertex coordinates")
+    p = x if pilot is None else np.ascontiguousarray(pilot, dtype=np.float64)
+    if p.shape != x.shape:
+        raise ValueError("pilot must have the shape of X")
+    n = x.shape[0]
+    A = _pattern(L)
+    rows = np.arange(n)
+    deg = np.diff(A.indptr)
+    rows = rows[deg >= 3]
+    if sample is not None and rows.size > sample:
+        rows = np.sort(np.random.default_rng(seed).choice(rows, sample, replace=False))
+    sampled = rows.size
+    npar = {1: 3, 2: 6, 3: 10}[order]
+    empty = (np.zeros(0), rows[:0])
+    if sampled == 0:
+        return (*empty, dict(fraction=0.0, edge=0.0)) if return_info else empty
+    idx1, mask1, keep1 = _padded(A[rows], width)
+    rows = rows[keep1]
+    nrm, flat = _normals(p, idx1, mask1, rows)
+    edge = float(np.median(np.linalg.norm(p[idx1] - p[rows][:, None, :], axis=2)[mask1]))
+    R = _rings(A, rows, rings)
+    idx, mask, keep = _padded(R, width)
+    rows, nrm, flat = rows[keep], nrm[keep], flat[keep]
+    ok = (mask.sum(1) >= npar + 3) & (flat < 0.25)
+    rows, nrm, idx, mask = rows[ok], nrm[ok], idx[ok], mask[ok]
+    info = dict(fraction=rows.size / sampled, edge=edge)
+    if rows.size == 0:
+        return (*empty, info) if return_info else empty
+    t1, t2 = _frames(nrm)
+    D = x[idx] - x[rows][:, None, :]
+    u = np.einsum("nkj,nj->nk", D, t1)
+    v = np.einsum("nkj,nj->nk", D, t2)
+    h = np.einsum("nkj,nj->nk", D, nrm)
+    scale = np.sqrt(np.where(mask, u * u + v * v, 0.0).sum(1) / mask.sum(1))[:, None]
+    scale = np.maximum(scale, 1e-300)
+    B = _basis(u / scale, v / scale, order) * mask[..., None]
+    G = np.einsum("nkp,nkq->npq", B, B)
+    G += 1e-10 * np.trace(G, axis1=1, axis2=2)[:, None, None] * np.eye(npar)
+    rhs = np.concatenate([np.einsum("nkp,nk->np", B, h * mask)[..., None], np.zeros((len(rows), npar, 1))], 2)
+    rhs[:, 0, 1] = 1.0
+    sol = np.linalg.solve(G, rhs)
+    c, g0 = sol[..., 0], sol[..., 1]  # coefficients; G^-1 e_0
+    wk = np.einsum("nkp,np->nk", B, g0)  # weights of the value at i
+    # slopes of the surface (for the tangential-noise term) from the same fit
+    # of the pilot's heights: the noisy fit's slopes are inflated by the noise
+    Dp = p[idx] - p[rows][:, None, :]
+    up = np.einsum("nkj,nj->nk", Dp, t1)
+    vp = np.einsum("nkj,nj->nk", Dp, t2)
+    hp = np.einsum("nkj,nj->nk", Dp, nrm)
+    Bp = _basis(up / scale, vp / scale, order) * mask[..., None]
+    Gp = np.einsum("nkp,nkq->npq", Bp, Bp)
+    Gp += 1e-10 * np.trace(Gp, axis1=1, axis2=2)[:, None, None] * np.eye(npar)
+    cp = np.linalg.solve(Gp, np.einsum("nkp,nk->np", Bp, hp * mask)[..., None])[..., 0]
+    cp[:, 1:] /= scale
+    if order >= 2:
+        cp[:, 3:6] /= scale
+    if order >= 3:
+        cp[:, 6:10] /= scale**2
+    du, dv = _gradient(cp, u, v, order)
+    g2 = du * du + dv * dv
+    factor = 1.0 + cp[:, 1] ** 2 + cp[:, 2] ** 2 + (wk * wk * (1.0 + g2) * mask).sum(1)
+    r = -c[:, 0] / np.sqrt(factor)
+    return (r, rows, info) if return_info else (r, rows)
+
+
+def local_noise(L, X, *, return_info=False, **kw):
+    """sigma from the leave-one-out residuals of ``local_residuals`` (same
+    keywords): their median absolute value / 0.6745 (the MAD of a normal
+    law); None when fewer than 20 vertices qualify.  With
+    ``return_info=True``: ``(sigma, info)``, info as ``local_residuals``'s
+    plus ``count`` (the residuals used)."""
+    r, _, info = local_residuals(L, X, return_info=True, **kw)
+    info["count"] = int(r.size)
+    sigma = None if r.size < 20 else float(np.median(np.abs(r)) / MAD_SCALE)
+    return (sigma, info) if return_info else sigma
+
+
+def vertex_normals(L, Y):
+    """Unit normals of the points Y (n, 3) at every vertex: the least
+    principal axis of the vertex and its neighbours in L's graph (no faces
+    needed; the sign is arbitrary).  Vertices with fewer than two
+    neighbours get (0, 0, 1)."""
+    y = np.ascontiguousarray(Y, dtype=np.float64)
+    A = _pattern(L)
+    n = y.shape[0]
+    rows = np.arange(n)
+    cnt = np.diff(A.indptr)
+    out = np.tile(np.array([0.0, 0.0, 1.0]), (n, 1))
+    good = rows[cnt >= 2]
+    if good.size:
+        # high-valence vertices in chunks of similar width keep the padding small
+        order = good[np.argsort(cnt[good], kind="stable")]
+        for chunk in np.array_split(order, max(1, order.size // 65536)):
+            idx, mask, _ = _padded(A[chunk], int(cnt[chunk].max()))
+            out[chunk] = _normals(y, idx, mask, chunk)[0]
+    return out
