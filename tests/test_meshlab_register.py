@@ -162,6 +162,7 @@ def test_method_parameters_lambda_spelling_and_new_layer_on_request():
         "fixed": None,
         "inplace": True,
         "progress": None,
+        "features": None,
     }
     assert set(c.filter_parameter_values("apply_coord_taubin_smoothing")) == {
         "lambda_",

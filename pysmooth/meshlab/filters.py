@@ -49,6 +49,7 @@ from .. import design as _design
 from .._core import validate as check
 from .._core.optional import require
 from ..apply import filter as _apply
+from ..operator import Laplacian
 from .layers import SIGNALS, fixed_mask, mesh_operator, read_signal, write_signal
 
 __all__ = [
@@ -82,6 +83,30 @@ def _check_bool(x, name):
     return bool(x)
 
 
+def _check_features(features, weights, boundary):
+    """``features``: None, or the crease angle in degrees, in [0, 180).
+    The crease rule has uniform weights and makes boundary edges creases
+    (a boundary vertex slides along its boundary), so it replaces the
+    "graph" and "meshlab" boundary rules; "fixed" is refused."""
+    if features is None:
+        return None
+    if isinstance(features, (bool, np.bool_)) or not isinstance(
+        features, (int, float, np.integer, np.floating)
+    ):
+        raise TypeError(f"features must be None or an angle in degrees, got {features!r}")
+    angle = float(features)
+    if not (np.isfinite(angle) and 0.0 <= angle < 180.0):
+        raise ValueError(f"features must be an angle in [0, 180) degrees or None, got {features!r}")
+    if weights != "uniform":
+        raise ValueError(f'features= is the uniform crease rule: use weights="uniform", not {weights!r}')
+    if boundary == "fixed":
+        raise ValueError(
+            "features= makes boundary edges creases (boundary vertices slide along them); "
+            'boundary="fixed" cannot apply: fix boundary vertices with fixed= instead'
+        )
+    return angle
+
+
 def _kmax_for(L, kmax):
     """The design interval: 'auto' is 2 (the bound of any stochastic W)
     unless the operator's spectrum bound is larger (cotangent weights with
@@ -107,11 +132,15 @@ def _run(
     label,
     kmax=None,
     transform=None,
+    features=None,
 ):
     """The common body: design (validated first), copy layer, operator,
     filter, write back, label.  ``transform(L, X) -> Y`` replaces the fixed
-    design for filters whose gain depends on the signal (make_design None)."""
+    design for filters whose gain depends on the signal (make_design None).
+    ``features``: the crease angle (``Laplacian.from_mesh_with_features``)
+    or None."""
     _check_meshset(ms)
+    features = _check_features(features, weights, boundary)
     selected = _check_bool(selected, "selected")
     inplace = _check_bool(inplace, "inplace")
     if progress is not None and not callable(progress):
@@ -121,6 +150,14 @@ def _run(
     n = source.vertex_number()
     if n == 0:
         raise ValueError("the current mesh has no vertices")
+    if features is not None and source.face_number() == 0:
+        kind = "a polyline" if source.edge_number() else "a point cloud"
+        raise ValueError(
+            f"features= needs a mesh with faces (creases are dihedral angles); the current "
+            f"layer is {kind}: leave features=None"
+        )
+    if features is not None:
+        label = f"{label} features={features:g}"
     # parameter errors must surface before a layer is added: validate on the
     # default interval, rebuild below if the operator asks for another one
     first = None if kmax is None else (2.0 if isinstance(kmax, str) else kmax)
@@ -141,7 +178,12 @@ def _run(
                 UserWarning,
                 stacklevel=3,
             )
-        L = mesh_operator(mesh, V, weights, boundary, mask if mask.any() else None)
+        if features is None:
+            L = mesh_operator(mesh, V, weights, boundary, mask if mask.any() else None)
+        else:
+            L = Laplacian.from_mesh_with_features(
+                V, mesh.face_matrix(), features=features, fixed=mask if mask.any() else None
+            )
         if kmax is not None and design is not None:
             interval = _kmax_for(L, kmax)
             if interval != first:
@@ -212,6 +254,14 @@ _COMMON_DOC = """
         change the current layer instead of adding a new one.
     progress : callable(done, total) or None
         called between chunks of mat-vecs; return False to cancel.
+    features : float or None, default None
+        crease angle in degrees, in [0, 180): edges whose dihedral angle
+        exceeds it, and boundary edges, are creases; a vertex on two of them
+        moves along its crease only, a vertex on one or on three or more
+        does not move (``Laplacian.from_mesh_with_features``, detection on a
+        denoised copy; ``docs/domains.md``, "Creases").  Uniform weights
+        only; it replaces the "graph" / "meshlab" boundary rule
+        ("fixed" is refused).  Meshes with faces only.
 """
 
 
@@ -227,6 +277,7 @@ def apply_coord_lambda_mu_smoothing(
     fixed=None,
     inplace=False,
     progress=None,
+    features=None,
 ):
     """Lambda|mu (Taubin) smoothing of the vertex coordinates.
 
@@ -260,6 +311,7 @@ def apply_coord_lambda_mu_smoothing(
         fixed=fixed,
         inplace=inplace,
         progress=progress,
+        features=features,
         label=_lm_label(lam, mu, stepsmoothnum),
     )
 
@@ -315,6 +367,7 @@ def apply_coord_chebyshev_smoothing(
     fixed=None,
     inplace=False,
     progress=None,
+    features=None,
 ):
     """Windowed Chebyshev low-pass smoothing of the vertex coordinates.
 
@@ -335,6 +388,7 @@ def apply_coord_chebyshev_smoothing(
         inplace=inplace,
         progress=progress,
         kmax=kmax,
+        features=features,
         label=_cheb_label(k_pb, degree, window, sigma, power),
     )
 
@@ -350,6 +404,7 @@ def apply_color_lambda_mu_smoothing_per_vertex(
     fixed=None,
     inplace=False,
     progress=None,
+    features=None,
 ):
     """Lambda|mu smoothing of the per-vertex colour (RGBA, all four channels).
 
@@ -370,6 +425,7 @@ def apply_color_lambda_mu_smoothing_per_vertex(
         fixed=fixed,
         inplace=inplace,
         progress=progress,
+        features=features,
         label="color " + _lm_label(lam, mu, stepsmoothnum),
     )
 
@@ -389,6 +445,7 @@ def apply_color_chebyshev_smoothing_per_vertex(
     fixed=None,
     inplace=False,
     progress=None,
+    features=None,
 ):
     """Windowed Chebyshev low-pass smoothing of the per-vertex colour (RGBA).
 
@@ -408,6 +465,7 @@ def apply_color_chebyshev_smoothing_per_vertex(
         inplace=inplace,
         progress=progress,
         kmax=kmax,
+        features=features,
         label="color " + _cheb_label(k_pb, degree, window, sigma, power),
     )
 
@@ -423,6 +481,7 @@ def apply_scalar_lambda_mu_smoothing_per_vertex(
     fixed=None,
     inplace=False,
     progress=None,
+    features=None,
 ):
     """Lambda|mu smoothing of the per-vertex quality (``vertex_scalar_array``).
 
@@ -440,6 +499,7 @@ def apply_scalar_lambda_mu_smoothing_per_vertex(
         fixed=fixed,
         inplace=inplace,
         progress=progress,
+        features=features,
         label="quality " + _lm_label(lam, mu, stepsmoothnum),
     )
 
@@ -459,6 +519,7 @@ def apply_scalar_chebyshev_smoothing_per_vertex(
     fixed=None,
     inplace=False,
     progress=None,
+    features=None,
 ):
     """Windowed Chebyshev low-pass smoothing of the per-vertex quality.
 
@@ -477,6 +538,7 @@ def apply_scalar_chebyshev_smoothing_per_vertex(
         inplace=inplace,
         progress=progress,
         kmax=kmax,
+        features=features,
         label="quality " + _cheb_label(k_pb, degree, window, sigma, power),
     )
 
@@ -493,11 +555,13 @@ def apply_design(
     inplace=False,
     progress=None,
     label=None,
+    features=None,
 ):
     """Apply any ``pysmooth.design`` object (``taubin_schedule``,
     ``bandpass``, products ``a * b``, ...) to the current mesh's
     ``signal`` ("coord", "color" or "scalar"), with the conventions of the
-    other filters (new layer unless ``inplace``, ``selected``, ``fixed``).
+    other filters (new layer unless ``inplace``, ``selected``, ``fixed``,
+    ``features``).
     Not listed by ``filter_list`` (it takes a design object, not
     plain parameters)."""
     if not isinstance(design, _design.Design):
@@ -516,6 +580,7 @@ def apply_design(
         fixed=fixed,
         inplace=inplace,
         progress=progress,
+        features=features,
         label=label or getattr(design, "name", type(design).__name__),
     )
 
@@ -531,6 +596,7 @@ def apply_coord_spectral_denoising(
     selected=False,
     fixed=None,
     inplace=False,
+    features=None,
 ):
     """Parameter-free spectral Wiener denoising of the vertex coordinates
     (``pysmooth.denoise``): the power spectrum of the mesh is
@@ -557,6 +623,9 @@ def apply_coord_spectral_denoising(
         vertices that must not move (in addition to ``selected``).
     inplace : bool, default False
         change the current layer instead of adding a new one.
+    features : float or None, default None
+        crease angle in degrees: denoise with the crease-preserving
+        operator (``Laplacian.from_mesh_with_features``), uniform weights.
 
     The returned dict also holds ``noise`` (the level used, mesh units) and
     ``noise_relative`` (as a fraction of the bounding-box diagonal).
@@ -588,6 +657,7 @@ def apply_coord_spectral_denoising(
         progress=None,
         label=label,
         transform=transform,
+        features=features,
     )
     out.update(found)
     return out

@@ -39,7 +39,8 @@ are ``<filter>`` elements of the same form, named as in
   "k_pb", "degree", "window", ...).  Types: numbers ``RichFloat``, counts
   ``RichInt``, flags ``RichBool`` ("true" / "false"), choices
   ``RichString`` ("cotangent", "hamming"); ``sigma`` and ``kmax`` are a
-  ``RichFloat`` or the ``RichString`` "auto".  ``fixed``, ``inplace`` and
+  ``RichFloat`` or the ``RichString`` "auto"; ``features`` (the crease
+  angle in degrees) is a ``RichFloat``, left out for none.  ``fixed``, ``inplace`` and
   ``progress`` have no place in a script: as MeshLab's filters do, every
   filter of a script works in place on the current mesh (select vertices
   with MeshLab's selection filters and set "Selected" to fix the others).
