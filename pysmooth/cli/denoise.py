@@ -3,7 +3,7 @@ file's coordinates."""
 
 import os
 
-from .options import Stages
+from .options import FEATURES_HELP, Stages, feature_angle
 
 
 def run(args):
@@ -14,6 +14,8 @@ def run(args):
 
     if args.noise is not None and args.noise < 0:
         raise ValueError("--noise must be >= 0")
+    if args.features is not None and args.weights != "uniform":
+        raise ValueError(f"--features is the uniform crease rule: use --weights uniform, not {args.weights}")
     if os.path.exists(args.output) and os.path.samefile(args.output, args.mesh) and not args.force:
         raise ValueError(f"refusing to overwrite the input {args.mesh} (use --force)")
     check_output_path(args.output, inputs=[args.mesh], force=args.force)  # before any work
@@ -21,7 +23,7 @@ def run(args):
         with stages.stage("load"):
             ms, V, F = load_mesh(args.mesh)
         with stages.stage("build"):
-            L = Laplacian.from_mesh(V, F, weights=args.weights)
+            L = Laplacian.from_mesh(V, F, weights=args.weights, features=args.features)
         noise = None
         if args.noise is not None:
             noise = args.noise * bbox_diagonal(V) if args.relative else args.noise
@@ -49,6 +51,7 @@ def register(subparsers):
         "--relative", action="store_true", help="--noise is a fraction of the bounding-box diagonal"
     )
     dn.add_argument("--weights", choices=("uniform", "cotangent"), default="uniform")
+    dn.add_argument("--features", type=feature_angle, default=None, metavar="ANGLE", help=FEATURES_HELP)
     dn.add_argument("--force", action="store_true", help="allow overwriting the input")
     dn.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     dn.set_defaults(func=run)

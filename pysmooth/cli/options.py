@@ -75,6 +75,24 @@ def sigma_arg(text):
         raise argparse.ArgumentTypeError(f"expected a number or 'auto', got {text!r}") from None
 
 
+def feature_angle(text):
+    """--features: a crease angle in degrees, in [0, 180)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected an angle in degrees, got {text!r}") from None
+    if not 0.0 <= value < 180.0:
+        raise argparse.ArgumentTypeError(f"expected an angle in [0, 180) degrees, got {text!r}")
+    return value
+
+
+FEATURES_HELP = (
+    "keep creases: edges whose dihedral angle exceeds ANGLE degrees (and boundary edges) are "
+    "feature edges; vertices on two of them move along their crease only, vertices on one or "
+    "three or more do not move (uniform weights; docs/domains.md, Creases)"
+)
+
+
 def _bars_wanted(args):
     """Progress bars go to a terminal, unless --quiet; PYSMOOTH_PROGRESS=1
     draws them on any stderr (for logs and tests), =0 never."""

@@ -5,10 +5,12 @@ import os
 
 from .._core.optional import require
 from .options import (
+    FEATURES_HELP,
     Stages,
     UsageError,
     add_design_options,
     byte_size,
+    feature_angle,
     lam_mu_args,
     make_design,
     say,
@@ -41,12 +43,21 @@ def run(args):
             "--selected (smooth only the selection) and --fixed-selected (keep the "
             "selection fixed) exclude each other"
         )
+    features = getattr(args, "features", None)
+    if features is not None and args.weights != "uniform":
+        raise ValueError(f"--features is the uniform crease rule: use --weights uniform, not {args.weights}")
+    if features is not None and args.boundary == "fixed":
+        raise ValueError("--features makes boundary edges creases: --boundary fixed cannot apply")
     if args.boundary is None:
         args.boundary = "meshlab" if args.filter == "taubin" and args.weights == "uniform" else "graph"
+    if features is not None:
+        args.boundary = "graph"  # boundary edges are creases (the rule replaces the boundary's)
     signal = SIGNALS[args.signal]
     if args.filter != "window":
         make_design(args)  # fail on bad parameters before reading the mesh
     if getattr(args, "max_memory", None) is not None:
+        if features is not None:
+            raise ValueError("--max-memory smooths without --features (the crease rule needs the whole mesh)")
         return _out_of_core(args, src, out, dst)
 
     with Stages(args, "smooth", ("load", "build and filter", "save")) as stages:
@@ -72,6 +83,8 @@ def run(args):
             inplace=True,
             progress=stages.matvecs,
         )
+        if features is not None:
+            common["features"] = features
         with stages.stage("build and filter"):
             info = _apply(args, psm, ms, signal, common)
         with stages.stage("save"):
@@ -81,7 +94,9 @@ def run(args):
     say(
         args,
         f"{os.path.basename(src)} -> {dst}: {d.name} ({d.degree} mat-vecs{k_pb}), "
-        f"{mesh.vertex_number()} vertices, boundary={args.boundary}, weights={args.weights}",
+        f"{mesh.vertex_number()} vertices, "
+        + (f"boundary={args.boundary}" if features is None else f"features={features:g}")
+        + f", weights={args.weights}",
     )
     return 0
 
@@ -192,5 +207,6 @@ def add_smooth_options(sm):
         default=None,
         help="select vertices by a MeshLab condition first, e.g. 'y > 0'",
     )
+    g.add_argument("--features", type=feature_angle, default=None, metavar="ANGLE", help=FEATURES_HELP)
     g.add_argument("--selected", action="store_true", help="smooth only the selected vertices")
     g.add_argument("--fixed-selected", action="store_true", help="keep the selected vertices fixed")
