@@ -2,17 +2,40 @@
 and quality read as numpy arrays and written back exactly, the operator of
 a layer, and the vertices a filter must not move.
 
-New values reach MeshLab through per-vertex custom scalar attributes named
-``pysmooth_*`` and MeshLab's own per-vertex function filters, which copy
-double precision values exactly; those attributes stay on the result layer
-(MeshLab does not save them to files unless asked).
+Values are written into the layer itself, so everything else it holds
+(faces, normals recomputed, colours, quality, texture coordinates and
+textures, face attributes, selection, custom attributes, its id, label and
+transform) stays as it was:
+
+- coordinates: a scratch point-cloud layer holding ``Y`` and MeshLab's
+  ``compute_coord_linear_morphing`` at 100 %, which sets
+  ``P = P + (Y - P)``; that is ``Y`` bit for bit wherever ``Y - P`` is exact
+  (Sterbenz), and a second pass (``P`` is then within an ulp of ``Y``)
+  makes it so everywhere but at signed zeros, which the morph cannot
+  produce.  The result is read back and compared bit for bit; a layer
+  where it still differs (``Y`` holding ``-0.0``), and a layer without
+  faces (the morph refuses those), is written through MeshLab's per-vertex
+  function filter instead (exact, slower);
+- colours: a scratch point cloud at the layer's own vertex positions,
+  carrying the colours, and ``transfer_attributes_per_vertex`` (each
+  vertex finds its own position at distance 0); read back and compared,
+  and where vertices share a position (the transfer may pick the other
+  one) written through the function filter instead;
+- quality: the per-vertex function filter (already fast).
+
+The scratch layer is deleted afterwards, so the ids of layers added later
+skip one.  The function filters read per-vertex custom scalar attributes
+named ``pysmooth_*``, which stay on the layer (MeshLab does not save them
+to files unless asked).  benchmarks/layers_writeback.py times each way.
 """
 
+import contextlib
 import itertools
 
 import numpy as np
 
 from .._core import validate as valid
+from .._core.optional import require
 from ..operator import Laplacian
 
 SIGNALS = ("coord", "color", "scalar")
@@ -49,29 +72,111 @@ def free_attribute_names(mesh, stems):
             return names
 
 
-def write_signal(ms, Y, signal):
-    """Put Y into the current mesh of ms, exactly (double precision for
-    coordinates and quality; colours rounded to MeshLab's 8 bits)."""
+def _same_bits(a, b):
+    a, b = np.ascontiguousarray(a), np.ascontiguousarray(b)
+    return (
+        a.shape == b.shape and a.dtype == b.dtype and bool(np.array_equal(a.view(np.uint8), b.view(np.uint8)))
+    )
+
+
+@contextlib.contextmanager
+def scratch_layer(ms, mesh):
+    """Add ``mesh`` as a temporary layer and yield its id; afterwards it is
+    deleted and the layer that was current is current again."""
+    current = ms.current_mesh_id()
+    ms.add_mesh(mesh, "pysmooth_scratch", set_as_current=True)
+    scratch = ms.current_mesh_id()
+    ms.set_current_mesh(current)
+    try:
+        yield scratch
+    finally:
+        if ms.mesh_id_exists(scratch):
+            ms.set_current_mesh(scratch)
+            ms.delete_current_mesh()
+        ms.set_current_mesh(current)
+
+
+def _coords_by_morph(ms, Y):
+    """Morph the current layer onto a point cloud holding Y (at most two
+    passes); True when the layer then holds Y bit for bit."""
+    pymeshlab = require("pymeshlab", "meshlab")
+
+    if not ms.current_mesh().face_number():
+        return False  # MeshLab's morph refuses layers without faces
+    if np.any(np.signbit(Y) & (Y == 0)):
+        return False  # the morph computes P + (Y - P): never -0.0
+    with scratch_layer(ms, pymeshlab.Mesh(Y)) as scratch:
+        for _ in range(2):
+            ms.compute_coord_linear_morphing(targetmesh=scratch, percentmorph=100.0)
+            if _same_bits(ms.current_mesh().vertex_matrix(), Y):
+                return True
+    return False
+
+
+def _coords_by_function(ms, Y):
     mesh = ms.current_mesh()
+    names = free_attribute_names(mesh, ("x", "y", "z"))
+    for j, name in enumerate(names):
+        mesh.add_vertex_custom_scalar_attribute(np.ascontiguousarray(Y[:, j]), name)
+    ms.compute_coord_by_function(x=names[0], y=names[1], z=names[2], onselected=False)
+
+
+def _colors_by_transfer(ms, c):
+    """Carry the colours c (n, 4, integers 0-255) over from a point cloud
+    at the current layer's own vertex positions; True when exact."""
+    pymeshlab = require("pymeshlab", "meshlab")
+
+    mesh = ms.current_mesh()
+    V = mesh.vertex_matrix()
+    target = ms.current_mesh_id()
+    with scratch_layer(ms, pymeshlab.Mesh(V, v_color_matrix=c / 255.0)) as scratch:
+        ms.transfer_attributes_per_vertex(
+            sourcemesh=scratch,
+            targetmesh=target,
+            geomtransfer=False,
+            normaltransfer=False,
+            colortransfer=True,
+            qualitytransfer=False,
+            selectiontransfer=False,
+            qualitydistance=False,
+            savebarycentric=False,
+            onselected=False,
+        )
+    return bool(np.array_equal(np.rint(ms.current_mesh().vertex_color_matrix() * 255.0), c))
+
+
+def _colors_by_function(ms, c):
+    mesh = ms.current_mesh()
+    names = free_attribute_names(mesh, ("r", "g", "b", "a"))
+    for j, name in enumerate(names):
+        mesh.add_vertex_custom_scalar_attribute(np.ascontiguousarray(c[:, j]), name)
+    ms.compute_color_by_function_per_vertex(x=names[0], y=names[1], z=names[2], a=names[3], onselected=False)
+
+
+def write_signal(ms, Y, signal, *, method="auto"):
+    """Put Y into the current mesh of ms, exactly (double precision for
+    coordinates and quality; colours rounded to MeshLab's 8 bits).  After
+    coordinates move, face normals and then vertex normals (MeshLab's
+    simple average of the new face normals) are recomputed.
+
+    ``method`` is "auto" (the fastest exact way, see the module docstring)
+    or "function" (always the per-vertex function filters)."""
+    if method not in ("auto", "function"):
+        raise ValueError(f'method must be "auto" or "function", got {method!r}')
     if signal == "coord":
-        names = free_attribute_names(mesh, ("x", "y", "z"))
-        for j, name in enumerate(names):
-            mesh.add_vertex_custom_scalar_attribute(np.ascontiguousarray(Y[:, j]), name)
-        ms.compute_coord_by_function(x=names[0], y=names[1], z=names[2], onselected=False)
+        Y = np.ascontiguousarray(Y, dtype=np.float64)
+        if method == "function" or not _coords_by_morph(ms, Y):
+            _coords_by_function(ms, Y)
         if ms.current_mesh().face_number():
+            ms.compute_normal_per_face()  # first: vertex normals average the face normals
             ms.compute_normal_per_vertex()
-            ms.compute_normal_per_face()
     elif signal == "color":
         c = np.rint(np.clip(Y, 0.0, 1.0) * 255.0)  # MeshLab truncates; give it integers
-        names = free_attribute_names(mesh, ("r", "g", "b", "a"))
-        for j, name in enumerate(names):
-            mesh.add_vertex_custom_scalar_attribute(np.ascontiguousarray(c[:, j]), name)
-        ms.compute_color_by_function_per_vertex(
-            x=names[0], y=names[1], z=names[2], a=names[3], onselected=False
-        )
+        if method == "function" or not _colors_by_transfer(ms, c):
+            _colors_by_function(ms, c)
     else:
-        (name,) = free_attribute_names(mesh, ("q",))
-        mesh.add_vertex_custom_scalar_attribute(np.ascontiguousarray(Y, dtype=np.float64), name)
+        (name,) = free_attribute_names(ms.current_mesh(), ("q",))
+        ms.current_mesh().add_vertex_custom_scalar_attribute(np.ascontiguousarray(Y, dtype=np.float64), name)
         ms.compute_scalar_by_function_per_vertex(q=name, normalize=False, map=False, onselected=False)
 
 
