@@ -246,6 +246,73 @@ int ps_laplacian_from_edges(int64_t n, int64_t ne, const int32_t *edges,
                             const ps_build_options *opt, void *work,
                             size_t work_bytes, ps_build_output *out);
 
+/* --------------------------------------------------------------- creases */
+
+/*
+ * The crease-preserving uniform Laplacian of a polygon mesh (docs/domains.md,
+ * "Creases").  An edge is a feature edge when it is not in exactly two faces
+ * (boundary, non-manifold), or when the angle between the unit normals of its
+ * two faces (one flipped when both faces run the edge the same way, so the
+ * faces need not be consistently oriented) exceeds angle degrees; next to a
+ * face of zero normal an edge of two faces is not a feature edge.  Counting
+ * the feature edges at each vertex: 0, the vertex averages all its
+ * neighbours (PS_CREASE_FREE); 2, it averages its two neighbours along them
+ * (PS_CREASE_CURVE); 1 or 3 and more, its row is empty (PS_CREASE_CORNER).
+ */
+#define PS_CREASE_FREE 0
+#define PS_CREASE_CURVE 1
+#define PS_CREASE_CORNER 2
+
+/*
+ *  angle     the feature angle in degrees, in [0, 180) (else PS_EINVAL).
+ *  vertices  n x 3 coordinates: the face normals are their Newell area
+ *            vectors (sum over the corners of cross(v_c, v_next)).
+ *  normals   nfaces x 3 face normals of any length (e.g. filtered ones: the
+ *            Python layer detects creases on a denoised copy), or NULL to use
+ *            vertices.  One of the two must be given; normals wins.
+ *  fixed     n flags or NULL; a non-zero flag empties row i.
+ *  flags     reserved: must be 0.
+ */
+typedef struct ps_crease_options {
+    double angle;
+    const double *vertices;
+    const double *normals;
+    const unsigned char *fixed;
+    unsigned int flags;
+} ps_crease_options;
+
+/* Sets *opt to the defaults: angle 45, no arrays, flags 0.  Errors: PS_ENULL. */
+int ps_crease_options_init(ps_crease_options *opt);
+
+/*
+ * Bytes of scratch ps_crease_laplacian needs for n vertices, nfaces faces and
+ * ncorners face vertices (fstart[nfaces], or nfaces * arity):
+ * 32 ncorners + 8 (n + 1) + n (rounded up to 8) + 24 nfaces.  0 for a
+ * negative count; SIZE_MAX when it does not fit in size_t.
+ */
+size_t ps_crease_work_size(int64_t n, int64_t nfaces, int64_t ncorners);
+
+/*
+ * Builds the crease-preserving operator into *out (see ps_build_output):
+ * rows with uniform weights (rowscale 1/|row|, diag 1; empty rows 0), each
+ * row's columns in increasing order, out->uniform = 1; val, when not NULL, is
+ * filled with the rows' weights; mass, when not NULL, gets each row's number
+ * of entries (the row sums of the 0/1 matrix A; K is self-adjoint in it only
+ * when no vertex is a curve, corner or fixed vertex); boundary_flag marks the
+ * vertices on an edge of one face.  vertex_class: n entries or NULL, each
+ * vertex's PS_CREASE_* kind.  The capacity must hold the entries written
+ * (ps_faces_entry_bound always suffices).  Self-edges are dropped; repeated
+ * faces count as separate faces.  O(n + ncorners), one thread; the result
+ * is that of pysmooth.operator.creases bit for bit (the same arithmetic in
+ * the same order).
+ * Errors: PS_ENULL, PS_EINVAL (angle, n, flags, overlapping buffers),
+ * PS_EINDEX, PS_ENONFINITE (a non-finite vertex, or normal when given),
+ * PS_ECAPACITY (work or capacity too small).
+ */
+int ps_crease_laplacian(int64_t n, const ps_faces *faces, const ps_crease_options *opt,
+                        void *work, size_t work_bytes, ps_build_output *out,
+                        unsigned char *vertex_class);
+
 /*
  * Bytes of scratch ps_operator_check needs for n rows: n * 4 (a marker per
  * column, 40 MB for 10^7 rows).  0 for negative n; SIZE_MAX when it does not

@@ -33,9 +33,10 @@ FLAGS="$PS_CFLAGS -Werror -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,addre
 #                  float, thread counts, error strings, version
 #   fuzz_reorder   BFS order, renumbering, permutation, gathering rows
 #   fuzz_fft       plans, c2c in and out of place, r2c, c2r
+#   fuzz_creases   the crease builder, its options and scratch size
 #   fuzz_bspline   samples, symbol, poles, condition number, prefilters,
 #                  evaluation on axes and at points
-TARGETS_ALL=(fuzz_operator fuzz_filter fuzz_reorder fuzz_fft fuzz_bspline)
+TARGETS_ALL=(fuzz_operator fuzz_filter fuzz_reorder fuzz_fft fuzz_bspline fuzz_creases)
 
 mkdir -p "$OUT"
 "$CLANG" -std=c99 -O1 -g -Wall -Wextra -pedantic -Werror "$CSRC/tests/test_fuzz_coverage.c" \
