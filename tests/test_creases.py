@@ -263,3 +263,51 @@ def test_from_mesh_takes_features():
     assert a.fixed_vertices.sum() == 8  # the cube's corners
     with pytest.raises(ValueError, match="crease rule"):
         pysmooth.Laplacian.from_mesh(V, F, features=45.0, weights="cotangent")
+
+
+def noisy_meshes():
+    V, F = cube(3)
+    rng = np.random.default_rng(7)
+    Vn = V + rng.normal(scale=0.004, size=V.shape)
+    Vr, Fr = remeshed_cube()
+    cap = created("create_sphere_cap", subdiv=3)[1:]
+    Ff = Fr.copy()
+    Ff[::3] = Ff[::3, ::-1]  # inconsistent orientation
+    return [(V, F), (Vn, F), (Vr, Fr), (Vr, Ff), cap]
+
+
+@pytest.mark.parametrize("detect_on", ["input", "smoothed"])
+@pytest.mark.parametrize("angle", [20.0, 45.0, 89.0])
+def test_c_builder_equals_the_numpy_rule_bitwise(detect_on, angle):
+    """ps_crease_laplacian (csrc/src/creases.c) against the numpy rule it
+    replaced, on clean, noisy, irregular, misoriented and open meshes, with
+    and without fixed vertices: the same CSR arrays bit for bit."""
+    from pysmooth.operator.creases import features_operator
+
+    for i, (V, F) in enumerate(noisy_meshes()):
+        fixed = None if i % 2 else np.arange(0, len(V), 11)
+        a = features_operator(V, F, angle, detect_on=detect_on, fixed=fixed, builder="numpy")
+        b = features_operator(V, F, angle, detect_on=detect_on, fixed=fixed, builder="c")
+        for name in ("rowptr", "col", "rowscale", "diag", "boundary_vertices"):
+            x, y = getattr(a, name), getattr(b, name)
+            assert x.dtype == y.dtype and np.array_equal(x, y), (i, name)
+        assert a.val is None and b.val is None
+        assert (a.mass is None) == (b.mass is None)
+        if a.mass is not None:
+            assert np.array_equal(a.mass, b.mass)
+
+
+def test_c_builder_on_polygons_and_degenerate_faces():
+    from pysmooth.operator.creases import features_operator
+
+    V = np.array([[0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, -1, 0], [0.5, 0, 1], [0.5, 0, 0]], float)
+    for F in (
+        np.array([[0, 1, 2], [1, 0, 3], [0, 1, 4], [0, 5, 1]]),  # non-manifold edge, zero area
+        [[0, 1, 2], [1, 0, 3, 5], [0, 0, 4]],  # a quad, a repeated vertex
+    ):
+        a = features_operator(V, F, 10.0, detect_on="input", builder="numpy")
+        b = features_operator(V, F, 10.0, detect_on="input", builder="c")
+        assert np.array_equal(a.rowptr, b.rowptr) and np.array_equal(a.col, b.col)
+        assert np.array_equal(a.boundary_vertices, b.boundary_vertices)
+    with pytest.raises(ValueError, match="builder must be one of 'c', 'numpy'"):
+        features_operator(V, [[0, 1, 2]], 10.0, builder="fortran")

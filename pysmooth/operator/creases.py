@@ -35,14 +35,66 @@ of both on noisy CAD-like meshes.
 
 import numpy as np
 
+from .._core import check, ffi, lib, ptr, ptr_or_null
 from .._core import validate as valid
 from . import build
+from .build import CSRArrays
 from .weighted import weighted_operator
 
 DETECT_ON = ("smoothed", "input")
 
 
-class MeshEdges:
+class FaceCorners:
+    """The corners of a polygon mesh's faces: ``fstart`` (m + 1) offsets
+    into ``fvert``, ``face_of_corner`` and ``nxt`` (the next corner of the
+    same face) per corner."""
+
+    def __init__(self, n, fstart, fvert, arity):
+        m = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
+        if fstart is None:
+            fstart = np.arange(0, arity * m + 1, max(arity, 1), dtype=np.int64)
+        self.n, self.nfaces_total = n, m
+        self.fstart, self.fvert = fstart, fvert.astype(np.int64)
+        size = np.diff(fstart)
+        self.face_of_corner = np.repeat(np.arange(m, dtype=np.int64), size)
+        nxt = np.arange(1, len(fvert) + 1, dtype=np.int64)
+        last = fstart[1:] - 1
+        nxt[last[size > 0]] = fstart[:-1][size > 0]
+        self.nxt = nxt
+
+    def face_normals(self, V):
+        """Area vectors of the faces (Newell's method: twice the area times
+        the unit normal for planar polygons), summed over the corners in
+        order as ``ps_crease_laplacian`` does."""
+        fv = self.fvert
+        c = np.cross(V[fv], V[fv[self.nxt]])
+        out = np.zeros((self.nfaces_total, 3))
+        for d in range(3):
+            out[:, d] = np.bincount(self.face_of_corner, weights=c[:, d], minlength=self.nfaces_total)
+        return out
+
+    def mean_edge_length(self, V):
+        """The mean length of the faces' edges, each counted once per face
+        (self-edges left out); 1 when there is none or it is 0."""
+        u, v = self.fvert, self.fvert[self.nxt]
+        keep = u != v
+        if not keep.any():
+            return 1.0
+        h = float(np.mean(np.linalg.norm(V[u[keep]] - V[v[keep]], axis=1)))
+        return h if h > 0 else 1.0
+
+
+def _unit(normals):
+    """(unit normals, lengths), the length as ``sqrt((x*x + y*y) + z*z)``
+    (the order ``ps_crease_laplacian`` computes it in); zero-length rows
+    stay zero."""
+    x, y, z = normals[:, 0], normals[:, 1], normals[:, 2]
+    length = np.sqrt(x * x + y * y + z * z)
+    unit = np.divide(normals, length[:, None], out=np.zeros_like(normals), where=length[:, None] > 0)
+    return unit, length
+
+
+class MeshEdges(FaceCorners):
     """The undirected edges of a polygon mesh and the faces around them.
 
     ``edges`` (m, 2) int64 with ``edges[:, 0] < edges[:, 1]``, sorted;
@@ -52,21 +104,10 @@ class MeshEdges:
     orientation: one normal must be flipped to compare them)."""
 
     def __init__(self, n, fstart, fvert, arity):
-        m = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
-        if fstart is None:
-            fstart = np.arange(0, arity * m + 1, max(arity, 1), dtype=np.int64)
-        self.n, self.nfaces_total = n, m
-        self.fstart, self.fvert = fstart, fvert.astype(np.int64)
-        size = np.diff(fstart)
-        face = np.repeat(np.arange(m, dtype=np.int64), size)
-        corner = np.arange(len(fvert), dtype=np.int64)
-        nxt = corner + 1
-        last = fstart[1:] - 1
-        nxt[last[size > 0]] = fstart[:-1][size > 0]
-        u, v = self.fvert, self.fvert[nxt]
+        super().__init__(n, fstart, fvert, arity)
+        u, v = self.fvert, self.fvert[self.nxt]
         keep = u != v  # repeated vertices in a face: self-edges are ignored
-        u, v, face = u[keep], v[keep], face[keep]
-        self.face_of_corner = np.repeat(np.arange(m, dtype=np.int64), size)
+        u, v, face = u[keep], v[keep], self.face_of_corner[keep]
         key = np.minimum(u, v) * n + np.maximum(u, v)
         order = np.argsort(key, kind="stable")
         key, u, face = key[order], u[order], face[order]
@@ -80,31 +121,16 @@ class MeshEdges:
         self.same = np.zeros(len(ukey), dtype=bool)
         self.same[two] = u[start[two]] == u[start[two] + 1]
 
-    def face_normals(self, V):
-        """Area vectors of the faces (Newell's method: twice the area times
-        the unit normal for planar polygons)."""
-        fs, fv = self.fstart, self.fvert
-        size = np.diff(fs)
-        corner = np.arange(len(fv))
-        nxt = corner + 1
-        last = fs[1:] - 1
-        nxt[last[size > 0]] = fs[:-1][size > 0]
-        c = np.cross(V[fv], V[fv[nxt]])
-        out = np.zeros((self.nfaces_total, 3))
-        for d in range(3):
-            out[:, d] = np.bincount(self.face_of_corner, weights=c[:, d], minlength=self.nfaces_total)
-        return out
-
     def dihedral_angles(self, normals):
         """The angle in degrees between the unit normals of the two faces of
         each edge (orientation-corrected); NaN for edges without exactly two
         faces or next to a zero-area face."""
-        length = np.linalg.norm(normals, axis=1)
-        unit = np.divide(normals, length[:, None], out=np.zeros_like(normals), where=length[:, None] > 0)
+        unit, length = _unit(normals)
         out = np.full(len(self.edges), np.nan)
         two = np.flatnonzero(self.nfaces == 2)
         f1, f2 = self.f1[two], self.f2[two]
-        cos = np.einsum("ij,ij->i", unit[f1], unit[f2])
+        a, b = unit[f1], unit[f2]
+        cos = a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]  # ps_crease_laplacian's order
         cos[self.same[two]] *= -1.0
         ok = (length[f1] > 0) & (length[f2] > 0)
         out[two[ok]] = np.degrees(np.arccos(np.clip(cos[ok], -1.0, 1.0)))
@@ -115,15 +141,14 @@ def _filtered_normals(topo, V, iterations):
     """Bilateral filtering of the face normals (Zheng et al. 2011): each unit
     normal becomes the normalised sum, over the faces sharing a vertex with
     its face, of their unit normals weighted by area, by a Gaussian of the
-    distance between the face centroids (sigma: the mean edge length) and by
+    distance between the face centroids (sigma: the mean length of the faces'
+    edges) and by
     a Gaussian of the normal difference (sigma 0.35: a 90 degree crease,
     |n_i - n_j|^2 = 2, weighs exp(-8)).  Noise is averaged out, creases stay."""
     import scipy.sparse as sp
 
     m = topo.nfaces_total
-    raw = topo.face_normals(V)
-    area = np.linalg.norm(raw, axis=1)
-    normals = np.divide(raw, area[:, None], out=np.zeros_like(raw), where=area[:, None] > 0)
+    normals, area = _unit(topo.face_normals(V))
     if iterations == 0 or m == 0:
         return normals
     incidence = sp.csr_matrix(
@@ -138,9 +163,7 @@ def _filtered_normals(topo, V, iterations):
     for d in range(3):
         centroid[:, d] = np.bincount(topo.face_of_corner, weights=V[topo.fvert, d], minlength=m)
     centroid /= np.maximum(size, 1)[:, None]
-    e = topo.edges
-    h = float(np.mean(np.linalg.norm(V[e[:, 0]] - V[e[:, 1]], axis=1))) if len(e) else 1.0
-    h = h if h > 0 else 1.0
+    h = topo.mean_edge_length(V)
     gap = np.take(centroid, fi, axis=0) - np.take(centroid, fj, axis=0)
     spatial = area[fj] * np.exp(-(gap**2).sum(axis=1) / (2.0 * h * h))
     # |n_i - n_j|^2 / (2 sigma^2) = (1 - n_i . n_j) / sigma^2 for unit normals
@@ -174,8 +197,9 @@ def _taubin_presmooth(v, faces, steps):
     return x
 
 
-def _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations):
-    """(MeshEdges, is_feature) after checking the arguments."""
+def _check(v, faces, angle, detect_on, presmooth_steps, normal_iterations):
+    """The checked arguments: (angle, presmooth_steps, normal_iterations,
+    (fstart, fvert, arity))."""
     n = v.shape[0]
     angle = valid.positive_number(angle, "angle", allow_zero=True)
     if angle >= 180.0:
@@ -183,14 +207,27 @@ def _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations):
     valid.choice(detect_on, "detect_on", DETECT_ON)
     presmooth_steps = valid.count(presmooth_steps, "presmooth_steps", maximum=10000)
     normal_iterations = valid.count(normal_iterations, "normal_iterations", maximum=10000)
-    fstart, fvert, arity = valid.faces(faces, n)
-    topo = MeshEdges(n, fstart, fvert, arity)
+    return angle, presmooth_steps, normal_iterations, valid.faces(faces, n)
+
+
+def _detection_normals(v, faces, topo, detect_on, presmooth_steps, normal_iterations):
+    """The face normals whose angles decide the feature edges: None for
+    "input" (the builders take the mesh's own), else the filtered normals
+    of the pre-smoothed copy."""
     if detect_on == "input":
-        normals = topo.face_normals(v)
-    else:
-        smooth = _taubin_presmooth(v, faces, presmooth_steps)
-        normals = _filtered_normals(topo, smooth, normal_iterations)
-    dihedral = topo.dihedral_angles(normals)
+        return None
+    smooth = _taubin_presmooth(v, faces, presmooth_steps)
+    return _filtered_normals(topo, smooth, normal_iterations)
+
+
+def _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations):
+    """(MeshEdges, is_feature) after checking the arguments."""
+    angle, steps, iterations, (fstart, fvert, arity) = _check(
+        v, faces, angle, detect_on, presmooth_steps, normal_iterations
+    )
+    topo = MeshEdges(v.shape[0], fstart, fvert, arity)
+    normals = _detection_normals(v, faces, topo, detect_on, steps, iterations)
+    dihedral = topo.dihedral_angles(topo.face_normals(v) if normals is None else normals)
     with np.errstate(invalid="ignore"):
         sharp = dihedral > angle  # NaN (not two faces, zero area) is False
     return topo, sharp | (topo.nfaces != 2)
@@ -208,6 +245,9 @@ def feature_edges(
     return topo.edges.copy(), is_feature
 
 
+BUILDERS = ("c", "numpy")
+
+
 def features_operator(
     vertices,
     faces,
@@ -217,11 +257,21 @@ def features_operator(
     presmooth_steps=2,
     normal_iterations=5,
     fixed=None,
+    builder="c",
 ):
     """The CSR arrays of the crease-aware uniform Laplacian of a polygon
     mesh (the arguments of ``Laplacian.from_mesh_with_features``; the rule
-    is in the module's docstring)."""
+    is in the module's docstring).
+
+    ``builder``: "c" (``ps_crease_laplacian``, csrc/src/creases.c: the
+    edges, angles and rows in C, O(n) counting sorts) or "numpy" (the same
+    rule in numpy, kept as the reference the C builder is tested against:
+    the two give the same arrays bit for bit).  The detection normals of
+    ``detect_on="smoothed"`` are computed in numpy/scipy for both."""
     v = valid.vertices(vertices)
+    valid.choice(builder, "builder", BUILDERS)
+    if builder == "c":
+        return _features_operator_c(v, faces, angle, detect_on, presmooth_steps, normal_iterations, fixed)
     n = v.shape[0]
     topo, is_feature = _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations)
     flags = valid.mask(fixed, n)
@@ -250,4 +300,58 @@ def features_operator(
     )
 
 
-__all__ = ["DETECT_ON", "MeshEdges", "feature_edges", "features_operator"]
+def _features_operator_c(v, faces, angle, detect_on, presmooth_steps, normal_iterations, fixed):
+
+    n = v.shape[0]
+    angle, steps, iterations, (fstart, fvert, arity) = _check(
+        v, faces, angle, detect_on, presmooth_steps, normal_iterations
+    )
+    flags = valid.mask(fixed, n)
+    normals = None
+    if detect_on != "input":
+        topo = FaceCorners(n, fstart, fvert, arity)
+        normals = np.ascontiguousarray(
+            _detection_normals(v, faces, topo, detect_on, steps, iterations), dtype=np.float64
+        )
+    cfaces = ffi.new("ps_faces *")
+    cfaces.nfaces = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
+    cfaces.fstart = ffi.NULL if fstart is None else ptr(fstart)
+    cfaces.arity = arity
+    cfaces.fvert = ptr_or_null(fvert)
+    bound = ffi.new("int64_t *")
+    check(lib.ps_faces_entry_bound(cfaces, bound), "faces")
+    cap = int(bound[0])
+    opt = ffi.new("ps_crease_options *")
+    check(lib.ps_crease_options_init(opt), "crease options")
+    opt.angle = angle
+    vc = np.ascontiguousarray(v, dtype=np.float64)
+    opt.vertices = ptr(vc)
+    opt.normals = ffi.NULL if normals is None else ptr(normals)
+    opt.fixed = ptr(flags)
+    rowptr = np.empty(n + 1, dtype=np.int64)
+    col = np.empty(max(cap, 1), dtype=np.int32)
+    rowscale, diag, mass = np.empty(n), np.empty(n), np.empty(n)
+    bflag = np.empty(n, dtype=np.uint8)
+    kind = np.empty(n, dtype=np.uint8)
+    out = ffi.new("ps_build_output *")
+    out.rowptr, out.col, out.capacity = ptr(rowptr), ptr(col), cap
+    out.rowscale, out.diag, out.mass, out.boundary_flag = ptr(rowscale), ptr(diag), ptr(mass), ptr(bflag)
+    wsize = lib.ps_crease_work_size(n, cfaces.nfaces, cap // 2)
+    work = np.empty(max(int(wsize), 1), dtype=np.uint8)
+    check(lib.ps_crease_laplacian(n, cfaces, opt, ptr(work), wsize, out, ptr(kind)), "crease operator")
+    del work
+    nnz = int(out.nnz)
+    col.resize(max(nnz, 1), refcheck=False)
+    col = col[:nnz]
+    empty = np.diff(rowptr) == 0
+    curve = kind == lib.PS_CREASE_CURVE
+    fixed_rows = (kind == lib.PS_CREASE_CORNER) | (flags.astype(bool) if flags is not None else False)
+    self_adjoint = not (curve.any() or np.any(fixed_rows))
+    mass[empty] = 1.0
+    return CSRArrays(
+        n, rowptr, col, None, rowscale, diag, mass if self_adjoint else None, bflag.astype(bool),
+        "uniform", "features", trusted=True,
+    )  # fmt: skip
+
+
+__all__ = ["BUILDERS", "DETECT_ON", "FaceCorners", "MeshEdges", "feature_edges", "features_operator"]
