@@ -56,12 +56,10 @@ import sys
 import time
 
 import numpy as np
+from _peers import optional, version, vtk_points, vtk_polydata
 
 import pysmooth
 from pysmooth import design as D
-
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from _peers import optional, version, vtk_points, vtk_polydata  # noqa: E402
 
 FEATURE_ANGLE = 45.0
 

@@ -127,6 +127,7 @@ def main():
                 capture_output=True,
                 text=True,
                 check=True,
+                cwd=tmp,  # "-c" puts the working folder first on sys.path: not a checkout
             )
             r = json.loads(out.stdout.strip().splitlines()[-1])
             assert r["finite"]

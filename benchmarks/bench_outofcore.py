@@ -113,7 +113,11 @@ print(json.dumps({"n": len(V), "build": t1 - t, "filter": t2 - t1}))
 
 
 def child(code, *args):
-    r = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True)
+    # run outside any checkout: "-c" puts the working folder first on sys.path,
+    # and the installed pysmooth is the one measured
+    r = subprocess.run(
+        [sys.executable, "-c", code, *args], capture_output=True, text=True, cwd=tempfile.gettempdir()
+    )
     if r.returncode != 0:
         return {"error": r.stderr.strip().splitlines()[-1] if r.stderr.strip() else f"exit {r.returncode}"}
     return json.loads(r.stdout.strip().splitlines()[-1])
@@ -126,7 +130,7 @@ def main():
     ap.add_argument("--dir", default=None, help="where the big files go (default: a temporary folder)")
     ap.add_argument("--meshlab-limit", type=float, default=2e7, help="run MeshLab up to this many vertices")
     args = ap.parse_args()
-    folder = args.dir or tempfile.mkdtemp(prefix="pysmooth-ooc-")
+    folder = os.path.abspath(args.dir or tempfile.mkdtemp(prefix="pysmooth-ooc-"))
     n = int(args.vertices)
     big = os.path.join(folder, f"torus_{n}.ply")
     small = os.path.join(folder, "torus_1000000.ply")

@@ -38,12 +38,10 @@ import sys
 import time
 
 import numpy as np
+from _peers import optional, version
 
 import pysmooth
 from pysmooth import design as D
-
-sys.path.insert(0, __file__.rsplit("/", 1)[0])
-from _peers import optional, version  # noqa: E402
 
 
 # ---------------------------------------------------------------- clouds

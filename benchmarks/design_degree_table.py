@@ -7,14 +7,12 @@ docs/filter_degrees.md and prints it.
 """
 
 import os
-import sys
 import warnings
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
-from pysmooth import design as D  # noqa: E402
-from pysmooth.design.minimax import lowpass, meets  # noqa: E402
+from pysmooth import design as D
+from pysmooth.design.minimax import lowpass, meets
 
 # the paper's filters: k_pb = 0.1; the pass band kept within ripple, the stop
 # band from k_stop on attenuated (kmax = 2, a stochastic W)

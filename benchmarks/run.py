@@ -24,9 +24,10 @@ import traceback
 
 import numpy as np
 
+# The installed pysmooth is measured (pip install . first): the checkout is
+# never put on sys.path.  Python puts this script's folder first, which is
+# how _peers (helpers shared by the benchmarks) is found.
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.dirname(HERE))  # run from a checkout without installing
 
 import _peers  # noqa: E402
 from _peers import NOT_INSTALLED, optional, version  # noqa: E402
@@ -172,7 +173,9 @@ class Meshes:
 
 # ---------------------------------------------------------------- sections
 def section_taubin(ctx):
-    """lambda|mu, 10 steps: pysmooth against pymeshlab, trimesh, Open3D, scipy."""
+    """lambda|mu, 10 steps: pysmooth against pymeshlab, trimesh, Open3D, scipy;
+    every row end to end from numpy (V, F) to smoothed numpy points, each
+    side's own setup included, then the rows that reuse built state."""
     V, F = ctx.meshes.get(ctx.main_mesh)
     n, diag, R = len(V), bbox_diagonal(V), ctx.repeats
     res = {"mesh": ctx.main_mesh, "n": n, "steps": STEPS, "lam": LAM, "mu": MU, "peers": {}}
@@ -180,49 +183,52 @@ def section_taubin(ctx):
     passes = design.degree
 
     log("taubin: pysmooth")
-    rows = {}
-    for rule in ("meshlab", "graph", "inverse_length"):
-        kw = dict(weights="inverse_length") if rule == "inverse_length" else dict(boundary=rule)
+    ours = {}
+    rules = {
+        "meshlab": dict(boundary="meshlab"),
+        "graph": dict(boundary="graph"),
+        "inverse_length": dict(weights="inverse_length"),
+    }
+    for rule, kw in rules.items():
+        t_e2e, Y = timed(lambda: pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, **kw), V, design), R)
         t_build, L = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, **kw), R)
-        t_filt, Y = timed(lambda: pysmooth.filter(L, V, design), R)
-        rows[rule] = dict(
-            build=t_build, filter=t_filt, total=t_build + t_filt, per_pass=t_filt / passes, result=Y
-        )
+        t_filt, _ = timed(lambda: pysmooth.filter(L, V, design), R)
+        ours[rule] = dict(total=t_e2e, build=t_build, filter=t_filt, per_pass=t_filt / passes, result=Y)
     with pysmooth.num_threads(1):  # robust to a loaded machine; pymeshlab is single-threaded
-        t_build, L = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab"), R)
-        t_filt, Y = timed(lambda: pysmooth.filter(L, V, design), R)
-    rows["meshlab_1thread"] = dict(
-        build=t_build, filter=t_filt, total=t_build + t_filt, per_pass=t_filt / passes, result=Y
-    )
-    ours = rows
+        kw = rules["meshlab"]
+        t_e2e, Y = timed(lambda: pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, **kw), V, design), R)
+        L = pysmooth.Laplacian.from_mesh(V, F, **kw)
+        t_filt, _ = timed(lambda: pysmooth.filter(L, V, design), R)
+    ours["meshlab_1thread"] = dict(total=t_e2e, build=None, filter=t_filt, per_pass=t_filt / passes, result=Y)
 
     peers = {}
-    # pymeshlab, on a MeshSet already holding the mesh (MeshLab boundary rule)
     pymeshlab = optional("pymeshlab")
     if pymeshlab is None:
         peers["pymeshlab"] = NOT_INSTALLED
     else:
         log("taubin: pymeshlab")
 
-        def fresh():
+        def loaded():
             ms = pymeshlab.MeshSet()
             ms.add_mesh(pymeshlab.Mesh(V, F))
             return ms
 
-        def run(ms):
+        def taubin_pml(ms):
             ms.apply_coord_taubin_smoothing(lambda_=LAM, mu=MU, stepsmoothnum=STEPS)
             return ms.current_mesh().vertex_matrix()
 
-        t, Y = timed(run, R, setup=fresh)
+        t_e2e, Y = timed(lambda: taubin_pml(loaded()), R)
+        t_filt, _ = timed(taubin_pml, R, setup=loaded)
         peers["pymeshlab"] = dict(
-            total=t,
-            build=None,
-            per_pass=t / passes,
+            total=t_e2e,
+            filter=t_filt,
+            per_pass=t_filt / passes,
             vs="meshlab",
             diff=distance(Y, ours["meshlab"]["result"], diag),
-            call="apply_coord_taubin_smoothing(lambda_=0.5, mu=-0.53, stepsmoothnum=10)",
+            call="MeshSet + add_mesh(Mesh(V, F)) + apply_coord_taubin_smoothing(lambda_=0.5, mu=-0.53, "
+            "stepsmoothnum=10) + vertex_matrix()",
+            reuse_note="mesh already in a MeshSet",
         )
-    # trimesh: one iteration is one pass, nu = -mu
     trimesh = optional("trimesh")
     if trimesh is None:
         peers["trimesh"] = NOT_INSTALLED
@@ -230,140 +236,196 @@ def section_taubin(ctx):
         log("taubin: trimesh")
         import trimesh.smoothing as tsm
 
-        t_build, Lt = timed(
-            lambda: tsm.laplacian_calculation(_peers.trimesh_mesh(trimesh, V, F)), max(1, R // 2)
-        )
-
-        def run_tm(_):
+        def run_tm():  # filter_taubin builds its Laplacian when given none
             m = _peers.trimesh_mesh(trimesh, V, F)
             tsm.filter_taubin(m, lamb=LAM, nu=-MU, iterations=passes)
             return np.asarray(m.vertices)
+
+        Lt = tsm.laplacian_calculation(_peers.trimesh_mesh(trimesh, V, F))
 
         def run_tm_op(m):
             tsm.filter_taubin(m, lamb=LAM, nu=-MU, iterations=passes, laplacian_operator=Lt)
             return np.asarray(m.vertices)
 
-        t_total, Y = timed(run_tm, max(1, R // 2), setup=lambda: None)
+        t_e2e, Y = timed(run_tm, max(1, R // 2))
         t_filt, _ = timed(run_tm_op, R, setup=lambda: _peers.trimesh_mesh(trimesh, V, F))
         peers["trimesh"] = dict(
-            total=t_total,
-            build=t_build,
+            total=t_e2e,
+            filter=t_filt,
             per_pass=t_filt / passes,
             vs="graph",
             diff=distance(Y, ours["graph"]["result"], diag),
-            call=f"filter_taubin(lamb=0.5, nu=0.53, iterations={passes})",
+            call=f"Trimesh(V, F) + filter_taubin(lamb=0.5, nu=0.53, iterations={passes}) + vertices",
+            reuse_note="laplacian_operator given",
         )
-    # Open3D: inverse-distance weights, recomputed from the current positions
     o3d = optional("open3d")
     if o3d is None:
         peers["open3d"] = NOT_INSTALLED
     else:
         log("taubin: open3d")
 
-        def run_o3d(_):
-            m = _peers.open3d_mesh(o3d, V, F)
-            return np.asarray(
-                m.filter_smooth_taubin(number_of_iterations=STEPS, lambda_filter=LAM, mu=MU).vertices
-            )
+        def run_o3d(m=None):
+            m = _peers.open3d_mesh(o3d, V, F) if m is None else m
+            out = m.filter_smooth_taubin(number_of_iterations=STEPS, lambda_filter=LAM, mu=MU)
+            return np.asarray(out.vertices)
 
-        def pre_o3d():
+        def adjacent():
             m = _peers.open3d_mesh(o3d, V, F)
             m.compute_adjacency_list()
             return m
 
-        t_total, Y = timed(run_o3d, R, setup=lambda: None)
-        t_filt, _ = timed(
-            lambda m: m.filter_smooth_taubin(number_of_iterations=STEPS, lambda_filter=LAM, mu=MU),
-            R,
-            setup=pre_o3d,
-        )
+        t_e2e, Y = timed(run_o3d, R)
+        t_filt, _ = timed(run_o3d, R, setup=adjacent)
         peers["open3d"] = dict(
-            total=t_total,
-            build=t_total - t_filt,
+            total=t_e2e,
+            filter=t_filt,
             per_pass=t_filt / passes,
             vs="inverse_length",
             diff=distance(Y, ours["inverse_length"]["result"], diag),
-            call="filter_smooth_taubin(number_of_iterations=10, lambda_filter=0.5, mu=-0.53)",
+            call="TriangleMesh(V, F) + filter_smooth_taubin(number_of_iterations=10, lambda_filter=0.5, "
+            "mu=-0.53) + vertices",
+            reuse_note="adjacency list computed",
         )
-    # plain scipy.sparse
     if optional("scipy.sparse") is None:
         peers["scipy.sparse"] = NOT_INSTALLED
     else:
         log("taubin: scipy.sparse")
-        t_build, W = timed(lambda: _peers.scipy_operator(n, F), R)
-        t_filt, Y = timed(lambda: _peers.scipy_taubin(W, V, design.factors), R)
+        t_e2e, Y = timed(lambda: _peers.scipy_taubin(_peers.scipy_operator(n, F), V, design.factors), R)
+        W = _peers.scipy_operator(n, F)
+        t_filt, _ = timed(lambda: _peers.scipy_taubin(W, V, design.factors), R)
         peers["scipy.sparse"] = dict(
-            total=t_build + t_filt,
-            build=t_build,
+            total=t_e2e,
+            filter=t_filt,
             per_pass=t_filt / passes,
             vs="graph",
             diff=distance(Y, ours["graph"]["result"], diag),
-            call="W = D^-1 A (csr); Y += s (W @ Y - Y) per pass",
+            call="W = D^-1 A (csr) from F; Y += s (W @ Y - Y) per pass",
+            reuse_note="W built",
         )
 
     tab = Table(
-        f"lambda|mu, {STEPS} steps (lam {LAM}, mu {MU}) on {ctx.main_mesh}, {n} vertices, "
-        f"{pysmooth.get_num_threads()} threads; ratio = peer / pysmooth (>1: pysmooth faster)",
-        [
-            "implementation",
-            "end to end",
-            "build",
-            "per pass",
-            "e2e ratio",
-            "pass ratio",
-            "max / RMS diff (bbox)",
-        ],
-        [38, 11, 10, 10, 9, 10, 22],
+        f"lambda|mu, {STEPS} steps (lam {LAM}, mu {MU}, {passes} passes) on {ctx.main_mesh}, {n} vertices, "
+        f"{pysmooth.get_num_threads()} threads; ratio = peer / pysmooth on the comparable operator "
+        "(>1: pysmooth faster)",
+        ["implementation", "time", "per pass", "ratio", "max / RMS diff (bbox)"],
+        [62, 10, 10, 8, 22],
     )
     labels = {
         "meshlab": 'pysmooth boundary="meshlab"',
         "graph": 'pysmooth boundary="graph"',
-        "meshlab_1thread": 'pysmooth boundary="meshlab" 1 thread',
         "inverse_length": 'pysmooth weights="inverse_length"',
+        "meshlab_1thread": 'pysmooth boundary="meshlab", 1 thread',
     }
+    tab.add("END TO END: numpy V, F in -> smoothed numpy points out", "", "", "", "")
     for rule, r in ours.items():
-        tab.add(labels[rule], fmt_t(r["total"]), fmt_t(r["build"]), fmt_t(r["per_pass"]), "", "", "")
+        tab.add(f"  {labels[rule]}", fmt_t(r["total"]), "", "", "")
     for name, p in peers.items():
         if not isinstance(p, dict):
-            tab.add(name, p, "", "", "", "", "")
+            tab.add(f"  {name}", p, "", "", "")
             continue
-        ref = ours[p["vs"]]
-        p["ratio_total"] = p["total"] / ref["total"]
-        p["ratio_pass"] = p["per_pass"] / ref["per_pass"]
+        p["ratio_total"] = p["total"] / ours[p["vs"]]["total"]
+        tab.add(f"  {name} (vs {p['vs']})", fmt_t(p["total"]), "", fmt_x(p["ratio_total"]), fmt_d(p["diff"]))
+        if name == "pymeshlab":
+            p["ratio_total_1thread"] = p["total"] / ours["meshlab_1thread"]["total"]
+            tab.add("  pymeshlab (vs meshlab, 1 thread)", "", "", fmt_x(p["ratio_total_1thread"]), "")
+    tab.add("REUSES BUILT OPERATOR (pysmooth: Laplacian built; peers: as noted)", "", "", "", "")
+    for rule, r in ours.items():
+        tab.add(f"  {labels[rule]}", fmt_t(r["filter"]), fmt_t(r["per_pass"]), "", "")
+    for name, p in peers.items():
+        if not isinstance(p, dict):
+            continue
+        p["ratio_pass"] = p["per_pass"] / ours[p["vs"]]["per_pass"]
         tab.add(
-            f"{name} (vs {p['vs']})",
-            fmt_t(p["total"]),
-            fmt_t(p["build"]),
+            f"  {name} ({p['reuse_note']}; vs {p['vs']})",
+            fmt_t(p["filter"]),
             fmt_t(p["per_pass"]),
-            fmt_x(p["ratio_total"]),
             fmt_x(p["ratio_pass"]),
-            fmt_d(p["diff"]),
+            "",
         )
         if name == "pymeshlab":
-            one = ours["meshlab_1thread"]
-            p["ratio_total_1thread"] = p["total"] / one["total"]
-            p["ratio_pass_1thread"] = p["per_pass"] / one["per_pass"]
+            p["ratio_pass_1thread"] = p["per_pass"] / ours["meshlab_1thread"]["per_pass"]
             tab.add(
-                "pymeshlab (vs meshlab 1 thread)",
+                "  pymeshlab (mesh already in a MeshSet; vs 1 thread)",
                 "",
                 "",
-                "",
-                fmt_x(p["ratio_total_1thread"]),
                 fmt_x(p["ratio_pass_1thread"]),
                 "",
             )
     tab.show()
     print(
-        "  end to end: pysmooth = operator build + filter from numpy arrays; pymeshlab = the filter "
-        "call on a MeshSet already holding the mesh.\n  Open3D's weights are inverse edge lengths "
-        "recomputed from the moving vertices (nonlinear); its diff is against pysmooth's fixed "
-        "inverse-length operator."
+        "  end to end: pysmooth = Laplacian.from_mesh + filter; pymeshlab = MeshSet + Mesh(V, F) + its filter + "
+        "vertex_matrix(); trimesh, Open3D = their mesh from numpy + filter + vertices.\n  Open3D's weights "
+        "are inverse edge lengths recomputed from the moving vertices (nonlinear); its diff is against "
+        "pysmooth's fixed inverse-length operator."
     )
     for r in ours.values():
         r.pop("result")
     res["pysmooth"] = ours
     res["peers"] = peers
+    res["meshlab_filter"] = meshlab_filter_rows(ctx, V, F, design)
     return res
+
+
+def meshlab_filter_rows(ctx, V, F, design):
+    """pysmooth's pymeshlab filter against MeshLab's own Taubin, both on a
+    MeshSet holding the mesh, everything the call does included: new layer
+    (pysmooth's filter / generate_copy_of_current_mesh + Taubin) and in
+    place (inplace=True / Taubin on the layer)."""
+    pymeshlab = optional("pymeshlab")
+    if pymeshlab is None:
+        print("\n  pymeshlab filter: pymeshlab not installed")
+        return NOT_INSTALLED
+    from pysmooth import meshlab as psm
+
+    log("taubin: the pymeshlab filter")
+    n, R = len(V), ctx.repeats
+
+    def loaded():
+        ms = pymeshlab.MeshSet()
+        ms.add_mesh(pymeshlab.Mesh(V, F))
+        return ms
+
+    def ours(inplace):
+        def run(ms):
+            psm.apply_coord_lambda_mu_smoothing(ms, lam=LAM, mu=MU, stepsmoothnum=STEPS, inplace=inplace)
+            return ms
+
+        return run
+
+    def theirs(inplace):
+        def run(ms):
+            if not inplace:
+                ms.generate_copy_of_current_mesh()
+            ms.apply_coord_taubin_smoothing(lambda_=LAM, mu=MU, stepsmoothnum=STEPS)
+            return ms
+
+        return run
+
+    rows = {}
+    tab = Table(
+        f"pymeshlab filters on a MeshSet holding {ctx.main_mesh} ({n} vertices), {STEPS} lambda|mu steps, "
+        "everything included (operator, read, write-back, normals, layer copy); ratio = MeshLab / pysmooth",
+        ["call", "time", "ratio", "max diff (bbox)"],
+        [78, 10, 8, 15],
+    )
+    diag = bbox_diagonal(V)
+    for inplace in (False, True):
+        t_o, ms_o = timed(ours(inplace), R, setup=loaded)
+        t_t, ms_t = timed(theirs(inplace), R, setup=loaded)
+        d = distance(ms_o.current_mesh().vertex_matrix(), ms_t.current_mesh().vertex_matrix(), diag)[0]
+        key = "inplace" if inplace else "new_layer"
+        rows[key] = dict(pysmooth=t_o, meshlab=t_t, ratio=t_t / t_o, max_diff=d)
+        what = "inplace=True" if inplace else "new layer"
+        tab.add(f"psm.apply_coord_lambda_mu_smoothing(ms, stepsmoothnum={STEPS}, {what})", fmt_t(t_o), "", "")
+        mine = "" if inplace else "generate_copy_of_current_mesh + "
+        tab.add(
+            f"ms.{mine}apply_coord_taubin_smoothing(stepsmoothnum={STEPS})",
+            fmt_t(t_t),
+            fmt_x(t_t / t_o),
+            f"{d:.1e}",
+        )
+    tab.show()
+    return rows
 
 
 def _vtk_threads(vtk, n):
@@ -427,69 +489,128 @@ def section_vtk(ctx):
 
     # VTK with boundary smoothing off fixes boundary vertices: pysmooth boundary="fixed"
     L = pysmooth.Laplacian.from_mesh(V, F, boundary="fixed")
-    log("vtk: building polydata")
-    t_pd, pd = timed(lambda: _peers.vtk_polydata(vtk, V, F), 1, warmup=0)
-    res["vtk_polydata_from_numpy"] = t_pd
+    pd = _peers.vtk_polydata(vtk, V, F)
+    res["vtk_polydata_from_numpy"] = timed(lambda: _peers.vtk_polydata(vtk, V, F), R)[0]
     tab = Table(
         f"windowed sinc, degree {VTK_DEGREE}, on {ctx.main_mesh} ({n} vertices; boundary vertices "
-        f"fixed); ratio = VTK / pysmooth",
+        f"fixed); ratio = VTK / pysmooth (>1: pysmooth faster)",
         ["implementation", "threads", "time", "ratio", "max / RMS diff to VTK (bbox)"],
-        [50, 7, 10, 8, 28],
+        [66, 7, 10, 8, 28],
     )
+
+    def vtk_e2e():
+        f = _peers.vtk_windowed_sinc(
+            vtk, _peers.vtk_polydata(vtk, V, F), degree=VTK_DEGREE, pass_band=VTK_PASS_BAND
+        )
+        f.Update()
+        return _peers.vtk_points(f)
+
+    def vtk_reuse():
+        f = _peers.vtk_windowed_sinc(vtk, pd, degree=VTK_DEGREE, pass_band=VTK_PASS_BAND)
+        f.Update()
+        return _peers.vtk_points(f)
+
     runs = {}
+    e2e_rows, reuse_rows = [], []
     for nt in (1, 2):
         log(f"vtk: {nt} thread(s)")
         got = _vtk_threads(vtk, nt)
-
-        def run_vtk():
-            f = _peers.vtk_windowed_sinc(vtk, pd, degree=VTK_DEGREE, pass_band=VTK_PASS_BAND)
-            f.Update()
-            return f
-
-        t_v, f = timed(run_vtk, R)
-        Yv = _peers.vtk_points(f)
-        del f
-        runs[f"vtk_{nt}"] = dict(time=t_v, threads_reported=got)
-        tab.add("VTK vtkWindowedSincPolyDataFilter", str(nt), fmt_t(t_v), "", "")
+        t_v, Yv = timed(vtk_e2e, R)
+        t_vr, _ = timed(vtk_reuse, R)
+        runs[f"vtk_{nt}"] = dict(time=t_v, time_polydata_built=t_vr, threads_reported=got)
+        e2e_rows.append(("VTK: vtkPolyData from V, F + filter Update + points", str(nt), fmt_t(t_v), "", ""))
+        reuse_rows.append(
+            ("VTK: polydata built (Update still builds its links)", str(nt), fmt_t(t_vr), "", "")
+        )
         for name, d in designs.items():
             with pysmooth.num_threads(nt):
-                t_p, Yp = timed(lambda: pysmooth.filter(L, V, d), R)
+                t_p, Yp = timed(
+                    lambda: pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, boundary="fixed"), V, d), R
+                )
+                t_pr, _ = timed(lambda: pysmooth.filter(L, V, d), R)
             dm = distance(Yp, Yv, diag)
-            runs[f"pysmooth {name} {nt}"] = dict(time=t_p, ratio=t_v / t_p, diff=dm, degree=d.degree)
-            tab.add(f"pysmooth {name}", str(nt), fmt_t(t_p), fmt_x(t_v / t_p), fmt_d(dm))
+            runs[f"pysmooth {name} {nt}"] = dict(
+                time=t_p,
+                ratio=t_v / t_p,
+                time_operator_built=t_pr,
+                ratio_operator_built=t_vr / t_pr,
+                diff=dm,
+                degree=d.degree,
+            )
+            e2e_rows.append(
+                (f"pysmooth {name}: from_mesh + filter", str(nt), fmt_t(t_p), fmt_x(t_v / t_p), fmt_d(dm))
+            )
+            reuse_rows.append(
+                (f"pysmooth {name}: reuses built operator", str(nt), fmt_t(t_pr), fmt_x(t_vr / t_pr), "")
+            )
     _vtk_threads(vtk, 2)
 
     pygsp = optional("pygsp")
     if pygsp is None:
         runs["pygsp"] = NOT_INSTALLED
-        tab.add("PyGSP", "", NOT_INSTALLED, "", "")
+        e2e_rows.append(("PyGSP", "", NOT_INSTALLED, "", ""))
     else:
         log("vtk: PyGSP (Graph build, then Chebyshev filtering)")
         # same filter on the same graph: uniform K = D^-1/2 Lsym D^1/2, so
         # f(K) x = D^-1/2 f(Lsym) D^1/2 x with PyGSP's normalized Laplacian
+
+        def graph():
+            A = _peers.adjacency(n, F)
+            sq = np.sqrt(np.asarray(A.sum(axis=1)).ravel())
+            G = pygsp.graphs.Graph(A, lap_type="normalized")
+            G._lmax = 2.0  # the exact bound of a normalized Laplacian; no estimate needed
+            return G, sq
+
+        def gsp_filter(G, sq):
+            filt = pygsp.filters.Filter(G, lambda x: mirror.response(x))
+            Y = filt.filter(V * sq[:, None], method="chebyshev", order=VTK_DEGREE)
+            return np.asarray(Y).reshape(n, 3) / sq[:, None]
+
+        t_g, Yg = timed(lambda: gsp_filter(*graph()), max(1, R // 2), warmup=0)
+        G, sq = graph()
+        t_gr, _ = timed(lambda: gsp_filter(G, sq), max(1, R // 2))
         Lg = pysmooth.Laplacian.from_mesh(V, F)
-        A = _peers.adjacency(n, F)
-        sq = np.sqrt(np.asarray(A.sum(axis=1)).ravel())
-        t_g, G = timed(lambda: pygsp.graphs.Graph(A, lap_type="normalized"), 1, warmup=0)
-        G._lmax = 2.0  # the exact bound of a normalized Laplacian; no estimate needed
-        filt = pygsp.filters.Filter(G, lambda x: mirror.response(x))
-        t_f, Yg = timed(
-            lambda: filt.filter(V * sq[:, None], method="chebyshev", order=VTK_DEGREE), max(1, R // 2)
-        )
-        Yg = np.asarray(Yg).reshape(n, 3) / sq[:, None]
-        t_p, Yp = timed(lambda: pysmooth.filter(Lg, V, mirror), R)
+        t_p, Yp = timed(lambda: pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F), V, mirror), R)
+        t_pr, _ = timed(lambda: pysmooth.filter(Lg, V, mirror), R)
         dm = distance(Yg, Yp, diag)
-        runs["pygsp"] = dict(graph_build=t_g, time=t_f, pysmooth=t_p, ratio=t_f / t_p, diff=dm)
-        tab.add(
-            f"PyGSP chebyshev order {VTK_DEGREE} (graph build {fmt_t(t_g)})", "default", fmt_t(t_f), "", ""
+        runs["pygsp"] = dict(
+            time=t_g,
+            time_graph_built=t_gr,
+            pysmooth=t_p,
+            pysmooth_operator_built=t_pr,
+            ratio=t_g / t_p,
+            ratio_operator_built=t_gr / t_pr,
+            diff=dm,
         )
-        tab.add(
-            "pysmooth mirror, boundary=graph",
-            str(pysmooth.get_num_threads()),
-            fmt_t(t_p),
-            fmt_x(t_f / t_p),
-            fmt_d(dm) + " (to PyGSP)",
+        thr = str(pysmooth.get_num_threads())
+        e2e_rows.append(
+            (f"PyGSP: adjacency + Graph + chebyshev order {VTK_DEGREE}", "default", fmt_t(t_g), "", "")
         )
+        e2e_rows.append(
+            (
+                "pysmooth mirror, boundary=graph: from_mesh + filter",
+                thr,
+                fmt_t(t_p),
+                fmt_x(t_g / t_p),
+                fmt_d(dm) + " (to PyGSP)",
+            )
+        )
+        reuse_rows.append(("PyGSP: Graph built", "default", fmt_t(t_gr), "", ""))
+        reuse_rows.append(
+            (
+                "pysmooth mirror, boundary=graph: reuses built operator",
+                thr,
+                fmt_t(t_pr),
+                fmt_x(t_gr / t_pr),
+                "",
+            )
+        )
+    tab.add("END TO END: numpy V, F in -> smoothed numpy points out", "", "", "", "")
+    for r in e2e_rows:
+        tab.add("  " + r[0], *r[1:])
+    tab.add("REUSES BUILT OPERATOR / POLYDATA", "", "", "", "")
+    for r in reuse_rows:
+        tab.add("  " + r[0], *r[1:])
     tab.show()
     print(
         "  mirror: pysmooth.design.chebyshev(Nuttall-windowed sinc coefficients, kmax=4), the polynomial "
@@ -562,9 +683,21 @@ def section_fft(ctx):
     res = {"fft": [], "spline": []}
     tab = Table(
         "FFT (complex, float64): median time; ratio = pysmooth / peer (<1: pysmooth faster); "
-        "pyfftw 1 thread, FFTW_MEASURE (powers of 2) / FFTW_ESTIMATE (others), planning apart",
-        ["n", "pysmooth", "numpy.fft", "scipy.fft", "pyfftw", "plan", "/numpy", "/scipy", "/pyfftw"],
-        [9, 10, 10, 10, 10, 10, 7, 7, 8],
+        "pyfftw 1 thread, FFTW_MEASURE (powers of 2) / FFTW_ESTIMATE (others); 'pyfftw' reuses a built plan, "
+        "'/pyfftw+plan' counts the planning once (a single call)",
+        [
+            "n",
+            "pysmooth",
+            "numpy.fft",
+            "scipy.fft",
+            "pyfftw",
+            "plan",
+            "/numpy",
+            "/scipy",
+            "/pyfftw",
+            "/pyfftw+plan",
+        ],
+        [9, 10, 10, 10, 10, 10, 7, 7, 8, 12],
     )
     for n in sizes:
         log(f"fft: n = {n}")
@@ -598,6 +731,9 @@ def section_fft(ctx):
             ratio("numpy"),
             ratio("scipy"),
             ratio("pyfftw"),
+            fmt_x(row["pysmooth"] / (row["pyfftw"] + row["pyfftw_plan"]))
+            if isinstance(row["pyfftw"], float)
+            else "-",
         )
     tab.show()
 
@@ -738,15 +874,12 @@ def peak_memory(V, F):
         np.save(pf, F)
         out = {}
         for mode in ("load", "smooth"):
-            r = subprocess.run(
+            r = subprocess.run(  # in tmp: "-c" puts the working folder first on sys.path
                 [sys.executable, "-c", MEM_CHILD, pv, pf, mode],
                 capture_output=True,
                 text=True,
                 check=True,
-                env=dict(
-                    os.environ,
-                    PYTHONPATH=os.pathsep.join([os.path.dirname(HERE), os.environ.get("PYTHONPATH", "")]),
-                ),
+                cwd=tmp,
             )
             out[mode] = int(r.stdout.split()[-1]) * 1024  # VmHWM is in kB
     return out["smooth"] - out["load"], out
@@ -760,8 +893,8 @@ def section_scaling(ctx):
     tab = Table(
         f"scaling: lambda|mu {STEPS} steps, uniform weights, {pysmooth.get_num_threads()} threads; "
         "ns per vertex (per pass for the filter)",
-        ["mesh", "vertices", "build", "ns/vert", "filter", "ns/vert/pass", "x bound/pass"],
-        [11, 9, 10, 8, 10, 12, 12],
+        ["mesh", "vertices", "build", "ns/vert", "filter", "ns/vert/pass", "x bound/pass", "of copy bw"],
+        [11, 9, 10, 8, 10, 12, 12, 10],
     )
     for name in names:
         V, F = ctx.meshes.get(name)
@@ -791,10 +924,15 @@ def section_scaling(ctx):
             fmt_t(tf),
             f"{per_pass / n * 1e9:.2f}",
             f"{per_pass / bound:.2f}",
+            f"{bound / per_pass:.0%}",
         )
         if name == "bunny4M":
             ctx.meshes.drop(name)
     tab.show()
+    print(
+        "  of copy bw: the fraction of the measured copy bandwidth one pass reaches, counting only its "
+        "minimal traffic 8(n+1) + 4 nnz + 48 n bytes (= bound / time per pass)"
+    )
     pv = [r["per_vertex_pass_ns"] for r in res["rows"]]
     if len(pv) > 1:
         print(f"  filter time per vertex and pass: max / min = {max(pv) / min(pv):.2f} over the meshes")
