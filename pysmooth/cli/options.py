@@ -181,6 +181,27 @@ def say(args, text):
         print(text, file=sys.stderr)
 
 
+def add_encoding_options(p):
+    """--ascii / --binary: the encoding of a PLY, STL, VTK, VTU or MSH
+    output (default: the input's; docs/files.md, "What an output keeps")."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument(
+        "--ascii",
+        dest="encoding",
+        action="store_const",
+        const="ascii",
+        default=None,
+        help="write a text PLY, STL, VTK, VTU or MSH (default: as the input; binary if it has no choice)",
+    )
+    g.add_argument(
+        "--binary",
+        dest="encoding",
+        action="store_const",
+        const="binary",
+        help="write a binary PLY, STL, VTK, VTU or MSH",
+    )
+
+
 def add_design_options(p, *, default_filter="taubin"):
     g = p.add_argument_group("filter design")
     g.add_argument(
