@@ -1,8 +1,12 @@
-"""Mesh files and output files, shared by the command line, the demo and
-the reports: pymeshlab's sample meshes, loading meshes as numpy arrays
-(every file checked by ``pysmooth.filecheck`` before pymeshlab reads it),
-and writing outputs atomically (a target is complete or untouched; what an
-interrupted or killed write can leave is in docs/files.md)."""
+"""Atomic output files: a target is complete or untouched.
+
+``write_atomic`` writes a temporary file beside the target and renames it;
+``write_into_folder`` lets a writer (pymeshlab's, meshio's) write into a
+temporary folder beside the target, so side files such as an OBJ's .mtl keep
+their names, and renames what it wrote into place, the main file last.  The
+temporaries' names, what an interrupt or a SIGKILL can leave and when the
+next write removes it: docs/files.md, "Atomic writes".
+"""
 
 import contextlib
 import os
@@ -11,8 +15,7 @@ import signal
 import threading
 import time
 
-from ._core.optional import require
-from .filecheck import MeshFileError, check_file_name, check_mesh_file, printable_name
+from ..filecheck import MeshFileError, check_file_name, printable_name
 
 # temporaries of the atomic writers: .pysmooth-<pid>-<host>-<8 hex>[.ext],
 # a file or a folder beside the target
@@ -25,75 +28,6 @@ STALE_AGE = 3600.0
 # receiving many outputs is looked at again only after a while
 _SWEPT: dict = {}
 _SWEEP_EVERY = 600.0
-
-
-def sample_mesh_path(name="bunny.obj"):
-    """Path of a mesh shipped with pymeshlab (tests/sample_meshes)."""
-    pymeshlab = require("pymeshlab", "meshlab")
-
-    path = os.path.join(os.path.dirname(pymeshlab.__file__), "tests", "sample_meshes", name)
-    if not os.path.exists(path):
-        raise FileNotFoundError(f"pymeshlab's sample mesh {name!r} is not installed ({path})")
-    return path
-
-
-def load_mesh(path):
-    """(MeshSet, vertices (n, 3), faces (m, 3)) of a mesh file pymeshlab reads
-    (errors as ``load_meshset``)."""
-    ms = load_meshset(path)
-    m = ms.current_mesh()
-    return ms, m.vertex_matrix().copy(), m.face_matrix().copy()
-
-
-# formats pymeshlab writes (checked before any work is done, so a bad output
-# name fails fast)
-SAVE_FORMATS = (
-    "ply",
-    "obj",
-    "off",
-    "stl",
-    "wrl",
-    "x3d",
-    "dae",
-    "dxf",
-    "gltf",
-    "glb",
-    "e57",
-    "ctm",
-    "u3d",
-    "idtf",
-    "xyz",
-    "pts",
-    "vmi",
-    "nxs",
-    "nxz",
-)
-
-
-def check_output_path(path, *, inputs=(), force=False, formats=SAVE_FORMATS):
-    """Check that ``path`` can be written before doing the work: a known
-    extension, an existing directory, and not one of ``inputs`` (unless
-    ``force``).  Returns the absolute path."""
-    if not path:
-        raise ValueError("no output path given")
-    _check_output_name(path)
-    full = os.path.abspath(path)
-    ext = os.path.splitext(full)[1].lower().lstrip(".")
-    if formats is not None and ext not in formats:
-        raise ValueError(
-            f"cannot write {path}: unknown mesh format {('.' + ext) if ext else '(no extension)'}"
-            f"; use one of .{', .'.join(formats[:6])}, ..."
-        )
-    parent = os.path.dirname(full)
-    if not os.path.isdir(parent):
-        raise OSError(f"cannot write {path}: directory {parent} does not exist")
-    if os.path.isdir(full):
-        raise OSError(f"cannot write {path}: it is a directory")
-    if os.path.exists(full) and not force:
-        for src in inputs:
-            if src and os.path.exists(src) and os.path.samefile(src, full):
-                raise ValueError(f"refusing to overwrite the input file {path}; use --force")
-    return full
 
 
 def _replace_from(tmpdir, target_dir, main_name):
@@ -217,20 +151,19 @@ def remove_stale_temporaries(parent, *, age=STALE_AGE, now=None):
     return removed
 
 
-def save_mesh_atomic(ms, path, **save_kw):
-    """Save the current mesh of ``ms`` to ``path`` atomically: it is written
-    in a temporary folder beside the target (so side files such as an
-    OBJ's .mtl keep their names), then renamed into place, main file last.
-    A failure or an interrupt (any exception, KeyboardInterrupt and
-    SystemExit included) leaves no partial file at ``path`` and removes
-    the folder."""
+def write_into_folder(path, write):
+    """Call ``write(temporary_path)`` to write ``path`` atomically: the
+    writer writes into a temporary folder beside the target (same name, so
+    side files such as an OBJ's .mtl keep theirs), then every file it wrote
+    is renamed into place, the main file last.  A failure or an interrupt
+    (any exception, KeyboardInterrupt and SystemExit included) leaves no
+    partial file at ``path`` and removes the folder.  An ``OSError`` of the
+    folder's creation is re-raised as one line naming ``path``."""
     import shutil
-
-    pymeshlab = require("pymeshlab", "meshlab")
 
     full = os.path.abspath(path)
     parent, name = os.path.split(full)
-    _check_output_name(path)
+    check_output_name(path)
     if _sweep_due(parent):
         remove_stale_temporaries(parent)
     tmpdir = temporary_name(parent)
@@ -239,10 +172,7 @@ def save_mesh_atomic(ms, path, **save_kw):
             os.mkdir(tmpdir, 0o700)
         except OSError as exc:
             raise OSError(f"cannot write {printable_name(path)}: {exc.strerror or exc}") from exc
-        try:
-            ms.save_current_mesh(os.path.join(tmpdir, name), **save_kw)
-        except pymeshlab.PyMeshLabException as exc:
-            raise OSError(f"cannot write {printable_name(path)}: {one_line(exc)}") from exc
+        write(os.path.join(tmpdir, name))
         with signals_deferred():
             _replace_from(tmpdir, parent, name)
     finally:
@@ -298,55 +228,10 @@ def one_line(exc):
     return text or type(exc).__name__
 
 
-def _check_output_name(path):
+def check_output_name(path):
+    """Refuse an output name pymeshlab cannot take (not UTF-8, a NUL byte)
+    with a one-line ValueError."""
     try:
         check_file_name(path)
     except MeshFileError as exc:
         raise ValueError(f"cannot write {printable_name(path)}: {exc.detail}") from None
-
-
-def load_meshset(path):
-    """A MeshSet with the mesh at ``path`` loaded, or a one-line
-    FileNotFoundError / OSError / ValueError saying why not.  This is the
-    one way pysmooth reads a mesh file: the file is checked first
-    (``pysmooth.filecheck``), because pymeshlab's importers crash the
-    process on files whose counts or indices lie (docs/files.md)."""
-    pymeshlab = require("pymeshlab", "meshlab")
-
-    path = os.fsdecode(os.fspath(path))
-    name = printable_name(path)
-    if not os.path.exists(path):
-        raise FileNotFoundError(f"no such mesh file: {name}")
-    if not os.path.isfile(path):
-        raise ValueError(f"not a mesh file: {name}")
-    try:
-        check_mesh_file(path)
-    except MeshFileError as exc:
-        raise ValueError(f"cannot read mesh {name}: {exc.detail}") from None
-    except OSError as exc:
-        raise OSError(f"cannot read mesh {name}: {exc.strerror or exc}") from None
-    ms = pymeshlab.MeshSet()
-    try:
-        ms.load_new_mesh(os.path.abspath(path))
-    except pymeshlab.PyMeshLabException as exc:
-        raise ValueError(f"cannot read mesh {name}: {one_line(exc)}") from exc
-    if ms.current_mesh().vertex_number() == 0:
-        raise ValueError(f"cannot read mesh {name}: it has no vertices")
-    return ms
-
-
-def save_mesh_like(ms, V, out, *, force=False, source=None):
-    """Write the faces of the current mesh of ``ms`` with vertices V to
-    ``out``, atomically (``save_mesh_atomic``); refuses to overwrite
-    ``source`` (the input) unless ``force``."""
-    import numpy as np
-
-    pymeshlab = require("pymeshlab", "meshlab")
-
-    if source is not None and os.path.exists(out) and os.path.samefile(out, source) and not force:
-        raise ValueError(f"refusing to overwrite the input {source} (use --force)")
-    m = ms.current_mesh()
-    new = pymeshlab.Mesh(vertex_matrix=np.ascontiguousarray(V, dtype=np.float64), face_matrix=m.face_matrix())
-    ms2 = pymeshlab.MeshSet()
-    ms2.add_mesh(new)
-    save_mesh_atomic(ms2, out)
