@@ -73,23 +73,29 @@ def main(argv=None):
     print(f"mesh: bunny{'' if args.quick else ' subdivided'}, {n} vertices, {len(F)} faces")
 
     lam, mu, steps = 0.5, -0.53, 10
-    # -- pymeshlab Taubin, on a MeshSet that already holds the mesh
+    # -- pymeshlab Taubin: end to end from the numpy arrays (MeshSet, Mesh,
+    # filter, vertex_matrix), and the filter call alone on a MeshSet that
+    # already holds the mesh
     import pymeshlab
 
-    first = []
+    whole, call = [], []
 
     def meshlab():
+        t0 = time.perf_counter()
         ms2 = pymeshlab.MeshSet()
         ms2.add_mesh(pymeshlab.Mesh(V, F))
-        t0 = time.perf_counter()
+        t1 = time.perf_counter()
         ms2.apply_coord_taubin_smoothing(lambda_=lam, mu=mu, stepsmoothnum=steps)
-        first.append(time.perf_counter() - t0)
-        return ms2.current_mesh().vertex_matrix()
+        t2 = time.perf_counter()
+        out = ms2.current_mesh().vertex_matrix()
+        whole.append(time.perf_counter() - t0)
+        call.append(t2 - t1)
+        return out
 
     want = meshlab()
     for _ in range(repeats - 1):
         meshlab()
-    t_meshlab = statistics.median(first)
+    t_meshlab_e2e, t_meshlab = statistics.median(whole), statistics.median(call)
 
     # -- pysmooth, end to end from the same numpy arrays
     d = pysmooth.taubin(lam=lam, mu=mu, steps=steps)
@@ -102,12 +108,17 @@ def main(argv=None):
 
     print()
     print(f"lambda|mu, {steps} steps (lam={lam}, mu={mu}), MeshLab boundary rule")
-    print(f"  {'pymeshlab apply_coord_taubin_smoothing':44s} {t_meshlab:8.3f} s")
+    print("  end to end, numpy V, F in -> smoothed numpy points out:")
+    print(f"  {'  pymeshlab MeshSet + Mesh + Taubin + vertex_matrix':52s} {t_meshlab_e2e:8.3f} s")
     print(
-        f"  {'pysmooth end to end (build + filter)':44s} {t_total:8.3f} s   {t_meshlab / t_total:6.1f}x faster"
+        f"  {'  pysmooth Laplacian.from_mesh + filter':52s} {t_total:8.3f} s   "
+        f"{t_meshlab_e2e / t_total:6.1f}x faster"
     )
-    print(f"  {'  operator build':44s} {t_build:8.3f} s")
-    print(f"  {'  filter, per lambda or mu pass':44s} {t_filter / d.degree * 1e3:8.2f} ms")
+    print(f"  {'  (pysmooth operator build)':52s} {t_build:8.3f} s")
+    print("  reuses built state (pymeshlab: mesh already in a MeshSet; pysmooth: built operator):")
+    print(f"  {'  pymeshlab apply_coord_taubin_smoothing':52s} {t_meshlab:8.3f} s")
+    print(f"  {'  pysmooth filter':52s} {t_filter:8.3f} s   {t_meshlab / t_filter:6.1f}x faster")
+    print(f"  {'  pysmooth filter, per lambda or mu pass':52s} {t_filter / d.degree * 1e3:8.2f} ms")
     print(f"  max difference to pymeshlab: {err:.1e} of the bbox diagonal")
 
     # -- one Chebyshev degree on (n, 3) float64 against the bandwidth bound
