@@ -35,10 +35,11 @@ def smooth_one(args, source, target):
 def run(args):
     """``pysmooth batch``."""
     from .._core.optional import require
+    from ..files import check_output_dir, output_encoding
 
     if not args.inputs:
         raise ValueError("batch needs at least one input file")
-    os.makedirs(args.out, exist_ok=True)
+    check_output_dir(args.out, parents=True)  # made if missing; writable, before any work
     targets = {}
     for source in args.inputs:
         target = os.path.join(args.out, os.path.basename(source))
@@ -46,6 +47,7 @@ def run(args):
             raise ValueError(f"two inputs would both write {target}; give them different names")
         if os.path.exists(target) and os.path.samefile(target, source):
             raise ValueError(f"{source} would be overwritten by its own output; choose another --out")
+        output_encoding(target, None, getattr(args, "encoding", None))  # --ascii / --binary fit the output
         targets[source] = target
     distributed = require("distributed", "dask")
     if args.scheduler:

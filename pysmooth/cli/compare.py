@@ -7,8 +7,10 @@ import sys
 
 def run(args):
     """``pysmooth compare``: the report against MeshLab's smoothing filters."""
+    from ..files import check_output_dir
     from ..report import compare, text_table
 
+    check_output_dir(args.out, create=False)  # before the work; the report makes it
     quiet = getattr(args, "quiet", False)
 
     def log(s):

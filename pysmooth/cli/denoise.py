@@ -3,13 +3,13 @@ file's coordinates."""
 
 import os
 
-from .options import FEATURES_HELP, Stages, feature_angle
+from .options import FEATURES_HELP, Stages, add_encoding_options, feature_angle
 
 
 def run(args):
     """``pysmooth denoise``."""
+    from .. import files
     from ..analysis import bbox_diagonal, denoise
-    from ..files import check_output_path, load_mesh, save_mesh_like
     from ..operator import Laplacian
 
     if args.noise is not None and args.noise < 0:
@@ -18,19 +18,43 @@ def run(args):
         raise ValueError(f"--features is the uniform crease rule: use --weights uniform, not {args.weights}")
     if os.path.exists(args.output) and os.path.samefile(args.output, args.mesh) and not args.force:
         raise ValueError(f"refusing to overwrite the input {args.mesh} (use --force)")
-    check_output_path(args.output, inputs=[args.mesh], force=args.force)  # before any work
+    out = files.check_output_path(args.output, inputs=[args.mesh], force=args.force)  # before any work
+    encoding = files.output_encoding(out, args.mesh, args.encoding)
     with Stages(args, "denoise", ("load", "build", "denoise", "save")) as stages:
         with stages.stage("load"):
-            ms, V, F = load_mesh(args.mesh)
+            source = files.read_meshio(args.mesh) if files.reads_with_meshio(args.mesh) else None
+            volume = source is not None and files.mesh_kind(source, args.mesh) == "volume"
+            if volume:
+                _check_volume(args, out)
+                V = files.coordinates(source)
+            elif source is not None:
+                V, F = files.surface_arrays(source)
+                ms = files.meshset_from_arrays(V, F)
+            else:
+                ms, V, F = files.load_mesh(args.mesh)
         with stages.stage("build"):
-            L = Laplacian.from_mesh(V, F, weights=args.weights, features=args.features)
+            if volume:
+                L = Laplacian.from_cells(V, files.volume_cells(source), weights=args.weights)
+            else:
+                L = Laplacian.from_mesh(V, F, weights=args.weights, features=args.features)
         noise = None
         if args.noise is not None:
             noise = args.noise * bbox_diagonal(V) if args.relative else args.noise
         with stages.stage("denoise"):
             Y, sigma = denoise(L, V, noise=noise)
         with stages.stage("save"):
-            save_mesh_like(ms, Y, args.output, force=args.force, source=args.mesh)
+            if volume:
+                files.write_meshio(files.replace_points(source, Y), out, encoding=encoding)
+            else:
+                files.save_mesh_like(
+                    ms,
+                    Y,
+                    out,
+                    force=args.force,
+                    source=args.mesh,
+                    encoding=args.encoding,
+                    meshio_source=source,
+                )
     diag = bbox_diagonal(V)
     print(
         f"noise level {'estimated' if noise is None else 'given'}: {sigma:.6g} "
@@ -39,11 +63,33 @@ def run(args):
     return 0
 
 
+def _check_volume(args, out):
+    """A volume mesh (tetrahedra, hexahedra) is denoised with the Laplacian
+    of its cells and written through meshio."""
+    from .. import files
+
+    name = os.path.basename(args.mesh)
+    if args.weights != "uniform" or args.features is not None:
+        raise ValueError(
+            f"{name} is a volume mesh: uniform weights only (no --weights cotangent, --features)"
+        )
+    ext = os.path.splitext(out)[1].lower().lstrip(".")
+    if ext not in files.MESHIO_SAVE_FORMATS:
+        raise ValueError(
+            f"{name} is a volume mesh, written through meshio: use .{', .'.join(files.MESHIO_SAVE_FORMATS)}, "
+            f"not .{ext}"
+        )
+
+
 def register(subparsers):
     """Add ``pysmooth denoise``."""
     dn = subparsers.add_parser("denoise", help="parameter-free spectral Wiener denoising")
     dn.add_argument("mesh", help="input mesh file")
-    dn.add_argument("output", help="output mesh file (written atomically)")
+    dn.add_argument(
+        "output",
+        help="output mesh file, written atomically with the input's attributes, encoding and "
+        "normals (recomputed); docs/files.md",
+    )
     dn.add_argument(
         "--noise", type=float, default=None, help="known noise standard deviation (default: estimated)"
     )
@@ -52,6 +98,7 @@ def register(subparsers):
     )
     dn.add_argument("--weights", choices=("uniform", "cotangent"), default="uniform")
     dn.add_argument("--features", type=feature_angle, default=None, metavar="ANGLE", help=FEATURES_HELP)
+    add_encoding_options(dn)
     dn.add_argument("--force", action="store_true", help="allow overwriting the input")
     dn.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
     dn.set_defaults(func=run)

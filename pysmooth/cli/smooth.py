@@ -9,6 +9,7 @@ from .options import (
     Stages,
     UsageError,
     add_design_options,
+    add_encoding_options,
     byte_size,
     feature_angle,
     lam_mu_args,
@@ -22,8 +23,8 @@ SIGNALS = {"coord": "coord", "color": "color", "quality": "scalar"}
 
 def run(args):
     """``pysmooth smooth``: filter a mesh file with a pymeshlab filter of pysmooth."""
+    from .. import files
     from .. import meshlab as psm
-    from ..files import check_output_path, load_meshset, sample_mesh_path, save_mesh_atomic
 
     if len(args.paths) > 2:
         raise UsageError("smooth takes IN OUT, or just OUT to smooth pymeshlab's bunny")
@@ -36,8 +37,10 @@ def run(args):
                 f"{dst} exists and only one path was given (it would be replaced by the "
                 "smoothed bunny); give IN OUT, or --force"
             )
-    src = src or sample_mesh_path("bunny.obj")
-    out = check_output_path(dst, inputs=[src], force=args.force)
+    src = src or files.sample_mesh_path("bunny.obj")
+    out = files.check_output_path(dst, inputs=[src], force=args.force)
+    encoding = getattr(args, "encoding", None)
+    files.output_encoding(out, src, encoding)  # --ascii / --binary fit the output
     if args.selected and args.fixed_selected:
         raise ValueError(
             "--selected (smooth only the selection) and --fixed-selected (keep the "
@@ -62,7 +65,20 @@ def run(args):
 
     with Stages(args, "smooth", ("load", "build and filter", "save")) as stages:
         with stages.stage("load"):
-            ms = load_meshset(src)
+            source = files.read_meshio(src) if files.reads_with_meshio(src) else None
+            volume = source is not None and files.mesh_kind(source, src) == "volume"
+            if not volume:
+                if args.boundary == "surface":
+                    raise ValueError(
+                        "--boundary surface is the rule of volume meshes; use graph, fixed or meshlab"
+                    )
+                ms = (
+                    files.load_meshset(src)
+                    if source is None
+                    else files.meshset_from_arrays(*files.surface_arrays(source))
+                )
+        if volume:
+            return _volume(args, stages, source, src, out, dst)
         mesh = ms.current_mesh()
         if args.select is not None:
             pymeshlab = require("pymeshlab", "meshlab")
@@ -88,7 +104,7 @@ def run(args):
         with stages.stage("build and filter"):
             info = _apply(args, psm, ms, signal, common)
         with stages.stage("save"):
-            save_mesh_atomic(ms, out)
+            files.save_meshset(ms, out, source=src, encoding=encoding, meshio_source=source)
     d = info["design"]
     k_pb = "" if info["k_pb"] is None else f", k_pb={info['k_pb']:.4g}"
     say(
@@ -101,10 +117,62 @@ def run(args):
     return 0
 
 
+def _volume(args, stages, mesh, src, out, dst):
+    """A tetrahedral or hexahedral mesh read through meshio: its coordinates
+    smoothed with the Laplacian of its cells (``Laplacian.from_cells``),
+    written through meshio with its cells and point data."""
+    from .. import files
+    from ..apply import filter
+    from ..operator import Laplacian
+
+    name = os.path.basename(src)
+    if args.signal != "coord" or args.select or args.selected or args.fixed_selected:
+        raise ValueError(
+            f"{name} is a volume mesh: its coordinates are smoothed (no --signal, --select, "
+            "--selected or --fixed-selected)"
+        )
+    if getattr(args, "features", None) is not None:
+        raise ValueError(f"{name} is a volume mesh: --features is a rule of surfaces")
+    if args.weights not in ("uniform", "inverse_length"):
+        raise ValueError(
+            f"{name} is a volume mesh: use --weights uniform or inverse_length, not {args.weights}"
+        )
+    ext = os.path.splitext(out)[1].lower().lstrip(".")
+    if ext not in files.MESHIO_SAVE_FORMATS:
+        raise ValueError(
+            f"{name} is a volume mesh, written through meshio: use .{', .'.join(files.MESHIO_SAVE_FORMATS)}, "
+            f"not .{ext}"
+        )
+    # MeshLab's rule one dimension up: boundary vertices move along the
+    # boundary surface (pysmooth/operator/cells.py)
+    boundary = {"meshlab": "surface"}.get(args.boundary, args.boundary)
+    args.boundary = boundary
+    design = make_design(args)
+    with stages.stage("build and filter"):
+        V = files.coordinates(mesh)
+        L = Laplacian.from_cells(V, files.volume_cells(mesh), weights=args.weights, boundary=boundary)
+        Y = filter(L, V, design, progress=stages.matvecs)
+    with stages.stage("save"):
+        files.write_meshio(
+            files.replace_points(mesh, Y),
+            out,
+            encoding=files.output_encoding(out, src, getattr(args, "encoding", None)),
+        )
+    say(
+        args,
+        f"{name} -> {dst}: {design.name} ({design.degree} mat-vecs), volume mesh of {L.n} vertices, "
+        f"boundary={boundary}, weights={args.weights}",
+    )
+    return 0
+
+
 def _out_of_core(args, src, out, dst):
     """``--max-memory``: the binary PLY is smoothed part by part from the
     file (``pysmooth.scale.outofcore``), never held whole."""
     from ..scale.outofcore import smooth_ply
+
+    if getattr(args, "encoding", None) == "ascii":
+        raise ValueError("--max-memory writes binary PLY files: no --ascii")
 
     if args.signal != "coord" or args.select or args.selected or args.fixed_selected:
         raise ValueError(
@@ -187,6 +255,7 @@ def add_smooth_options(sm):
     """The design, operator and signal options of ``smooth`` (``batch`` takes
     them too)."""
     add_design_options(sm)
+    add_encoding_options(sm.add_argument_group("output"))
     g = sm.add_argument_group("operator and signal")
     g.add_argument(
         "--signal",
@@ -197,9 +266,11 @@ def add_smooth_options(sm):
     g.add_argument("--weights", choices=("uniform", "cotangent", "inverse_length"), default="uniform")
     g.add_argument(
         "--boundary",
-        choices=("graph", "fixed", "meshlab"),
+        choices=("graph", "fixed", "meshlab", "surface"),
         default=None,
-        help="boundary rule (default: meshlab for taubin with uniform weights, else graph)",
+        help="boundary rule (default: meshlab for taubin with uniform weights, else graph); "
+        "volume meshes: surface (boundary vertices move along the boundary surface, what meshlab "
+        "means there), graph or fixed",
     )
     g.add_argument(
         "--select",

@@ -107,10 +107,11 @@ def check_writable_dir(folder, *, what=None):
     os.rmdir(probe)
 
 
-def check_output_dir(folder, *, create=True):
-    """Check an output directory before the work: it exists (or its parent
-    does, and it is made when ``create``) and files can be created in it.
-    Returns the absolute path; one-line OSError otherwise."""
+def check_output_dir(folder, *, create=True, parents=False):
+    """Check an output directory before the work: it exists, or its parent
+    does (any ancestor with ``parents``) and it is made when ``create``;
+    files can be created in it (or in the parent, when it is not made).
+    Returns the absolute path; a one-line OSError otherwise."""
     check_output_name(folder)
     full = os.path.abspath(folder)
     name = printable_name(folder)
@@ -118,13 +119,15 @@ def check_output_dir(folder, *, create=True):
         raise OSError(f"cannot write into {name}: it is not a directory")
     if not os.path.isdir(full):
         parent = os.path.dirname(full)
+        while parents and not os.path.exists(parent) and os.path.dirname(parent) != parent:
+            parent = os.path.dirname(parent)
         if not os.path.isdir(parent):
             raise OSError(f"cannot write into {name}: directory {printable_name(parent)} does not exist")
         check_writable_dir(parent, what=name)
         if not create:
             return full
         try:
-            os.mkdir(full)
+            os.makedirs(full, exist_ok=True)
         except OSError as exc:
             raise OSError(f"cannot create the directory {name}: {exc.strerror or exc}") from None
     check_writable_dir(full, what=name)
