@@ -164,38 +164,77 @@ int ps_faces_entry_bound(const ps_faces *faces, int64_t *bound)
 
 /* ------------------------------------------------------------ row merging */
 
+/* Rows of at most this many scattered entries, every row of a usual
+ * mesh, are merged by searching the entries kept so far, the latest first
+ * (consecutive faces around a vertex share a neighbour: often found at
+ * once); longer ones with per-vertex markers.  Measured on 10^6 vertices
+ * (benchmarks/bench_build.py): the markers cost a cache miss per entry,
+ * 3-4x slower, and a fixed-width branch-free compare with every slot was
+ * slower still. */
+#define PS_MERGE_SEARCH 64
+
 /*
- * Phase 2 for row i, in place: repeated columns are found with a
- * per-vertex marker (mark[j] == i: column j was already seen in row i, at
- * relative position pos[j]; mark starts as all -1); the distinct entries
- * move to the front of the row's own slots, in the order of first
- * appearance (face order), cnt[r] counts how many times the r-th was
- * scattered (faces sharing the edge) and acc, when not NULL, is summed.
- * Returns the distinct count.  mark, pos and cnt are n entries each,
- * private to the calling thread.
+ * Phase 2 for row i: the row's scattered entries rowptr[i] .. rowptr[i+1]
+ * are merged and written from position dst (<= rowptr[i]: every write lands
+ * at or before the entry being read, so the merge is in place and moves the
+ * row down in the same sweep).  The distinct columns keep their order of
+ * first appearance (face order); cnt[r] counts how many times the r-th was
+ * scattered (faces sharing the edge) and acc, when not NULL, is summed in
+ * scatter order.  Returns the distinct count.  Long rows use mark and pos
+ * (n entries each, private to the calling thread; mark[j] == i: column j
+ * was seen in row i, at relative position pos[j]), which *marks_ready
+ * tells whether they have been set to -1 yet.
  */
-static int64_t merge_row(int64_t i, const int64_t *rowptr, int32_t *col, double *acc,
-                         int32_t *cnt, int32_t *mark, int32_t *pos)
+static int64_t merge_row(int64_t i, const int64_t *rowptr, int64_t dst, int32_t *col,
+                         double *acc, int32_t *cnt, int64_t n, int32_t *mark, int32_t *pos,
+                         int *marks_ready)
 {
     const int64_t start = rowptr[i], end = rowptr[i + 1];
-    int64_t out = start;
+    if (end - start <= PS_MERGE_SEARCH) {
+        int32_t *kept = col + dst;
+        int64_t out = 0;
+        for (int64_t k = start; k < end; k++) {
+            const int32_t j = col[k];
+            int64_t r = out - 1;
+            while (r >= 0 && kept[r] != j)
+                r--;
+            if (r >= 0) {
+                cnt[r]++;
+                if (acc != NULL)
+                    acc[dst + r] += acc[k];
+            } else {
+                kept[out] = j;
+                cnt[out] = 1;
+                if (acc != NULL)
+                    acc[dst + out] = acc[k];
+                out++;
+            }
+        }
+        return out;
+    }
+    int64_t out = 0;
+    if (!*marks_ready) {
+        for (int64_t j = 0; j < n; j++)
+            mark[j] = -1;
+        *marks_ready = 1;
+    }
     for (int64_t k = start; k < end; k++) {
         const int32_t j = col[k];
         if (mark[j] == (int32_t)i) {
             cnt[pos[j]]++;
             if (acc != NULL)
-                acc[start + pos[j]] += acc[k];
+                acc[dst + pos[j]] += acc[k];
         } else {
             mark[j] = (int32_t)i;
-            pos[j] = (int32_t)(out - start);
-            col[out] = j;
-            cnt[out - start] = 1;
+            pos[j] = (int32_t)out;
+            col[dst + out] = j;
+            cnt[out] = 1;
             if (acc != NULL)
-                acc[out] = acc[k];
+                acc[dst + out] = acc[k];
             out++;
         }
     }
-    return out - start;
+    return out;
 }
 
 /* ------------------------------------------------------------ geometry */
@@ -241,6 +280,46 @@ typedef struct weight_rule {
     const unsigned char *fixed;
 } weight_rule;
 
+/* assign_row for a row that keeps every entry with a weight that counts
+ * (uniform weights: 1 per entry, or with `counted` 1 per incident face,
+ * the MeshLab rule for a vertex off the boundary); the same values as the
+ * general loop below (the weights are whole numbers, summed exactly), with
+ * no entry to move. */
+static int assign_counted_row(int counted, int64_t i, int64_t start, double *val,
+                              const int32_t *cnt, int64_t len, double *rowscale,
+                              double *diag, double *mass, int *row_uniform)
+{
+    int64_t total = len;
+    int equal = 1;
+    if (counted) {
+        total = 0;
+        for (int64_t r = 0; r < len; r++) {
+            total += cnt[r];
+            equal &= cnt[r] == cnt[0];
+        }
+    }
+    const double sum = (double)total;
+    if (mass != NULL)
+        mass[i] = sum;
+    *row_uniform = equal;
+    if (len == 0) {
+        diag[i] = 0.0;
+        rowscale[i] = 0.0;
+        return PS_OK;
+    }
+    if (val == NULL && !equal)
+        return PS_ECAPACITY; /* unequal weights need the val array */
+    rowscale[i] = equal ? 1.0 / (double)len : 0.0;
+    diag[i] = 1.0;
+    if (val != NULL)
+        for (int64_t r = 0; r < len; r++) {
+            val[start + r] = (counted ? (double)cnt[r] : 1.0) / sum;
+            if (val[start + r] != rowscale[i]) /* uniform only if exactly 1/len */
+                *row_uniform = 0;
+        }
+    return PS_OK;
+}
+
 /* Phase 3 for row i, whose length[i] merged entries start at `start`
  * (acc in val = summed cotangent weight, cnt[k - start] = multiplicity of
  * entry k): writes the row's weights in place (the MESHLAB rule drops the
@@ -268,6 +347,9 @@ static int assign_row(const weight_rule *r, int64_t i, int64_t start, int32_t *c
     const int emptied = (r->fixed != NULL && r->fixed[i]) ||
                         (r->boundary == PS_BOUNDARY_FIXED && on_boundary);
     const int meshlab_border = r->boundary == PS_BOUNDARY_MESHLAB && on_boundary;
+    if (r->weights == PS_WEIGHTS_UNIFORM && !emptied && !meshlab_border)
+        return assign_counted_row(r->boundary == PS_BOUNDARY_MESHLAB, i, start, val, cnt,
+                                  length[i], rowscale, diag, mass, row_uniform);
     int64_t out = start;
     double sum = 0.0, sumabs = 0.0, first = 0.0;
     int equal = 1;
@@ -415,36 +497,81 @@ static void chunk(int64_t count, int t, int T, int64_t *lo, int64_t *hi)
     *hi = count * (t + 1) / T;
 }
 
-/* Phase 1, one thread's faces: counts (scatter == 0) or scatters
- * (scatter == 1) their half-edges with this thread's cursors. */
-static void scatter_faces(const face_view *v, int64_t f0, int64_t f1, int scatter,
-                          int64_t *cur, int32_t *col, double *val,
-                          const double *vertices, int weights)
+/* Phase 1a, one thread's faces f0 .. f1-1: checks each (face_error) and
+ * counts its half-edges into cur, up to the first bad face, whose number
+ * it returns (f1 when there is none: the counts are then complete). */
+static int64_t count_faces(const face_view *v, int64_t n, int64_t f0, int64_t f1,
+                           int64_t *cur, int weights)
 {
+    if (v->fstart == NULL && v->arity == 3) { /* triangles: the common case */
+        const uint32_t un = (uint32_t)n;
+        for (int64_t f = f0; f < f1; f++) {
+            const int32_t *face = v->fvert + 3 * f;
+            const int32_t a = face[0], b = face[1], c = face[2];
+            if ((uint32_t)a >= un || (uint32_t)b >= un || (uint32_t)c >= un)
+                return f; /* a negative index wraps to a large one */
+            const int64_t ab = a != b, bc = b != c, ca = c != a;
+            cur[a] += ab + ca;
+            cur[b] += ab + bc;
+            cur[c] += bc + ca;
+        }
+        return f1;
+    }
     for (int64_t f = f0; f < f1; f++) {
+        if (face_error(v, n, f, weights) != PS_OK)
+            return f;
         const int64_t m = face_size(v, f);
         const int32_t *face = v->fvert + face_begin(v, f);
         for (int64_t k = 0; k < face_edges(m); k++) {
             const int32_t a = face[k], b = face[k + 1 < m ? k + 1 : 0];
             if (a == b)
                 continue; /* self-edges of repeated vertices are dropped */
-            if (!scatter) {
-                cur[a]++;
-                cur[b]++;
-                continue;
-            }
-            const int64_t pa = cur[a]++, pb = cur[b]++;
-            col[pa] = b;
-            col[pb] = a;
-            if (weights == PS_WEIGHTS_COTANGENT) {
-                const int32_t c = face[(k + 2) % 3];
-                const double cot = 0.5 * cot_at(vertices + 3 * (int64_t)a,
-                                                vertices + 3 * (int64_t)b,
-                                                vertices + 3 * (int64_t)c);
-                val[pa] = cot;
-                val[pb] = cot;
-            }
+            cur[a]++;
+            cur[b]++;
         }
+    }
+    return f1;
+}
+
+/* One half-edge pair of edge (a, b) of a face, opposite vertex c: b into
+ * row a, a into row b, with the cotangent weight at c when val is used. */
+static inline void scatter_edge(int32_t a, int32_t b, int32_t c, int64_t *cur, int32_t *col,
+                                double *val, const double *vertices, int weights)
+{
+    if (a == b)
+        return; /* self-edges of repeated vertices are dropped */
+    const int64_t pa = cur[a]++, pb = cur[b]++;
+    col[pa] = b;
+    col[pb] = a;
+    if (weights == PS_WEIGHTS_COTANGENT) {
+        const double cot = 0.5 * cot_at(vertices + 3 * (int64_t)a, vertices + 3 * (int64_t)b,
+                                        vertices + 3 * (int64_t)c);
+        val[pa] = cot;
+        val[pb] = cot;
+    }
+}
+
+/* Phase 1b, one thread's faces: scatters their half-edges with this
+ * thread's cursors, edge k = (face[k], face[k+1]) of each face in turn. */
+static void scatter_faces(const face_view *v, int64_t f0, int64_t f1, int64_t *cur,
+                          int32_t *col, double *val, const double *vertices, int weights)
+{
+    if (v->fstart == NULL && v->arity == 3) {
+        for (int64_t f = f0; f < f1; f++) {
+            const int32_t *face = v->fvert + 3 * f;
+            const int32_t a = face[0], b = face[1], c = face[2];
+            scatter_edge(a, b, c, cur, col, val, vertices, weights);
+            scatter_edge(b, c, a, cur, col, val, vertices, weights);
+            scatter_edge(c, a, b, cur, col, val, vertices, weights);
+        }
+        return;
+    }
+    for (int64_t f = f0; f < f1; f++) {
+        const int64_t m = face_size(v, f);
+        const int32_t *face = v->fvert + face_begin(v, f);
+        for (int64_t k = 0; k < face_edges(m); k++) /* c is used for triangles only */
+            scatter_edge(face[k], face[k + 1 < m ? k + 1 : 0], face[m == 3 ? (k + 2) % 3 : 0],
+                         cur, col, val, vertices, weights);
     }
 }
 
@@ -467,21 +594,13 @@ static int build(int64_t n, const face_view *v, int64_t entries, const weight_ru
     int32_t *col = out->col;
     double *val = out->val, *rowscale = out->rowscale, *diag = out->diag, *mass = out->mass;
     unsigned char *boundary_flag = out->boundary_flag;
+    (void)T; /* without OpenMP */
 
-    /* the faces: report the first bad one, as a serial scan would */
+    /* phase 1a: per-thread counts of a contiguous range of faces, checked
+     * on the way; the first bad face is reported, as a serial scan would */
     int64_t bad = nf;
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(min : bad) num_threads(T)
-#endif
-    for (int64_t f = 0; f < nf; f++)
-        if (f < bad && face_error(v, n, f, weights) != PS_OK)
-            bad = f;
-    if (bad < nf)
-        return face_error(v, n, bad, weights);
-
-    /* phase 1: per-thread counts, then each thread's first slot per row */
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static, 1) num_threads(T)
+#pragma omp parallel for schedule(static, 1) reduction(min : bad) num_threads(T)
 #endif
     for (int t = 0; t < T; t++) {
         int64_t f0, f1;
@@ -489,31 +608,50 @@ static int build(int64_t n, const face_view *v, int64_t entries, const weight_ru
         int64_t *cur = w.cursor + (size_t)t * (size_t)n;
         if (n > 0)
             memset(cur, 0, (size_t)n * sizeof(int64_t));
-        scatter_faces(v, f0, f1, 0, cur, col, val, vertices, weights);
+        const int64_t b = count_faces(v, n, f0, f1, cur, weights);
+        if (b < f1 && b < bad)
+            bad = b;
     }
+    if (bad < nf)
+        return face_error(v, n, bad, weights);
+    /* each thread's first slot per row: row i holds thread 0's entries,
+     * then thread 1's, ... */
     rowptr[0] = 0;
-    for (int64_t i = 0; i < n; i++) {
-        int64_t base = rowptr[i];
-        for (int t = 0; t < T; t++) {
-            int64_t *c = w.cursor + (size_t)t * (size_t)n + i;
-            const int64_t here = *c;
-            *c = base;
-            base += here;
+    if (T == 1) {
+        int64_t *c = w.cursor;
+        for (int64_t i = 0; i < n; i++) {
+            const int64_t here = c[i];
+            c[i] = rowptr[i];
+            rowptr[i + 1] = rowptr[i] + here;
         }
-        rowptr[i + 1] = base;
+    } else {
+        for (int64_t i = 0; i < n; i++) {
+            int64_t base = rowptr[i];
+            for (int t = 0; t < T; t++) {
+                int64_t *c = w.cursor + (size_t)t * (size_t)n + i;
+                const int64_t here = *c;
+                *c = base;
+                base += here;
+            }
+            rowptr[i + 1] = base;
+        }
     }
+    /* phase 1b: the scatter, in face order within each row */
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static, 1) num_threads(T)
 #endif
     for (int t = 0; t < T; t++) {
         int64_t f0, f1;
         chunk(nf, t, T, &f0, &f1);
-        scatter_faces(v, f0, f1, 1, w.cursor + (size_t)t * (size_t)n, col, val,
-                      vertices, weights);
+        scatter_faces(v, f0, f1, w.cursor + (size_t)t * (size_t)n, col, val, vertices, weights);
     }
 
-    /* phases 2 and 3, rows split between the threads */
+    /* phases 2 and 3, rows split between the threads: each thread merges
+     * its rows and packs them together from the start of its first row,
+     * rows r0 .. r1-1 ending at block_end[t] */
     int first_err[PS_BUILD_MAX_THREADS];
+    int64_t block_end[PS_BUILD_MAX_THREADS];
+    int64_t block_empty[PS_BUILD_MAX_THREADS];
     int all_uniform = 1;
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static, 1) reduction(& : all_uniform) num_threads(T)
@@ -523,42 +661,61 @@ static int build(int64_t n, const face_view *v, int64_t entries, const weight_ru
         chunk(n, t, T, &r0, &r1);
         int32_t *mark = (int32_t *)(void *)(w.cursor + (size_t)t * (size_t)n);
         int32_t *cnt = w.count + (size_t)t * (size_t)n;
-        for (int64_t j = 0; j < n; j++)
-            mark[j] = -1;
-        first_err[t] = PS_OK;
+        int marks_ready = 0, e = PS_OK;
+        int64_t at = r0 < r1 ? rowptr[r0] : 0, nempty = 0;
         for (int64_t i = r0; i < r1; i++) {
             int row_uniform = 1;
-            w.length[i] = merge_row(i, rowptr, col, weights == PS_WEIGHTS_COTANGENT ? val : NULL,
-                                    cnt, mark, mark + n);
-            const int e = assign_row(rule, i, rowptr[i], col, val, cnt, w.length,
-                                     rowscale, diag, mass, boundary_flag, &row_uniform);
-            if (e != PS_OK) {
-                first_err[t] = e;
+            w.length[i] = merge_row(i, rowptr, at, col, weights == PS_WEIGHTS_COTANGENT ? val : NULL,
+                                    cnt, n, mark, mark + n, &marks_ready);
+            e = assign_row(rule, i, at, col, val, cnt, w.length, rowscale, diag, mass,
+                           boundary_flag, &row_uniform);
+            if (e != PS_OK)
                 break;
-            }
             all_uniform &= row_uniform;
+            at += w.length[i];
+            nempty += w.length[i] == 0;
         }
+        first_err[t] = e;
+        block_end[t] = at;
+        block_empty[t] = nempty;
     }
     for (int t = 0; t < T; t++) /* the lowest row's error, as serially */
         if (first_err[t] != PS_OK)
             return first_err[t];
 
-    /* phase 4: rows moved together, in order (sources never lie before
-     * their destinations, so a forward pass is safe) */
-    int64_t at = 0, nempty = 0;
-    for (int64_t i = 0; i < n; i++) {
-        const int64_t start = rowptr[i], len = w.length[i];
-        if (at != start && len > 0) {
-            memmove(col + at, col + start, (size_t)len * sizeof(int32_t));
+    /* phase 4: the blocks moved together, in order (each lands at or below
+     * where it is, after the one before it has moved), then the rows'
+     * offsets */
+    int64_t block_at[PS_BUILD_MAX_THREADS + 1];
+    block_at[0] = 0;
+    int64_t nempty = 0;
+    for (int t = 0; t < T; t++) {
+        int64_t r0, r1;
+        chunk(n, t, T, &r0, &r1);
+        const int64_t from = r0 < r1 ? rowptr[r0] : 0;
+        const int64_t len = r0 < r1 ? block_end[t] - from : 0;
+        if (len > 0 && from != block_at[t]) {
+            memmove(col + block_at[t], col + from, (size_t)len * sizeof(int32_t));
             if (val != NULL)
-                memmove(val + at, val + start, (size_t)len * sizeof(double));
+                memmove(val + block_at[t], val + from, (size_t)len * sizeof(double));
         }
-        rowptr[i] = at;
-        at += len;
-        nempty += len == 0;
+        block_at[t + 1] = block_at[t] + len;
+        nempty += block_empty[t];
     }
-    rowptr[n] = at;
-    out->nnz = at;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+#endif
+    for (int t = 0; t < T; t++) {
+        int64_t r0, r1;
+        chunk(n, t, T, &r0, &r1);
+        int64_t at = block_at[t];
+        for (int64_t i = r0; i < r1; i++) {
+            rowptr[i] = at;
+            at += w.length[i];
+        }
+    }
+    rowptr[n] = block_at[T];
+    out->nnz = block_at[T];
     out->nempty = nempty;
     out->uniform = all_uniform;
     return PS_OK;

@@ -43,7 +43,7 @@ static int check_graph(int64_t n, const int64_t *rowptr, const int32_t *col, int
 #pragma omp parallel for schedule(static) reduction(| : bad) num_threads(Tm) if (Tm > 1)
 #endif
     for (int64_t k = 0; k < m; k++)
-        bad |= col[k] < 0 || (int64_t)col[k] >= n;
+        bad |= (uint32_t)col[k] >= (uint32_t)n; /* negative ones wrap: n <= INT32_MAX */
     if (bad)
         return PS_EINDEX;
     *nnz = m;
