@@ -311,3 +311,23 @@ def test_c_builder_on_polygons_and_degenerate_faces():
         assert np.array_equal(a.boundary_vertices, b.boundary_vertices)
     with pytest.raises(ValueError, match="builder must be one of 'c', 'numpy'"):
         features_operator(V, [[0, 1, 2]], 10.0, builder="fortran")
+
+
+@pytest.mark.parametrize("iterations", [0, 1, 5])
+def test_c_normal_filter_equals_numpy_bitwise(iterations):
+    """ps_crease_normals against the numpy/scipy bilateral filter, on a noisy
+    cube, a misoriented remeshed cube, an open cap and polygons with a
+    repeated vertex and a zero-area face."""
+    from pysmooth.operator.creases import detection_normals
+
+    meshes = noisy_meshes()[1:]
+    V = np.array([[0, 0, 0], [1, 0, 0], [0.5, 1, 0], [0.5, -1, 0], [0.5, 0, 1], [0.5, 0, 0]], float)
+    meshes.append((V, [[0, 1, 2], [1, 0, 3, 5], [0, 0, 4], [0, 5, 1]]))
+    for steps in (0, 2):
+        for V, F in meshes:
+            kw = dict(presmooth_steps=steps, normal_iterations=iterations)
+            a = detection_normals(V, F, builder="numpy", **kw)
+            b = detection_normals(V, F, builder="c", **kw)
+            assert a.shape == b.shape == (len(F), 3) and np.array_equal(a, b)
+            length = np.linalg.norm(b, axis=1)
+            assert np.all((np.abs(length - 1) < 1e-12) | (length == 0))

@@ -5,7 +5,9 @@
  * success the operator passes ps_operator_check, every row's columns
  * increase, curve rows have two entries, corner and fixed rows none, and the
  * counts of ps_build_output match; on failure the code is a documented one
- * and the outputs are untouched. */
+ * and the outputs are untouched.  ps_crease_normals on the same faces and
+ * vertices, with arbitrary iterations, widths and scratch sizes: unit or
+ * zero normals on success, a documented code otherwise. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -49,6 +51,26 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     size_t bytes = ps_crease_work_size(n, faces.nfaces, faces.nfaces * arity);
     if (mode & 128)
         bytes = (size_t)take_below(&in, (int64_t)bytes + 1);
+    /* the normal filter on the same faces and vertices */
+    {
+        const int64_t iterations = (int64_t)take_below(&in, 4) - ((mode & 2) && take_u8(&in) == 0xff);
+        const double h = (mode & 32) ? take_double(&in) : 0.5, sigma = (mode & 64) ? take_double(&in) : 0.35;
+        size_t nbytes = ps_crease_normals_work_size(n, faces.nfaces, faces.nfaces * arity);
+        if (mode & 128)
+            nbytes = (size_t)take_below(&in, (int64_t)nbytes + 1);
+        void *nwork = malloc(nbytes > 0 ? nbytes : 1);
+        static double out_normals[3 * 48];
+        const int e2 = ps_crease_normals(n, &faces, V, iterations, h, sigma, nwork, nbytes, out_normals);
+        free(nwork);
+        FUZZ_ASSERT(e2 == PS_OK || e2 == PS_EINVAL || e2 == PS_ENULL || e2 == PS_EINDEX ||
+                    e2 == PS_ENONFINITE || e2 == PS_ECAPACITY);
+        for (int64_t f = 0; e2 == PS_OK && f < faces.nfaces; f++) {
+            const double *a = out_normals + 3 * f;
+            const double len = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+            /* unit, or zero; normals of subnormal size lose precision */
+            FUZZ_ASSERT(isfinite(len) && len < 1.5);
+        }
+    }
     void *work = malloc(bytes > 0 ? bytes : 1);
     rowptr[0] = -7;
     const int err = ps_crease_laplacian(n, &faces, &opt, work, bytes, &out, cls);

@@ -314,6 +314,36 @@ int ps_crease_laplacian(int64_t n, const ps_faces *faces, const ps_crease_option
                         unsigned char *vertex_class);
 
 /*
+ * Bytes of scratch ps_crease_normals needs: 8 (n + 1) + 4 ncorners (rounded
+ * up to 8) + 64 nfaces.  0 for a negative count; SIZE_MAX when it does not
+ * fit in size_t.
+ */
+size_t ps_crease_normals_work_size(int64_t n, int64_t nfaces, int64_t ncorners);
+
+/*
+ * Bilateral filtering of the face normals of a polygon mesh (the crease
+ * detection of docs/domains.md, "Creases"), into normals (nfaces x 3).
+ * Starts from the unit Newell normals of the faces; each of the iterations
+ * replaces the unit normal n_i of face i by the normalised sum over the faces
+ * j sharing a vertex with i (i included), in increasing j, of
+ *   area_j exp(-|c_i - c_j|^2 / (2 h^2)) exp((n_i . n_j - 1) / sigma_normal^2) n_j
+ * (area_j: the length of face j's Newell vector, c: the face centroids); a
+ * sum of zero length keeps the normal it had.  After the last iteration the
+ * normals of zero-area faces are set to zero (with iterations == 0 they are
+ * zero already).  h > 0 and sigma_normal > 0 finite, iterations >= 0,
+ * nfaces <= INT32_MAX (else PS_EINVAL).  O(iterations * the number of such
+ * face pairs), one thread; the same arithmetic in the same order as
+ * pysmooth.operator.creases's numpy filter.
+ * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX, PS_ECAPACITY (work too small),
+ * PS_ENONFINITE: a vertex, or coordinates so large that a face's area or
+ * centroid overflows (normals untouched), or the weighted sums of an
+ * iteration overflow (normals are then undefined).
+ */
+int ps_crease_normals(int64_t n, const ps_faces *faces, const double *vertices,
+                      int64_t iterations, double h, double sigma_normal, void *work,
+                      size_t work_bytes, double *normals);
+
+/*
  * Bytes of scratch ps_operator_check needs for n rows: n * 4 (a marker per
  * column, 40 MB for 10^7 rows).  0 for negative n; SIZE_MAX when it does not
  * fit in size_t.

@@ -290,3 +290,228 @@ int ps_crease_laplacian(int64_t n, const ps_faces *faces, const ps_crease_option
     out->uniform = 1;
     return PS_OK;
 }
+
+/* ------------------------------------------------ bilateral normal filter */
+
+size_t ps_crease_normals_work_size(int64_t n, int64_t nfaces, int64_t ncorners)
+{
+    if (n < 0 || nfaces < 0 || ncorners < 0)
+        return 0;
+    if (!ps_fits(n + 1, sizeof(int64_t)) || !ps_fits(ncorners, sizeof(int32_t)) ||
+        !ps_fits2(nfaces, 8, sizeof(double)))
+        return SIZE_MAX;
+    const uint64_t total = (uint64_t)(n + 1) * sizeof(int64_t) +
+                           round8((uint64_t)ncorners * sizeof(int32_t)) +
+                           (uint64_t)nfaces * (2u * sizeof(int32_t) + 7u * sizeof(double));
+    if (total > PS_MAX_BYTES)
+        return SIZE_MAX;
+    return (size_t)total;
+}
+
+/* Sorts a[0 .. len-1] increasingly (the faces around one face: a few
+ * sorted runs, so insertion sort, with a heap sort for long lists). */
+static void sort_faces(int32_t *a, int64_t len)
+{
+    if (len <= 64) {
+        for (int64_t k = 1; k < len; k++) {
+            const int32_t x = a[k];
+            int64_t l = k;
+            for (; l > 0 && a[l - 1] > x; l--)
+                a[l] = a[l - 1];
+            a[l] = x;
+        }
+        return;
+    }
+    /* heap sort: O(len log len), no scratch */
+    for (int64_t start = len / 2 - 1;; start--) {
+        for (int64_t root = start;;) {
+            int64_t child = 2 * root + 1;
+            if (child >= len)
+                break;
+            if (child + 1 < len && a[child] < a[child + 1])
+                child++;
+            if (a[root] >= a[child])
+                break;
+            const int32_t t = a[root];
+            a[root] = a[child];
+            a[child] = t;
+            root = child;
+        }
+        if (start == 0)
+            break;
+    }
+    for (int64_t end = len - 1; end > 0; end--) {
+        const int32_t t = a[0];
+        a[0] = a[end];
+        a[end] = t;
+        for (int64_t root = 0;;) {
+            int64_t child = 2 * root + 1;
+            if (child >= end)
+                break;
+            if (child + 1 < end && a[child] < a[child + 1])
+                child++;
+            if (a[root] >= a[child])
+                break;
+            const int32_t s = a[root];
+            a[root] = a[child];
+            a[child] = s;
+            root = child;
+        }
+    }
+}
+
+int ps_crease_normals(int64_t n, const ps_faces *faces, const double *vertices,
+                      int64_t iterations, double h, double sigma_normal, void *work,
+                      size_t work_bytes, double *normals)
+{
+    if (faces == NULL || vertices == NULL || normals == NULL)
+        return PS_ENULL;
+    if (n < 0 || n > INT32_MAX || iterations < 0 || !(h > 0.0) || !isfinite(h) ||
+        !(sigma_normal > 0.0) || !isfinite(sigma_normal))
+        return PS_EINVAL;
+    int64_t bound = 0;
+    int err = ps_faces_entry_bound(faces, &bound);
+    if (err != PS_OK)
+        return err;
+    const int64_t nf = faces->nfaces, nc = bound / 2;
+    if (nf > INT32_MAX)
+        return PS_EINVAL;
+    const size_t need = ps_crease_normals_work_size(n, nf, nc);
+    if (need == SIZE_MAX || work_bytes < need)
+        return PS_ECAPACITY;
+    if (need > 0 && work == NULL)
+        return PS_ENULL;
+    const uint64_t nb = (uint64_t)n;
+    const ps_range w[] = {{normals, (uint64_t)nf * 3u * sizeof(double)}, {work, (uint64_t)need}};
+    const ps_range r[] = {
+        {faces->fstart, faces->fstart ? (uint64_t)(nf + 1) * sizeof(int64_t) : 0},
+        {faces->fvert, (uint64_t)nc * sizeof(int32_t)},
+        {vertices, nb * 3u * sizeof(double)},
+    };
+    if (!ps_apart(w, 2, r, 3))
+        return PS_EINVAL;
+    for (int64_t c = 0; c < nc; c++)
+        if (faces->fvert[c] < 0 || faces->fvert[c] >= n)
+            return PS_EINDEX;
+    for (int64_t k = 0; k < 3 * n; k++)
+        if (!isfinite(vertices[k]))
+            return PS_ENONFINITE;
+
+    int64_t *vstart = (int64_t *)work;                       /* n + 1 */
+    int32_t *vface = (int32_t *)(void *)(vstart + n + 1);    /* nc    */
+    int32_t *mark = (int32_t *)(void *)((unsigned char *)vface + round8((uint64_t)nc * 4u));
+    int32_t *list = mark + nf;                               /* nf    */
+    double *cent = (double *)(void *)(list + nf);            /* 3 nf  */
+    double *area = cent + 3 * nf;                            /* nf    */
+    double *sum = area + nf;                                 /* 3 nf  */
+
+    /* areas (the lengths of Newell's vectors, in sum first: coordinates so
+     * large that they overflow are refused before normals is written) */
+    face_normals(faces, vertices, sum);
+    for (int64_t f = 0; f < nf; f++) {
+        const double *a = sum + 3 * f;
+        area[f] = sqrt((a[0] * a[0] + a[1] * a[1]) + a[2] * a[2]);
+        if (!isfinite(area[f]))
+            return PS_ENONFINITE;
+    }
+    for (int64_t f = 0; f < nf; f++) {
+        const int64_t s = faces->fstart ? faces->fstart[f] : f * faces->arity;
+        const int64_t e = faces->fstart ? faces->fstart[f + 1] : s + faces->arity;
+        double x = 0.0, y = 0.0, z = 0.0;
+        for (int64_t c = s; c < e; c++) {
+            const double *v = vertices + 3 * (int64_t)faces->fvert[c];
+            x += v[0];
+            y += v[1];
+            z += v[2];
+        }
+        const double size = (double)(e - s > 1 ? e - s : 1);
+        cent[3 * f] = x / size;
+        cent[3 * f + 1] = y / size;
+        cent[3 * f + 2] = z / size;
+        if (!isfinite(cent[3 * f]) || !isfinite(cent[3 * f + 1]) || !isfinite(cent[3 * f + 2]))
+            return PS_ENONFINITE;
+    }
+    /* the unit normals */
+    for (int64_t f = 0; f < nf; f++) {
+        const double *a = sum + 3 * f, len = area[f];
+        double *u = normals + 3 * f;
+        if (len > 0.0) {
+            u[0] = a[0] / len;
+            u[1] = a[1] / len;
+            u[2] = a[2] / len;
+        } else {
+            u[0] = u[1] = u[2] = 0.0;
+        }
+    }
+    if (iterations == 0 || nf == 0)
+        return PS_OK;
+    /* the faces of each vertex, in increasing order */
+    memset(vstart, 0, (size_t)(n + 1) * sizeof *vstart);
+    for (int64_t c = 0; c < nc; c++)
+        vstart[faces->fvert[c] + 1]++;
+    for (int64_t i = 0; i < n; i++)
+        vstart[i + 1] += vstart[i];
+    for (int64_t f = 0; f < nf; f++) {
+        const int64_t s = faces->fstart ? faces->fstart[f] : f * faces->arity;
+        const int64_t e = faces->fstart ? faces->fstart[f + 1] : s + faces->arity;
+        for (int64_t c = s; c < e; c++)
+            vface[vstart[faces->fvert[c]]++] = (int32_t)f;
+    }
+    for (int64_t i = n; i > 0; i--)
+        vstart[i] = vstart[i - 1];
+    vstart[0] = 0;
+
+    const double inv_s2 = 1.0 / (sigma_normal * sigma_normal), two_h2 = 2.0 * h * h;
+    for (int64_t it = 0; it < iterations; it++) {
+        for (int64_t f = 0; f < nf; f++)
+            mark[f] = -1;
+        for (int64_t f = 0; f < nf; f++) {
+            /* the faces sharing a vertex with f (f too), increasing */
+            const int64_t s = faces->fstart ? faces->fstart[f] : f * faces->arity;
+            const int64_t e = faces->fstart ? faces->fstart[f + 1] : s + faces->arity;
+            int64_t len = 0;
+            for (int64_t c = s; c < e; c++) {
+                const int32_t v = faces->fvert[c];
+                for (int64_t k = vstart[v]; k < vstart[v + 1]; k++) {
+                    const int32_t g = vface[k];
+                    if (mark[g] != (int32_t)f) {
+                        mark[g] = (int32_t)f;
+                        list[len++] = g;
+                    }
+                }
+            }
+            sort_faces(list, len);
+            const double *ni = normals + 3 * f, *ci = cent + 3 * f;
+            double x = 0.0, y = 0.0, z = 0.0;
+            for (int64_t k = 0; k < len; k++) {
+                const int64_t g = list[k];
+                const double *nj = normals + 3 * g, *cj = cent + 3 * g;
+                const double g0 = ci[0] - cj[0], g1 = ci[1] - cj[1], g2 = ci[2] - cj[2];
+                const double spatial = area[g] * exp(-((g0 * g0 + g1 * g1) + g2 * g2) / two_h2);
+                const double dot = (ni[0] * nj[0] + ni[1] * nj[1]) + ni[2] * nj[2];
+                const double wgt = spatial * exp((dot - 1.0) * inv_s2);
+                x += wgt * nj[0];
+                y += wgt * nj[1];
+                z += wgt * nj[2];
+            }
+            sum[3 * f] = x;
+            sum[3 * f + 1] = y;
+            sum[3 * f + 2] = z;
+        }
+        for (int64_t f = 0; f < nf; f++) {
+            const double *a = sum + 3 * f;
+            const double len = sqrt((a[0] * a[0] + a[1] * a[1]) + a[2] * a[2]);
+            if (!isfinite(len))
+                return PS_ENONFINITE; /* weights overflowed: normals are undefined */
+            if (len > 0.0) { /* else the normal stays as it was */
+                normals[3 * f] = a[0] / len;
+                normals[3 * f + 1] = a[1] / len;
+                normals[3 * f + 2] = a[2] / len;
+            }
+        }
+    }
+    for (int64_t f = 0; f < nf; f++)
+        if (!(area[f] > 0.0))
+            normals[3 * f] = normals[3 * f + 1] = normals[3 * f + 2] = 0.0;
+    return PS_OK;
+}

@@ -1,7 +1,8 @@
 /* test_creases.c -- ps_crease_laplacian: the three kinds of rows on meshes
  * whose dihedral angles are known (a flat square, a regular tetrahedron, a
  * folded strip), orientation, given normals, fixed vertices, sorted columns,
- * and every documented error leaving the outputs untouched. */
+ * and every documented error leaving the outputs untouched; ps_crease_normals
+ * on flat, closed and degenerate meshes and its errors. */
 #include "check.h"
 #include "pysmooth.h"
 
@@ -190,6 +191,76 @@ static void test_errors(check_state *st)
     CHECK(st, build(&b, 4, 0, tet_f, 3, &opt, 0) == PS_OK && b.out.nempty == 4 && b.out.nnz == 0);
 }
 
+static int normals_of(int64_t n, int64_t nf, const int32_t *F, int arity, const double *V,
+                      int64_t iterations, double *N)
+{
+    ps_faces faces = {nf, NULL, F, arity};
+    size_t bytes = ps_crease_normals_work_size(n, nf, nf * arity);
+    void *work = malloc(bytes > 0 ? bytes : 1);
+    int err = ps_crease_normals(n, &faces, V, iterations, 0.5, 0.35, work, bytes, N);
+    free(work);
+    return err;
+}
+
+static void test_normals(check_state *st)
+{
+    /* no iterations: the unit Newell normals (outward for this winding) */
+    double N[3 * 8];
+    CHECK(st, normals_of(4, 4, tet_f, 3, tet_v, 0, N) == PS_OK);
+    for (int f = 0; f < 4; f++) {
+        const double *a = tet_v + 3 * tet_f[3 * f], *b = tet_v + 3 * tet_f[3 * f + 1],
+                     *c = tet_v + 3 * tet_f[3 * f + 2];
+        double g[3], len = 0.0;
+        for (int d = 0; d < 3; d++) {
+            g[d] = a[d] + b[d] + c[d]; /* the centroid direction: the face's normal */
+            len += g[d] * g[d];
+        }
+        len = sqrt(len);
+        const double dot = (N[3 * f] * g[0] + N[3 * f + 1] * g[1] + N[3 * f + 2] * g[2]) / len;
+        CHECK(st, fabs(fabs(dot) - 1.0) < 1e-15);
+    }
+    /* a flat square stays flat, exactly; a tetrahedron's normals hardly
+     * move (109 degrees between neighbours weigh exp(-(1 + 1/3) / 0.1225)) */
+    const double V[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+    const int32_t F[] = {0, 1, 2, 1, 3, 2};
+    CHECK(st, normals_of(4, 2, F, 3, V, 7, N) == PS_OK);
+    CHECK(st, N[0] == 0.0 && N[1] == 0.0 && N[2] == 1.0 && N[3] == 0.0 && N[5] == 1.0);
+    double M[12];
+    CHECK(st, normals_of(4, 4, tet_f, 3, tet_v, 0, N) == PS_OK);
+    CHECK(st, normals_of(4, 4, tet_f, 3, tet_v, 5, M) == PS_OK);
+    for (int f = 0; f < 4; f++) {
+        const double dot = N[3 * f] * M[3 * f] + N[3 * f + 1] * M[3 * f + 1] + N[3 * f + 2] * M[3 * f + 2];
+        CHECK(st, dot > 0.9999 && dot <= 1.0 + 1e-15);
+    }
+    /* a zero-area face ends with a zero normal; the others are unit */
+    const int32_t G[] = {0, 1, 2, 1, 3, 2, 0, 1, 1};
+    CHECK(st, normals_of(4, 3, G, 3, V, 3, N) == PS_OK);
+    CHECK(st, N[6] == 0.0 && N[7] == 0.0 && N[8] == 0.0 && N[2] == 1.0);
+    /* errors */
+    ps_faces faces = {4, NULL, tet_f, 3};
+    const size_t bytes = ps_crease_normals_work_size(4, 4, 12);
+    unsigned char *work = malloc(bytes + 96);
+    const double bad_h[] = {0.0, -1.0, NAN, INFINITY};
+    for (int k = 0; k < 4; k++) {
+        CHECK(st, ps_crease_normals(4, &faces, tet_v, 1, bad_h[k], 0.35, work, bytes, N) == PS_EINVAL);
+        CHECK(st, ps_crease_normals(4, &faces, tet_v, 1, 0.5, bad_h[k], work, bytes, N) == PS_EINVAL);
+    }
+    CHECK(st, ps_crease_normals(4, &faces, tet_v, -1, 0.5, 0.35, work, bytes, N) == PS_EINVAL);
+    CHECK(st, ps_crease_normals(3, &faces, tet_v, 1, 0.5, 0.35, work, bytes, N) == PS_EINDEX);
+    CHECK(st, ps_crease_normals(4, &faces, tet_v, 1, 0.5, 0.35, work, bytes - 1, N) == PS_ECAPACITY);
+    CHECK(st, ps_crease_normals(4, &faces, tet_v, 1, 0.5, 0.35, work, bytes,
+                                (double *)(void *)(work + 8)) == PS_EINVAL);
+    CHECK(st, ps_crease_normals(4, NULL, tet_v, 1, 0.5, 0.35, work, bytes, N) == PS_ENULL);
+    CHECK(st, ps_crease_normals(4, &faces, NULL, 1, 0.5, 0.35, work, bytes, N) == PS_ENULL);
+    double nanv[12];
+    memcpy(nanv, tet_v, sizeof nanv);
+    nanv[7] = NAN;
+    CHECK(st, ps_crease_normals(4, &faces, nanv, 1, 0.5, 0.35, work, bytes, N) == PS_ENONFINITE);
+    free(work);
+    CHECK(st, ps_crease_normals_work_size(-1, 0, 0) == 0 && ps_crease_normals_work_size(0, 0, 0) == 8);
+    CHECK(st, ps_crease_normals_work_size(0, INT64_MAX / 4, 0) == SIZE_MAX);
+}
+
 int main(void)
 {
     check_state st = {0, 0};
@@ -197,5 +268,6 @@ int main(void)
     test_tetrahedron(&st);
     test_folded_strip(&st);
     test_errors(&st);
+    test_normals(&st);
     return check_summary(&st, "test_creases");
 }

@@ -42,6 +42,8 @@ from .build import CSRArrays
 from .weighted import weighted_operator
 
 DETECT_ON = ("smoothed", "input")
+# the width of the bilateral filter's Gaussian of normal differences
+SIGMA_NORMAL = 0.35
 
 
 class FaceCorners:
@@ -54,7 +56,8 @@ class FaceCorners:
         if fstart is None:
             fstart = np.arange(0, arity * m + 1, max(arity, 1), dtype=np.int64)
         self.n, self.nfaces_total = n, m
-        self.fstart, self.fvert = fstart, fvert.astype(np.int64)
+        self.fstart, self.fvert = np.ascontiguousarray(fstart, dtype=np.int64), fvert.astype(np.int64)
+        self.fvert32 = np.ascontiguousarray(fvert, dtype=np.int32)
         size = np.diff(fstart)
         self.face_of_corner = np.repeat(np.arange(m, dtype=np.int64), size)
         nxt = np.arange(1, len(fvert) + 1, dtype=np.int64)
@@ -165,16 +168,17 @@ def _filtered_normals(topo, V, iterations):
     centroid /= np.maximum(size, 1)[:, None]
     h = topo.mean_edge_length(V)
     gap = np.take(centroid, fi, axis=0) - np.take(centroid, fj, axis=0)
-    spatial = area[fj] * np.exp(-(gap**2).sum(axis=1) / (2.0 * h * h))
+    gap *= gap
+    spatial = area[fj] * np.exp(-(gap[:, 0] + gap[:, 1] + gap[:, 2]) / (2.0 * h * h))
     # |n_i - n_j|^2 / (2 sigma^2) = (1 - n_i . n_j) / sigma^2 for unit normals
-    inv_s2 = 1.0 / 0.35**2
+    inv_s2 = 1.0 / (SIGMA_NORMAL * SIGMA_NORMAL)
     for _ in range(iterations):
         prod = np.take(normals, fi, axis=0)
         prod *= np.take(normals, fj, axis=0)
         dot = prod[:, 0] + prod[:, 1] + prod[:, 2]
         pairs.data = spatial * np.exp((dot - 1.0) * inv_s2)
         new = pairs @ normals
-        length = np.linalg.norm(new, axis=1)
+        length = np.sqrt(new[:, 0] * new[:, 0] + new[:, 1] * new[:, 1] + new[:, 2] * new[:, 2])
         normals = np.divide(new, length[:, None], out=normals, where=length[:, None] > 0)
     return normals * (area > 0)[:, None]
 
@@ -210,14 +214,41 @@ def _check(v, faces, angle, detect_on, presmooth_steps, normal_iterations):
     return angle, presmooth_steps, normal_iterations, valid.faces(faces, n)
 
 
-def _detection_normals(v, faces, topo, detect_on, presmooth_steps, normal_iterations):
+def _detection_normals(v, faces, topo, detect_on, presmooth_steps, normal_iterations, builder="numpy"):
     """The face normals whose angles decide the feature edges: None for
     "input" (the builders take the mesh's own), else the filtered normals
-    of the pre-smoothed copy."""
+    of the pre-smoothed copy (in C, ``ps_crease_normals``, or numpy)."""
     if detect_on == "input":
         return None
     smooth = _taubin_presmooth(v, faces, presmooth_steps)
+    if builder == "c" and topo.nfaces_total <= valid.INT32_MAX:
+        return _filtered_normals_c(topo, smooth, normal_iterations)
     return _filtered_normals(topo, smooth, normal_iterations)
+
+
+def _c_faces(topo):
+    cfaces = ffi.new("ps_faces *")
+    cfaces.nfaces = topo.nfaces_total
+    cfaces.fstart = ptr(topo.fstart)
+    cfaces.fvert = ptr_or_null(topo.fvert32)
+    return cfaces
+
+
+def _filtered_normals_c(topo, V, iterations):
+    """``_filtered_normals`` by ``ps_crease_normals`` (csrc/src/creases.c):
+    the same arithmetic in the same order, without the face-pair arrays."""
+    m = topo.nfaces_total
+    cfaces = _c_faces(topo)
+    x = np.ascontiguousarray(V, dtype=np.float64)
+    out = np.empty((m, 3))
+    wsize = lib.ps_crease_normals_work_size(topo.n, m, len(topo.fvert))
+    work = np.empty(max(int(wsize), 1), dtype=np.uint8)
+    h = topo.mean_edge_length(V)
+    code = lib.ps_crease_normals(
+        topo.n, cfaces, ptr(x), iterations, h, SIGMA_NORMAL, ptr(work), wsize, ptr(out)
+    )
+    check(code, "crease normals")
+    return out
 
 
 def _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations):
@@ -246,6 +277,21 @@ def feature_edges(
 
 
 BUILDERS = ("c", "numpy")
+
+
+def detection_normals(vertices, faces, *, presmooth_steps=2, normal_iterations=5, builder="c"):
+    """The face normals ``detect_on="smoothed"`` measures dihedral angles
+    on: (m, 3) unit normals (zero for zero-area faces) of the mesh after
+    ``presmooth_steps`` lambda|mu steps, bilaterally filtered
+    ``normal_iterations`` times; ``builder`` "c" (``ps_crease_normals``)
+    or "numpy" (scipy products), bit for bit the same."""
+    v = valid.vertices(vertices)
+    valid.choice(builder, "builder", BUILDERS)
+    _, steps, iterations, (fstart, fvert, arity) = _check(
+        v, faces, 45.0, "smoothed", presmooth_steps, normal_iterations
+    )
+    topo = FaceCorners(v.shape[0], fstart, fvert, arity)
+    return _detection_normals(v, faces, topo, "smoothed", steps, iterations, builder=builder)
 
 
 def features_operator(
@@ -311,7 +357,7 @@ def _features_operator_c(v, faces, angle, detect_on, presmooth_steps, normal_ite
     if detect_on != "input":
         topo = FaceCorners(n, fstart, fvert, arity)
         normals = np.ascontiguousarray(
-            _detection_normals(v, faces, topo, detect_on, steps, iterations), dtype=np.float64
+            _detection_normals(v, faces, topo, detect_on, steps, iterations, builder="c"), dtype=np.float64
         )
     cfaces = ffi.new("ps_faces *")
     cfaces.nfaces = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
@@ -354,4 +400,13 @@ def _features_operator_c(v, faces, angle, detect_on, presmooth_steps, normal_ite
     )  # fmt: skip
 
 
-__all__ = ["BUILDERS", "DETECT_ON", "FaceCorners", "MeshEdges", "feature_edges", "features_operator"]
+__all__ = [
+    "BUILDERS",
+    "DETECT_ON",
+    "SIGMA_NORMAL",
+    "FaceCorners",
+    "MeshEdges",
+    "detection_normals",
+    "feature_edges",
+    "features_operator",
+]
