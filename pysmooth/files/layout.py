@@ -108,7 +108,7 @@ def has_vertex_normals(path):
     """Whether the file stores vertex normals: PLY (``nx`` of the vertex
     element), OBJ (``vn`` lines), OFF (``NOFF`` and its variants), XYZ (six
     numbers a line), X3D (a ``Normal`` node), COLLADA (a ``NORMAL`` input).
-    Other formats: False."""
+    None for other formats (not known)."""
     ext = extension(path)
     try:
         if ext == "ply":
@@ -131,8 +131,8 @@ def has_vertex_normals(path):
         if ext == "dae":
             return _search(path, rb"semantic=\"(NORMAL)\"", {}, True) is not None
     except OSError:
-        return False
-    return False
+        return None
+    return None
 
 
 def output_encoding(out, source=None, override=None):

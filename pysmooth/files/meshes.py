@@ -207,6 +207,33 @@ def save_mesh_atomic(ms, path, **save_kw):
     return write_into_folder(path, write)
 
 
+def _save_text_ply(ms, out, kw):
+    """A text PLY whose numbers read back bit for bit: pymeshlab's text
+    writer prints doubles with 16 significant digits and floats with 7, not
+    always enough, so the mesh is saved as a binary PLY and rewritten as
+    text by plyfile (``%.18g``: every value exact).  Without plyfile,
+    pymeshlab's own text writer."""
+    import importlib.util
+
+    if importlib.util.find_spec("plyfile") is None:
+        return save_mesh_atomic(ms, out, **kw)
+    plyfile = require("plyfile", "scale")
+    pymeshlab = require("pymeshlab", "meshlab")
+
+    def write(tmp):
+        binary = tmp + ".binary.ply"  # beside tmp in its folder, removed before the renames
+        try:
+            ms.save_current_mesh(binary, **{**kw, "binary": True})
+        except pymeshlab.PyMeshLabException as exc:
+            raise OSError(f"cannot write {printable_name(out)}: {one_line(exc)}") from exc
+        data = plyfile.PlyData.read(binary, mmap=False)
+        data.text = True
+        data.write(tmp)
+        os.unlink(binary)
+
+    return write_into_folder(out, write)
+
+
 def set_coordinates(ms, V):
     """Replace the vertex coordinates of the current mesh of ``ms`` by V
     (n, 3), exactly (double precision through per-vertex custom attributes
@@ -240,17 +267,18 @@ def _free_names(mesh, stems):
 
 def save_options(out, *, source=None, encoding=None, normals=None):
     """The ``save_current_mesh`` arguments that make ``out`` keep what
-    ``source`` held: the encoding (``layout.output_encoding``) and vertex
-    normals when ``source`` stores them (``normals`` overrides)."""
+    ``source`` held: the encoding (``layout.output_encoding``), and vertex
+    normals if and only if ``source`` stores them (``normals`` overrides;
+    an input whose format does not tell leaves the writer's default)."""
     ext = layout.extension(out)
     kw = {}
     chosen = layout.output_encoding(out, source, encoding)
     if ext in BINARY_FORMATS and chosen is not None:
         kw["binary"] = chosen == "binary"
-    if normals is None:
-        normals = source is not None and layout.has_vertex_normals(source)
-    if normals and ext in NORMAL_FORMATS:
-        kw["save_vertex_normal"] = True
+    if normals is None and source is not None:
+        normals = layout.has_vertex_normals(source)
+    if normals is not None and ext in NORMAL_FORMATS:
+        kw["save_vertex_normal"] = bool(normals)  # else the writer's default
     return kw
 
 
@@ -263,9 +291,10 @@ def save_meshset(ms, out, *, source=None, encoding=None, normals=None, meshio_so
     cells and point data)."""
     ext = layout.extension(out)
     if ext in SAVE_FORMATS:
-        return save_mesh_atomic(
-            ms, out, **save_options(out, source=source, encoding=encoding, normals=normals)
-        )
+        kw = save_options(out, source=source, encoding=encoding, normals=normals)
+        if ext == "ply" and kw.get("binary") is False:
+            return _save_text_ply(ms, out, kw)
+        return save_mesh_atomic(ms, out, **kw)
     from .meshio_files import mesh_from_arrays, replace_points, write_meshio
 
     m = ms.current_mesh()
@@ -274,7 +303,9 @@ def save_meshset(ms, out, *, source=None, encoding=None, normals=None, meshio_so
         mesh = replace_points(meshio_source, V, normals=N)
     else:
         mesh = mesh_from_arrays(
-            V, m.face_matrix(), normals=N if normals or layout.has_vertex_normals(source or "") else None
+            V,
+            m.face_matrix(),
+            normals=N if normals or (source and layout.has_vertex_normals(source)) else None,
         )
     return write_meshio(mesh, out, encoding=layout.output_encoding(out, source, encoding))
 

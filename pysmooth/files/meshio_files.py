@@ -54,22 +54,11 @@ MESHIO_READ_FORMATS = (
 )
 # formats meshio 5.3 writes and reads back, both for a triangle surface and
 # a tetrahedral mesh, without h5py or netCDF4 (measured;
-# tests/test_cli_files.py writes each through the command line)
-MESHIO_SAVE_FORMATS = (
-    "vtu",
-    "vtk",
-    "msh",
-    "mesh",
-    "meshb",
-    "inp",
-    "avs",
-    "nas",
-    "bdf",
-    "fem",
-    "mdpa",
-    "tec",
-    "vol",
-)
+# tests/test_cli_files.py writes each through the command line).  Not here:
+# Nastran (.nas, .bdf, .fem: its writer fails on a coordinate such as
+# -1.23e-10), .su2 and .f3grid (fail on triangles), .xdmf, .med, .h5m, .cgns
+# (need h5py), .exo (netCDF4)
+MESHIO_SAVE_FORMATS = ("vtu", "vtk", "msh", "mesh", "meshb", "inp", "avs", "mdpa", "tec", "vol")
 # meshio's name for the writer when an extension has several
 _WRITER = {"msh": "gmsh", "tec": "tecplot", "vol": "netgen", "mesh": "medit", "meshb": "medit"}
 # the writers with a text / binary choice (their keyword is binary=)
@@ -221,6 +210,24 @@ def mesh_from_arrays(V, F, *, normals=None):
     return meshio.Mesh(np.asarray(V, dtype=np.float64), [("triangle", np.asarray(F))], point_data=point_data)
 
 
+def _gmsh_tags(mesh):
+    """meshio's Gmsh writer needs both "gmsh:physical" and
+    "gmsh:geometrical" cell data or neither, but its reader gives a file
+    without physical groups only the second: the missing one is added as
+    zeros (Gmsh's "no tag"), on a copy."""
+    import numpy as np
+
+    tags = ("gmsh:physical", "gmsh:geometrical")
+    have = [t for t in tags if t in mesh.cell_data]
+    if len(have) != 1:
+        return mesh
+    new = copy.copy(mesh)
+    new.cell_data = dict(mesh.cell_data)
+    missing = tags[1 - tags.index(have[0])]
+    new.cell_data[missing] = [np.zeros(len(b.data), dtype=np.int64) for b in mesh.cells]
+    return new
+
+
 def write_meshio(mesh, out, *, encoding=None):
     """Write ``mesh`` to ``out`` through meshio, atomically
     (``write_into_folder``); ``encoding`` "ascii" or "binary" for .vtk,
@@ -230,6 +237,8 @@ def write_meshio(mesh, out, *, encoding=None):
     ext = layout.extension(out)
     kind = _WRITER.get(ext) or meshio.extension_to_filetypes["." + ext][0]
     kw = {"binary": encoding != "ascii"} if ext in _BINARY_KEYWORD else {}
+    if kind == "gmsh":
+        mesh = _gmsh_tags(mesh)
 
     def write(tmp):
         try:
