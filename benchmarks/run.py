@@ -46,9 +46,12 @@ def log(msg):
     print(f"[{time.strftime('%H:%M:%S')}] {msg}", file=sys.stderr, flush=True)
 
 
+STAT = {"name": "median", "fn": statistics.median}  # --best: the minimum
+
+
 def timed(fn, repeats, setup=None, warmup=1):
-    """Median wall time of fn (fn(setup()) when setup is given), after
-    `warmup` untimed calls.  Returns (median seconds, last result)."""
+    """Median (with --best: minimum) wall time of fn (fn(setup()) when setup
+    is given), after `warmup` untimed calls.  Returns (seconds, last result)."""
     out = None
     for _ in range(warmup):
         out = fn(setup()) if setup else fn()
@@ -58,7 +61,7 @@ def timed(fn, repeats, setup=None, warmup=1):
         t0 = time.perf_counter()
         out = fn(arg) if setup else fn()
         times.append(time.perf_counter() - t0)
-    return statistics.median(times), out
+    return STAT["fn"](times), out
 
 
 def distance(A, B, diag):
@@ -971,6 +974,8 @@ def run_section_child(name, args):
             cmd.append("--quick")
         if args.repeats:
             cmd += ["--repeats", str(args.repeats)]
+        if args.best:
+            cmd.append("--best")
         sys.stdout.flush()
         proc = subprocess.run(cmd)
         try:
@@ -997,8 +1002,16 @@ def main(argv=None):
         "child process, so that no peer's thread pool or allocator state from "
         "one section affects the next)",
     )
+    ap.add_argument(
+        "--best",
+        action="store_true",
+        help="report the best (minimum) of the repeats instead of the median: "
+        "steadier on a machine loaded by other work",
+    )
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.best:
+        STAT.update(name="best", fn=min)
     only = SECTIONS if not args.only else tuple(s.strip() for s in args.only.split(","))
     bad = [s for s in only if s not in SECTIONS]
     if bad:
@@ -1028,13 +1041,14 @@ def main(argv=None):
         ),
         quick=args.quick,
         repeats=ctx.repeats,
+        statistic=STAT["name"],
         peers=peers,
         sections={},
     )
     if not args.child:
         print(
             f"pysmooth {pysmooth.__version__} benchmark{' (--quick)' if args.quick else ''}: "
-            f"{os.cpu_count()} cpus, {pysmooth.get_num_threads()} kernel threads, median of "
+            f"{os.cpu_count()} cpus, {pysmooth.get_num_threads()} kernel threads, {STAT['name']} of "
             f"{ctx.repeats} repeats after a warm-up"
             f"{'' if args.same_process or len(only) == 1 else ', each section in its own process'}"
         )
