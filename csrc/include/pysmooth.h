@@ -314,9 +314,12 @@ int ps_crease_laplacian(int64_t n, const ps_faces *faces, const ps_crease_option
                         unsigned char *vertex_class);
 
 /*
- * Bytes of scratch ps_crease_normals needs: 8 (n + 1) + 4 ncorners (rounded
- * up to 8) + 64 nfaces.  0 for a negative count; SIZE_MAX when it does not
- * fit in size_t.
+ * Bytes of scratch ps_crease_normals needs to run on all the threads the
+ * calling thread would use (T <= 8, see ps_set_num_threads):
+ * 8 (n + 1) + 4 ncorners (rounded up to 8) + 56 nfaces + T * 8 nfaces.  A
+ * smaller buffer makes it use fewer threads; one thread needs T = 1 (less is
+ * PS_ECAPACITY).  The result is bitwise the same for every thread count.
+ * 0 for a negative count; SIZE_MAX when it does not fit in size_t.
  */
 size_t ps_crease_normals_work_size(int64_t n, int64_t nfaces, int64_t ncorners);
 
@@ -332,8 +335,8 @@ size_t ps_crease_normals_work_size(int64_t n, int64_t nfaces, int64_t ncorners);
  * normals of zero-area faces are set to zero (with iterations == 0 they are
  * zero already).  h > 0 and sigma_normal > 0 finite, iterations >= 0,
  * nfaces <= INT32_MAX (else PS_EINVAL).  O(iterations * the number of such
- * face pairs), one thread; the same arithmetic in the same order as
- * pysmooth.operator.creases's numpy filter.
+ * face pairs), on up to 8 threads (above 65536 faces); the same arithmetic
+ * in the same order as pysmooth.operator.creases's numpy filter.
  * Errors: PS_ENULL, PS_EINVAL, PS_EINDEX, PS_ECAPACITY (work too small),
  * PS_ENONFINITE: a vertex, or coordinates so large that a face's area or
  * centroid overflows (normals untouched), or the weighted sums of an

@@ -19,9 +19,17 @@
  */
 #include "pysmooth.h"
 #include "checks.h"
+#include "threads.h"
 
 #include <math.h>
 #include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+/* At most this many threads filter normals (each needs 8 bytes a face). */
+#define PS_NORMALS_MAX_THREADS 8
 
 /* numpy's NPY_PI, so that degrees are computed as np.degrees does */
 #define PS_PI 3.141592653589793238462643383279502884
@@ -293,19 +301,38 @@ int ps_crease_laplacian(int64_t n, const ps_faces *faces, const ps_crease_option
 
 /* ------------------------------------------------ bilateral normal filter */
 
-size_t ps_crease_normals_work_size(int64_t n, int64_t nfaces, int64_t ncorners)
+static int normals_threads_wanted(void)
+{
+#ifdef _OPENMP
+    const int t = omp_get_max_threads();
+    return t < 1 ? 1 : (t > PS_NORMALS_MAX_THREADS ? PS_NORMALS_MAX_THREADS : t);
+#else
+    return 1;
+#endif
+}
+
+/* Scratch of the normal filter on t threads: the vertex-to-face index, the
+ * centroids, areas and sums, and per thread a marker and a list per face.
+ * SIZE_MAX when it does not fit. */
+static size_t normals_bytes(int64_t n, int64_t nfaces, int64_t ncorners, int t)
 {
     if (n < 0 || nfaces < 0 || ncorners < 0)
         return 0;
     if (!ps_fits(n + 1, sizeof(int64_t)) || !ps_fits(ncorners, sizeof(int32_t)) ||
-        !ps_fits2(nfaces, 8, sizeof(double)))
+        !ps_fits3(nfaces, 8, t, sizeof(double)))
         return SIZE_MAX;
     const uint64_t total = (uint64_t)(n + 1) * sizeof(int64_t) +
                            round8((uint64_t)ncorners * sizeof(int32_t)) +
-                           (uint64_t)nfaces * (2u * sizeof(int32_t) + 7u * sizeof(double));
+                           (uint64_t)nfaces * 7u * sizeof(double) +
+                           (uint64_t)t * (uint64_t)nfaces * 2u * sizeof(int32_t);
     if (total > PS_MAX_BYTES)
         return SIZE_MAX;
     return (size_t)total;
+}
+
+size_t ps_crease_normals_work_size(int64_t n, int64_t nfaces, int64_t ncorners)
+{
+    return normals_bytes(n, nfaces, ncorners, normals_threads_wanted());
 }
 
 /* Sorts a[0 .. len-1] increasingly (the faces around one face: a few
@@ -360,6 +387,50 @@ static void sort_faces(int32_t *a, int64_t len)
     }
 }
 
+/* One iteration's weighted sums for faces first .. last-1 into sum, with a
+ * thread's own nf markers (mark) and neighbour list (list). */
+static void filter_faces(const ps_faces *faces, int64_t first, int64_t last,
+                         const int64_t *vstart, const int32_t *vface, const double *normals,
+                         const double *cent, const double *area, double two_h2, double inv_s2,
+                         int32_t *mark, int32_t *list, double *sum)
+{
+    for (int64_t f = 0; f < faces->nfaces; f++)
+        mark[f] = -1;
+    for (int64_t f = first; f < last; f++) {
+        /* the faces sharing a vertex with f (f too), increasing */
+        const int64_t s = faces->fstart ? faces->fstart[f] : f * faces->arity;
+        const int64_t e = faces->fstart ? faces->fstart[f + 1] : s + faces->arity;
+        int64_t len = 0;
+        for (int64_t c = s; c < e; c++) {
+            const int32_t v = faces->fvert[c];
+            for (int64_t k = vstart[v]; k < vstart[v + 1]; k++) {
+                const int32_t g = vface[k];
+                if (mark[g] != (int32_t)f) {
+                    mark[g] = (int32_t)f;
+                    list[len++] = g;
+                }
+            }
+        }
+        sort_faces(list, len);
+        const double *ni = normals + 3 * f, *ci = cent + 3 * f;
+        double x = 0.0, y = 0.0, z = 0.0;
+        for (int64_t k = 0; k < len; k++) {
+            const int64_t g = list[k];
+            const double *nj = normals + 3 * g, *cj = cent + 3 * g;
+            const double g0 = ci[0] - cj[0], g1 = ci[1] - cj[1], g2 = ci[2] - cj[2];
+            const double spatial = area[g] * exp(-((g0 * g0 + g1 * g1) + g2 * g2) / two_h2);
+            const double dot = (ni[0] * nj[0] + ni[1] * nj[1]) + ni[2] * nj[2];
+            const double wgt = spatial * exp((dot - 1.0) * inv_s2);
+            x += wgt * nj[0];
+            y += wgt * nj[1];
+            z += wgt * nj[2];
+        }
+        sum[3 * f] = x;
+        sum[3 * f + 1] = y;
+        sum[3 * f + 2] = z;
+    }
+}
+
 int ps_crease_normals(int64_t n, const ps_faces *faces, const double *vertices,
                       int64_t iterations, double h, double sigma_normal, void *work,
                       size_t work_bytes, double *normals)
@@ -376,13 +447,20 @@ int ps_crease_normals(int64_t n, const ps_faces *faces, const double *vertices,
     const int64_t nf = faces->nfaces, nc = bound / 2;
     if (nf > INT32_MAX)
         return PS_EINVAL;
-    const size_t need = ps_crease_normals_work_size(n, nf, nc);
+    const size_t need = normals_bytes(n, nf, nc, 1);
     if (need == SIZE_MAX || work_bytes < need)
         return PS_ECAPACITY;
     if (need > 0 && work == NULL)
         return PS_ENULL;
+    /* threads: as many as the scratch holds markers for (the result does
+     * not depend on it: every face is summed by one thread, in order) */
+    int threads = nf > 65536 ? normals_threads_wanted() : 1;
+    while (threads > 1 && normals_bytes(n, nf, nc, threads) > work_bytes)
+        threads--;
+    threads = ps_internal_threads_affordable(threads);
     const uint64_t nb = (uint64_t)n;
-    const ps_range w[] = {{normals, (uint64_t)nf * 3u * sizeof(double)}, {work, (uint64_t)need}};
+    const ps_range w[] = {{normals, (uint64_t)nf * 3u * sizeof(double)},
+                          {work, (uint64_t)normals_bytes(n, nf, nc, threads)}};
     const ps_range r[] = {
         {faces->fstart, faces->fstart ? (uint64_t)(nf + 1) * sizeof(int64_t) : 0},
         {faces->fvert, (uint64_t)nc * sizeof(int32_t)},
@@ -397,13 +475,12 @@ int ps_crease_normals(int64_t n, const ps_faces *faces, const double *vertices,
         if (!isfinite(vertices[k]))
             return PS_ENONFINITE;
 
-    int64_t *vstart = (int64_t *)work;                       /* n + 1 */
-    int32_t *vface = (int32_t *)(void *)(vstart + n + 1);    /* nc    */
-    int32_t *mark = (int32_t *)(void *)((unsigned char *)vface + round8((uint64_t)nc * 4u));
-    int32_t *list = mark + nf;                               /* nf    */
-    double *cent = (double *)(void *)(list + nf);            /* 3 nf  */
-    double *area = cent + 3 * nf;                            /* nf    */
-    double *sum = area + nf;                                 /* 3 nf  */
+    int64_t *vstart = (int64_t *)work;                    /* n + 1        */
+    int32_t *vface = (int32_t *)(void *)(vstart + n + 1); /* nc           */
+    double *cent = (double *)(void *)((unsigned char *)vface + round8((uint64_t)nc * 4u));
+    double *area = cent + 3 * nf;                         /* nf           */
+    double *sum = area + nf;                              /* 3 nf         */
+    int32_t *marks = (int32_t *)(void *)(sum + 3 * nf);   /* threads x 2 nf */
 
     /* areas (the lengths of Newell's vectors, in sum first: coordinates so
      * large that they overflow are refused before normals is written) */
@@ -463,40 +540,14 @@ int ps_crease_normals(int64_t n, const ps_faces *faces, const double *vertices,
 
     const double inv_s2 = 1.0 / (sigma_normal * sigma_normal), two_h2 = 2.0 * h * h;
     for (int64_t it = 0; it < iterations; it++) {
-        for (int64_t f = 0; f < nf; f++)
-            mark[f] = -1;
-        for (int64_t f = 0; f < nf; f++) {
-            /* the faces sharing a vertex with f (f too), increasing */
-            const int64_t s = faces->fstart ? faces->fstart[f] : f * faces->arity;
-            const int64_t e = faces->fstart ? faces->fstart[f + 1] : s + faces->arity;
-            int64_t len = 0;
-            for (int64_t c = s; c < e; c++) {
-                const int32_t v = faces->fvert[c];
-                for (int64_t k = vstart[v]; k < vstart[v + 1]; k++) {
-                    const int32_t g = vface[k];
-                    if (mark[g] != (int32_t)f) {
-                        mark[g] = (int32_t)f;
-                        list[len++] = g;
-                    }
-                }
-            }
-            sort_faces(list, len);
-            const double *ni = normals + 3 * f, *ci = cent + 3 * f;
-            double x = 0.0, y = 0.0, z = 0.0;
-            for (int64_t k = 0; k < len; k++) {
-                const int64_t g = list[k];
-                const double *nj = normals + 3 * g, *cj = cent + 3 * g;
-                const double g0 = ci[0] - cj[0], g1 = ci[1] - cj[1], g2 = ci[2] - cj[2];
-                const double spatial = area[g] * exp(-((g0 * g0 + g1 * g1) + g2 * g2) / two_h2);
-                const double dot = (ni[0] * nj[0] + ni[1] * nj[1]) + ni[2] * nj[2];
-                const double wgt = spatial * exp((dot - 1.0) * inv_s2);
-                x += wgt * nj[0];
-                y += wgt * nj[1];
-                z += wgt * nj[2];
-            }
-            sum[3 * f] = x;
-            sum[3 * f + 1] = y;
-            sum[3 * f + 2] = z;
+        PS_PARALLEL_FOR(threads)
+        for (int t = 0; t < threads; t++) {
+            int32_t *mark = marks + (int64_t)t * 2 * nf;
+            const int64_t rest = nf % threads;
+            const int64_t first = nf / threads * t + (t < rest ? t : rest);
+            const int64_t last = first + nf / threads + (t < rest);
+            filter_faces(faces, first, last, vstart, vface, normals, cent, area, two_h2, inv_s2,
+                         mark, mark + nf, sum);
         }
         for (int64_t f = 0; f < nf; f++) {
             const double *a = sum + 3 * f;

@@ -247,7 +247,13 @@ static void test_normals(check_state *st)
     }
     CHECK(st, ps_crease_normals(4, &faces, tet_v, -1, 0.5, 0.35, work, bytes, N) == PS_EINVAL);
     CHECK(st, ps_crease_normals(3, &faces, tet_v, 1, 0.5, 0.35, work, bytes, N) == PS_EINDEX);
-    CHECK(st, ps_crease_normals(4, &faces, tet_v, 1, 0.5, 0.35, work, bytes - 1, N) == PS_ECAPACITY);
+    const int was = ps_get_num_threads();
+    ps_set_num_threads(1);
+    const size_t one = ps_crease_normals_work_size(4, 4, 12); /* one thread's scratch */
+    ps_set_num_threads(was);
+    CHECK(st, one <= bytes);
+    CHECK(st, ps_crease_normals(4, &faces, tet_v, 1, 0.5, 0.35, work, one - 1, N) == PS_ECAPACITY);
+    CHECK(st, ps_crease_normals(4, &faces, tet_v, 1, 0.5, 0.35, work, one, N) == PS_OK);
     CHECK(st, ps_crease_normals(4, &faces, tet_v, 1, 0.5, 0.35, work, bytes,
                                 (double *)(void *)(work + 8)) == PS_EINVAL);
     CHECK(st, ps_crease_normals(4, NULL, tet_v, 1, 0.5, 0.35, work, bytes, N) == PS_ENULL);
@@ -261,6 +267,55 @@ static void test_normals(check_state *st)
     CHECK(st, ps_crease_normals_work_size(0, INT64_MAX / 4, 0) == SIZE_MAX);
 }
 
+/* A wavy 201 x 201 grid (80000 triangles, above the serial limit): the
+ * normals are bitwise the same on one thread, on every thread, and with a
+ * scratch that holds markers for two threads only. */
+static void test_normals_threads(check_state *st)
+{
+    enum { G = 201 };
+    const int64_t n = (int64_t)G * G, nf = 2 * (int64_t)(G - 1) * (G - 1);
+    double *V = malloc((size_t)n * 3 * sizeof *V);
+    int32_t *F = malloc((size_t)nf * 3 * sizeof *F);
+    double *N1 = malloc((size_t)nf * 3 * sizeof *N1), *N2 = malloc((size_t)nf * 3 * sizeof *N2);
+    for (int i = 0; i < G; i++)
+        for (int j = 0; j < G; j++) {
+            double *v = V + 3 * ((int64_t)i * G + j);
+            v[0] = i;
+            v[1] = j;
+            v[2] = 0.3 * sin(0.7 * i) * cos(1.3 * j) + (i > G / 2 ? 0.5 * (i - G / 2) : 0.0);
+        }
+    int64_t k = 0;
+    for (int i = 0; i + 1 < G; i++)
+        for (int j = 0; j + 1 < G; j++) {
+            const int32_t a = i * G + j, b = a + 1, c = a + G, d = c + 1;
+            const int32_t tri[6] = {a, b, d, a, d, c};
+            memcpy(F + k, tri, sizeof tri);
+            k += 6;
+        }
+    const int was = ps_get_num_threads();
+    ps_set_num_threads(1);
+    CHECK(st, normals_of(n, nf, F, 3, V, 3, N1) == PS_OK);
+    ps_set_num_threads(was > 1 ? was : 2);
+    CHECK(st, normals_of(n, nf, F, 3, V, 3, N2) == PS_OK);
+    CHECK(st, memcmp(N1, N2, (size_t)nf * 3 * sizeof *N1) == 0);
+    ps_set_num_threads(1);
+    const size_t one = ps_crease_normals_work_size(n, nf, 3 * nf);
+    ps_set_num_threads(4);
+    ps_faces faces = {nf, NULL, F, 3};
+    const size_t bytes = ps_crease_normals_work_size(n, nf, 3 * nf);
+    /* markers for 2 of 4 threads (a serial build wants one thread's) */
+    const size_t two = bytes > one ? one + (size_t)nf * 8 : one;
+    void *work = malloc(bytes);
+    CHECK(st, ps_crease_normals(n, &faces, V, 3, 0.5, 0.35, work, two, N2) == PS_OK);
+    CHECK(st, memcmp(N1, N2, (size_t)nf * 3 * sizeof *N1) == 0);
+    ps_set_num_threads(was);
+    free(work);
+    free(V);
+    free(F);
+    free(N1);
+    free(N2);
+}
+
 int main(void)
 {
     check_state st = {0, 0};
@@ -269,5 +324,6 @@ int main(void)
     test_folded_strip(&st);
     test_errors(&st);
     test_normals(&st);
+    test_normals_threads(&st);
     return check_summary(&st, "test_creases");
 }
