@@ -10,6 +10,7 @@ from ..filecheck import MeshFileError, check_mesh_file, printable_name
 from . import layout
 from .atomic import check_output_name, one_line, temporary_name, write_into_folder
 from .meshio_files import MESHIO_SAVE_FORMATS, mesh_kind, read_meshio, reads_with_meshio, surface_arrays
+from .plytext import binary_to_text
 
 # formats pymeshlab 2025.7 writes, measured by saving a small mesh to each
 # extension (tests/test_cli_files.py saves one to every entry through the
@@ -211,13 +212,7 @@ def _save_text_ply(ms, out, kw):
     """A text PLY whose numbers read back bit for bit: pymeshlab's text
     writer prints doubles with 16 significant digits and floats with 7, not
     always enough, so the mesh is saved as a binary PLY and rewritten as
-    text by plyfile (``%.18g``: every value exact).  Without plyfile,
-    pymeshlab's own text writer."""
-    import importlib.util
-
-    if importlib.util.find_spec("plyfile") is None:
-        return save_mesh_atomic(ms, out, **kw)
-    plyfile = require("plyfile", "scale")
+    text (``plytext.binary_to_text``)."""
     pymeshlab = require("pymeshlab", "meshlab")
 
     def write(tmp):
@@ -226,9 +221,7 @@ def _save_text_ply(ms, out, kw):
             ms.save_current_mesh(binary, **{**kw, "binary": True})
         except pymeshlab.PyMeshLabException as exc:
             raise OSError(f"cannot write {printable_name(out)}: {one_line(exc)}") from exc
-        data = plyfile.PlyData.read(binary, mmap=False)
-        data.text = True
-        data.write(tmp)
+        binary_to_text(binary, tmp)
         os.unlink(binary)
 
     return write_into_folder(out, write)
