@@ -96,7 +96,8 @@ def register(subparsers):
         "batch",
         help="smooth many mesh files, one task per file on a Dask cluster",
         description="Runs `pysmooth smooth IN OUT/IN` for every IN, as tasks on a Dask cluster: "
-        "a local one with --workers processes by default, or the scheduler at --scheduler.",
+        "a local one with --workers processes by default, or the scheduler at --scheduler. "
+        "Each output keeps its input's format, encoding, attributes and normals, as smooth's do.",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("inputs", nargs="+", metavar="IN", help="input mesh files")

@@ -229,13 +229,20 @@ def register(subparsers):
         "smooth",
         help="smooth a mesh file and write the result",
         description="Smooth IN (default: pymeshlab's bunny) and write OUT. "
+        "OUT keeps IN's attributes (colours, quality, texture coordinates, face colours) bit for "
+        "bit, its encoding (text or binary; --ascii / --binary) and its vertex normals, recomputed "
+        "from the smoothed surface. Formats pymeshlab does not read or write (.vtu, .vtk, .msh, "
+        ".mesh, ...) go through meshio; tetrahedral and hexahedral meshes are smoothed with the "
+        "Laplacian of their cells and keep their cells and point data (docs/files.md). "
         "The input is never overwritten without --force.",
     )
     sm.add_argument(
         "paths",
         nargs="+",
         metavar="IN OUT",
-        help="input and output mesh files (with one path: the output; input is the bunny)",
+        help="input and output mesh files (with one path: the output; input is the bunny); "
+        "output formats: .ply, .obj, .off, .stl, .vtu, .vtk, .msh, ... (an unknown one is refused "
+        "with the full list)",
     )
     add_smooth_options(sm)
     sm.add_argument("--force", action="store_true", help="allow overwriting the input file")
