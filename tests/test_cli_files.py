@@ -363,3 +363,73 @@ def test_meshio_cells_out_of_range_refused(tmp_path):
     meshio.write(str(tmp_path / "bad.vtu"), meshio.Mesh(P, [("tetra", T)]))
     code, _, err = run_cli("smooth", tmp_path / "bad.vtu", tmp_path / "out.vtu")
     assert code == 1 and "not among the" in err and "\n" not in err.strip()
+
+
+def test_gmsh_volume_with_boundary_triangles_keeps_them(tmp_path):
+    """A Gmsh file holds the boundary triangles beside the tetrahedra: the
+    cells define the operator, the triangles are carried along."""
+    P, T = cube_tetrahedra(k=2)
+    faces = np.sort(
+        np.concatenate([T[:, [1, 2, 3]], T[:, [0, 2, 3]], T[:, [0, 1, 3]], T[:, [0, 1, 2]]]), axis=1
+    )
+    uniq, count = np.unique(faces, axis=0, return_counts=True)
+    tri = uniq[count == 1]
+    meshio.write(
+        str(tmp_path / "in.msh"), meshio.Mesh(P, [("triangle", tri), ("tetra", T)]), file_format="gmsh22"
+    )
+    assert main(["smooth", str(tmp_path / "in.msh"), str(tmp_path / "out.msh"), "-q"]) == 0
+    back = meshio.read(str(tmp_path / "out.msh"), file_format="gmsh")
+    Y = pysmooth.filter(pysmooth.Laplacian.from_cells(P, T, boundary="surface"), P, TAUBIN)
+    np.testing.assert_array_equal(back.points, Y)
+    np.testing.assert_array_equal(back.cells_dict["triangle"], tri)
+    np.testing.assert_array_equal(back.cells_dict["tetra"], T)
+
+
+def test_text_inputs_stay_text_across_formats(tmp_path):
+    V, F = sphere(subdiv=2)
+    ms = files.meshset_from_arrays(V, F)
+    ms.save_current_mesh(str(tmp_path / "a.stl"), binary=False)
+    assert files.encoding(tmp_path / "a.stl") == "ascii"
+    assert main(["smooth", str(tmp_path / "a.stl"), str(tmp_path / "a_out.stl"), "-q"]) == 0
+    assert (tmp_path / "a_out.stl").read_bytes().startswith(b"solid")
+    assert files.encoding(tmp_path / "a_out.stl") == "ascii"
+    assert main(["smooth", str(tmp_path / "a.stl"), str(tmp_path / "a_out.ply"), "-q"]) == 0
+    assert ply_format(tmp_path / "a_out.ply") == "format ascii 1.0"
+    meshio.write(str(tmp_path / "s.vtu"), meshio.Mesh(V, [("triangle", F)]), binary=False)
+    assert main(["smooth", str(tmp_path / "s.vtu"), str(tmp_path / "s_out.vtu"), "-q"]) == 0
+    assert files.encoding(tmp_path / "s_out.vtu") == "ascii"
+    assert main(["smooth", str(tmp_path / "s.vtu"), str(tmp_path / "s_bin.vtu"), "--binary", "-q"]) == 0
+    assert files.encoding(tmp_path / "s_bin.vtu") == "binary"
+
+
+def test_meshio_surface_input_for_spectrum_and_pymeshlab_output(tmp_path, capsys):
+    V, F = sphere(subdiv=2)
+    meshio.write(str(tmp_path / "s.vtk"), meshio.Mesh(V, [("triangle", F)]))
+    assert main(["spectrum", str(tmp_path / "s.vtk"), "--bands", "4", "-q"]) == 0
+    assert f"n={len(V)}" in capsys.readouterr().out
+    assert main(["smooth", str(tmp_path / "s.vtk"), str(tmp_path / "s.ply"), "-q"]) == 0
+    got = plyfile.PlyData.read(str(tmp_path / "s.ply"))["vertex"].data
+    Y = pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, boundary="meshlab"), V, TAUBIN)
+    np.testing.assert_allclose(np.column_stack([got["x"], got["y"], got["z"]]), Y, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize(
+    "volume, extra, says",
+    [
+        (True, ["--signal", "color"], "is a volume mesh: its coordinates are smoothed"),
+        (True, ["--weights", "cotangent"], "use --weights uniform or inverse_length"),
+        (True, ["--features", "30"], "--features is a rule of surfaces"),
+        (False, ["--boundary", "surface"], "--boundary surface is the rule of volume meshes"),
+    ],
+)
+def test_volume_and_surface_options_refused_in_one_line(tmp_path, capsys, volume, extra, says):
+    if volume:
+        P, T = cube_tetrahedra(k=1)
+        meshio.write(str(tmp_path / "in.vtu"), meshio.Mesh(P, [("tetra", T)]))
+    else:
+        V, F = sphere(subdiv=1)
+        meshio.write(str(tmp_path / "in.vtu"), meshio.Mesh(V, [("triangle", F)]))
+    assert main(["smooth", str(tmp_path / "in.vtu"), str(tmp_path / "out.vtu"), *extra]) == 1
+    err = capsys.readouterr().err.strip()
+    assert says in err and "\n" not in err
+    assert not (tmp_path / "out.vtu").exists()

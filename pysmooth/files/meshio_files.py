@@ -239,6 +239,8 @@ def write_meshio(mesh, out, *, encoding=None):
     kw = {"binary": encoding != "ascii"} if ext in _BINARY_KEYWORD else {}
     if kind == "gmsh":
         mesh = _gmsh_tags(mesh)
+        if len({b.type for b in mesh.cells}) > 1 and "gmsh:dim_tags" not in mesh.point_data:
+            kind = "gmsh22"  # Gmsh 4 needs entities for several cell types; 2.2 does not
 
     def write(tmp):
         try:
