@@ -333,3 +333,30 @@ def test_noise_proportional_to_edge_length():
     Yk, _ = denoise(L, X, noise=level)
     assert abs(s / level - 1) < 0.1
     assert rms(Y, V) < 1.02 * rms(Yk, V) and rms(Y, V) < 0.75 * rms(X, V)
+
+
+@pytest.mark.parametrize("reorder", [True, False])
+def test_internal_pattern_is_the_operators_graph(reorder):
+    """The graph the local estimators read (internal order, no renumbering
+    into vertex order) is the off-diagonal pattern of ``to_scipy`` in the
+    kernel's order; the median edge agrees with the edges of the faces."""
+    V, F = shape("bunny10k_textured.obj")
+    rng = np.random.default_rng(3)
+    perm = rng.permutation(len(V))
+    inv = np.argsort(perm)
+    Vp, Fp = V[perm], inv[F].astype(np.int32)
+    L = pysmooth.Laplacian.from_mesh(Vp, Fp, boundary="fixed", reorder=reorder)
+    K = L.to_scipy()
+    order = L.kernel.order if L.kernel.reordered else np.arange(L.n)
+    Kp = K[order][:, order].tocoo()
+    off = (Kp.row != Kp.col) & (Kp.data != 0)
+    A = L.kernel.pattern().tocoo()
+    assert set(zip(A.row.tolist(), A.col.tolist())) == set(zip(Kp.row[off].tolist(), Kp.col[off].tolist()))
+    assert np.all(A.data == 1.0)
+    assert reorder == L.kernel.reordered
+    e = np.linalg.norm(Vp[Fp] - Vp[np.roll(Fp, 1, axis=1)], axis=2).ravel()
+    rms_faces = np.sqrt(np.mean(e**2))
+    assert abs(noise.edge_rms(L, Vp, sample=10**9) / rms_faces - 1) < 0.05
+    # white noise adds 6 sigma^2 to the mean square
+    X, sigma = noisy(Vp, 0.003, 5)
+    assert abs((noise.edge_rms(L, X, sample=10**9) ** 2 - 6 * sigma**2) / rms_faces**2 - 1) < 0.05

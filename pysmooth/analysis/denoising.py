@@ -44,7 +44,10 @@ from . import risk
 from .common import as_laplacian, mass_of
 from .moments import band_energies, chebyshev_interval, chebyshev_moments, theta_edges
 
-LARGE = 250_000  # vertices above which the defaults cut the work (degree 128, 4 probes)
+# vertices above which the defaults cut the work: 128 mat-vecs of moments, one
+# probe, a degree-64 gain (on the 10^6-vertex bunny as good as 256 / 16 / 256:
+# docs/spectrum.md, "Wiener denoising")
+LARGE = 250_000
 PILOT_DEGREE = 64  # degree of the Wiener pilot whose normals the local estimator uses
 LOCAL_VALID = 0.6  # the local estimate is used while sigma_spectral <= this x the median edge length
 
@@ -263,7 +266,8 @@ def denoise(
     bands : bands of the spectrum estimate (uniform in the Chebyshev angle).
     degree : mat-vecs of the moment estimates (2 degree moments); default
         256, or 128 above 250,000 vertices.
-    filter_degree : degree of the applied gain polynomial (default degree).
+    filter_degree : degree of the applied gain polynomial (default degree,
+        or 64 above 250,000 vertices).
     per_column : one gain and one noise level per column instead of one
         shared gain (then ``noise`` may hold one level per column, and the
         returned sigma does); "axes": the same in the principal axes of the
@@ -272,8 +276,8 @@ def denoise(
     kmax : Chebyshev interval, default ``L.kmax`` (must bound the spectrum).
     mass : inner product when ``L.mass`` is None (default Euclidean).
     probes : Hutchinson probes of the white-noise shape and the traces;
-        default 16, or 4 above 250,000 vertices (each band then holds so
-        many eigenvalues that 4 probes estimate its trace as well).
+        default 16, or 1 above 250,000 vertices (each band then holds so
+        many eigenvalues that one probe estimates its trace as well).
     geometry : "auto" (default), True or False: whether X holds the vertex
         coordinates of the mesh L was built from, so that the noise level
         may also be estimated from local surface fits
@@ -312,9 +316,12 @@ def denoise(
         raise ValueError(f"per_column must be False, True or 'axes', got {per_column!r}")
     large = n > LARGE
     degree = (128 if large else 256) if degree is None else check.count(degree, "degree", minimum=4)
-    probes = (4 if large else 16) if probes is None else check.count(probes, "probes", minimum=1)
+    probes = (1 if large else 16) if probes is None else check.count(probes, "probes", minimum=1)
     nb = check.count(bands, "bands", minimum=2)
-    fdeg = degree if filter_degree is None else check.count(filter_degree, "filter_degree", minimum=1)
+    if filter_degree is None:
+        fdeg = min(degree, 64) if large else degree
+    else:
+        fdeg = check.count(filter_degree, "filter_degree", minimum=1)
     if fdeg > degree:
         raise ValueError(f"filter_degree ({fdeg}) must not exceed degree ({degree}): SURE needs its square")
     if geometry not in ("auto", True, False):
@@ -323,9 +330,12 @@ def denoise(
         raise ValueError("split=True needs (n, 3) vertex coordinates and one shared gain")
     kint = chebyshev_interval(L, kmax)
     edges = theta_edges(nb, kint)
-    mu, _ = chebyshev_moments(L, x, degree, kmax=kint, mass=mass, per_column=True)
+    # the signal's moments and the probes' in one pass over the operator
+    both, _ = chebyshev_moments(
+        L, np.hstack([x, risk.rademacher(n, probes, seed)]), degree, kmax=kint, mass=mass, per_column=True
+    )
+    mu, tau = both[:, :d], both[:, d:].mean(axis=1)
     E = band_energies(mu, edges, kint)  # (bands, d)
-    tau = risk.probe_moments(L, degree, kmax=kint, probes=probes, seed=seed, mass=mass)
     w = band_energies(tau[:, None], edges, kint)[:, 0]
     Es = E.sum(axis=1)
     sigma_spec = noise_estimators.spectral_noise(Es, w, d)
@@ -333,6 +343,14 @@ def denoise(
     if noise is None:
         sigma = sigma_spec
         use_geometry = geometry is True or (geometry == "auto" and d == 3 and not per_column)
+        if use_geometry and d == 3 and geometry == "auto":
+            # the local estimate is not used where the noise is large against the
+            # edges (below): the same check before the pilot is made, on the
+            # clean edges' RMS length judged from the noisy ones (a sigma_spec
+            # read too high judges them too short: 6 sigma^2 is far below the
+            # square of the edges of a coarse mesh, where that happens)
+            e2 = noise_estimators.edge_rms(L, x, seed=seed) ** 2 - 6 * sigma_spec**2
+            use_geometry = sigma_spec <= LOCAL_VALID * np.sqrt(max(e2, 0.0))
         if use_geometry and d == 3:
             pilot = apply_filter(
                 L, x, gain_design(edges, wiener_gain(Es, w, sigma_spec, d), kint, min(PILOT_DEGREE, fdeg))

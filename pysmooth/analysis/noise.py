@@ -44,15 +44,6 @@ def spectral_noise(E, w, d):
 
 
 # ------------------------------------------------------------ neighbourhoods
-def _pattern(L):
-    """The operator's graph (off-diagonal non-zeros) as a 0/1 CSR matrix."""
-    import scipy.sparse as sp
-
-    K = L.to_scipy(copy=False).tocoo()
-    off = (K.row != K.col) & (K.data != 0)
-    return sp.csr_matrix((np.ones(int(off.sum())), (K.row[off], K.col[off])), shape=K.shape)
-
-
 def _padded(R, width):
     """Rows of a CSR pattern as a padded (rows, width) index array and mask;
     rows longer than ``width`` are dropped (returned mask ``keep``)."""
@@ -70,18 +61,16 @@ def _padded(R, width):
 def _rings(A, rows, rings):
     """Padded neighbourhoods (the vertex itself excluded) of ``rows`` up to
     ``rings`` edges away."""
-    import scipy.sparse as sp
-
     R = A[rows]
     P = R
     for _ in range(rings - 1):
         P = P @ A
         R = R + P
     R = R.tocsr()
-    R.data[:] = 1.0
+    R.sum_duplicates()
     # drop the vertex itself
-    R = R - sp.csr_matrix((np.ones(len(rows)), (np.arange(len(rows)), rows)), shape=R.shape)
-    R.data = np.where(R.data > 0.5, 1.0, 0.0)
+    own = np.repeat(rows, np.diff(R.indptr))
+    R.data = np.where(R.indices == own, 0.0, 1.0)
     R.eliminate_zeros()
     R.sort_indices()
     return R
@@ -159,7 +148,13 @@ def local_residuals(L, X, *, pilot=None, rings=2, order=3, sample=20000, seed=0,
     if p.shape != x.shape:
         raise ValueError("pilot must have the shape of X")
     n = x.shape[0]
-    A = _pattern(L)
+    # in the operator's internal order (its graph is at hand there); the
+    # rows returned are vertex numbers
+    kernel = L.kernel
+    A = kernel.pattern()
+    x, p = kernel.to_internal(x), (kernel.to_internal(p) if pilot is not None else None)
+    p = x if p is None else p
+    vertex = (lambda r: r) if kernel.order is None else (lambda r: kernel.order[r])
     rows = np.arange(n)
     deg = np.diff(A.indptr)
     rows = rows[deg >= 3]
@@ -167,7 +162,7 @@ def local_residuals(L, X, *, pilot=None, rings=2, order=3, sample=20000, seed=0,
         rows = np.sort(np.random.default_rng(seed).choice(rows, sample, replace=False))
     sampled = rows.size
     npar = {1: 3, 2: 6, 3: 10}[order]
-    empty = (np.zeros(0), rows[:0])
+    empty = (np.zeros(0), vertex(rows[:0]))
     if sampled == 0:
         return (*empty, dict(fraction=0.0, edge=0.0)) if return_info else empty
     idx1, mask1, keep1 = _padded(A[rows], width)
@@ -216,7 +211,24 @@ def local_residuals(L, X, *, pilot=None, rings=2, order=3, sample=20000, seed=0,
     g2 = du * du + dv * dv
     factor = 1.0 + cp[:, 1] ** 2 + cp[:, 2] ** 2 + (wk * wk * (1.0 + g2) * mask).sum(1)
     r = -c[:, 0] / np.sqrt(factor)
-    return (r, rows, info) if return_info else (r, rows)
+    return (r, vertex(rows), info) if return_info else (r, vertex(rows))
+
+
+def edge_rms(L, X, *, sample=20000, seed=0):
+    """The root mean square length of the edges of L's graph at a seeded
+    sample of ``sample`` vertices of the points X (n, 3); 0 when there are
+    none.  White noise of level sigma adds ``6 sigma^2`` to the mean square
+    (both ends move), which ``denoise`` subtracts to judge the clean edges."""
+    kernel = L.kernel
+    A = kernel.pattern()
+    x = kernel.to_internal(np.ascontiguousarray(X, dtype=np.float64))
+    rows = np.arange(A.shape[0])
+    if rows.size > sample:
+        rows = np.sort(np.random.default_rng(seed).choice(rows, sample, replace=False))
+    R = A[rows].tocoo()
+    if R.nnz == 0:
+        return 0.0
+    return float(np.sqrt(np.mean(((x[rows[R.row]] - x[R.col]) ** 2).sum(axis=1))))
 
 
 def local_noise(L, X, *, return_info=False, **kw):
@@ -236,8 +248,9 @@ def vertex_normals(L, Y):
     principal axis of the vertex and its neighbours in L's graph (no faces
     needed; the sign is arbitrary).  Vertices with fewer than two
     neighbours get (0, 0, 1)."""
-    y = np.ascontiguousarray(Y, dtype=np.float64)
-    A = _pattern(L)
+    kernel = L.kernel
+    y = kernel.to_internal(np.ascontiguousarray(Y, dtype=np.float64))
+    A = kernel.pattern()
     n = y.shape[0]
     rows = np.arange(n)
     cnt = np.diff(A.indptr)
@@ -249,4 +262,4 @@ def vertex_normals(L, Y):
         for chunk in np.array_split(order, max(1, order.size // 65536)):
             idx, mask, _ = _padded(A[chunk], int(cnt[chunk].max()))
             out[chunk] = _normals(y, idx, mask, chunk)[0]
-    return out
+    return kernel.to_external(out)

@@ -28,11 +28,17 @@ def probe_moments(L, degree, *, kmax, probes=16, seed=0, mass=None):
     """Moments ``tau_m = mean_p <z_p, T_m(S) z_p>_M`` of ``probes`` seeded
     Rademacher vectors: unbiased estimates of ``tr(M T_m(S))``, m = 0..2N
     (tau_0 = tr(M) exactly).  Returns an array of shape (2N + 1,)."""
-    probes = check.count(probes, "probes", minimum=1)
-    rng = np.random.default_rng(seed)
-    Z = rng.choice([-1.0, 1.0], size=(L.n, probes))
+    Z = rademacher(L.n, probes, seed)
     mu, _ = chebyshev_moments(L, Z, degree, kmax=kmax, mass=mass, per_column=True)
     return mu.mean(axis=1)
+
+
+def rademacher(n, probes, seed=0):
+    """``probes`` seeded Rademacher vectors (entries +-1), shape (n, probes):
+    the probes of ``probe_moments``, for callers that run their moments in
+    the same pass as a signal's (``denoise``)."""
+    probes = check.count(probes, "probes", minimum=1)
+    return np.random.default_rng(seed).choice([-1.0, 1.0], size=(n, probes))
 
 
 def quadratic(mu, coeffs):

@@ -51,6 +51,12 @@ class OperatorKernel:
         """The ``reorder=`` argument of ``pysmooth._core.validate.signal``."""
         return self.to_internal if self.reordered else None
 
+    def pattern(self):
+        """The graph of the operator (its off-diagonal non-zeros) in internal
+        order, as a 0/1 scipy CSR matrix: cheaper than ``to_scipy``, which
+        renumbers into vertex order (rows of fixed vertices are empty)."""
+        return self._owner.internal_pattern()
+
 
 class Laplacian:
     """The operator K of a mesh or graph, stored as CSR.
@@ -345,6 +351,20 @@ class Laplacian:
         if self._val is not None:
             return self._val
         return np.repeat(self._rowscale, np.diff(self._rowptr))
+
+    def internal_pattern(self):
+        """The off-diagonal non-zeros of K as a 0/1 scipy CSR matrix in the
+        internal row order (like ``weight_values``; rows of fixed vertices
+        are empty)."""
+        import scipy.sparse as sp
+
+        rows = np.repeat(np.arange(self.n), np.diff(self._rowptr))
+        cols = np.asarray(self._col)
+        nz = (self.weight_values() != 0) & (cols != rows)
+        rows, cols = rows[nz], cols[nz]
+        indptr = np.zeros(self.n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(rows, minlength=self.n), out=indptr[1:])
+        return sp.csr_matrix((np.ones(cols.size), cols, indptr), shape=(self.n, self.n))
 
     def to_scipy(self, *, copy=True):
         """K = diag(s) - W as a scipy.sparse CSR matrix in vertex order.
