@@ -433,3 +433,41 @@ def test_volume_and_surface_options_refused_in_one_line(tmp_path, capsys, volume
     err = capsys.readouterr().err.strip()
     assert says in err and "\n" not in err
     assert not (tmp_path / "out.vtu").exists()
+
+
+# coordinate precision of each format that reads back in vertex order, as
+# docs/files.md's table gives it (relative to the largest coordinate)
+PRECISION = {
+    "obj": 1e-15,
+    "off": 1e-15,
+    "stl": 1e-7,
+    "e57": 1e-7,
+    "wrl": 1e-5,
+    "dae": 1e-5,
+    "xyz": 1e-6,
+    "vtu": 0,
+    "vtk": 0,
+    "msh": 0,
+    "mesh": 0,
+    "inp": 0,
+    "avs": 0,
+    "mdpa": 0,
+    "tec": 0,
+    "vol": 0,
+}
+
+
+def test_coordinate_precision_of_the_formats(tmp_path):
+    src = write_rich_ply(tmp_path / "in.ply", text=False)
+    Y = api_smoothed(src)
+    for ext, tol in PRECISION.items():
+        out = tmp_path / f"out.{ext}"
+        assert main(["smooth", str(src), str(out), "-q"]) == 0
+        if ext in files.MESHIO_SAVE_FORMATS:
+            V = meshio.read(str(out), file_format={"msh": "gmsh"}.get(ext)).points
+        else:
+            ms = pymeshlab.MeshSet()
+            ms.load_new_mesh(str(out))
+            V = ms.current_mesh().vertex_matrix()
+        assert V.shape == Y.shape, ext
+        assert np.abs(V - Y).max() <= tol * np.abs(Y).max(), ext
