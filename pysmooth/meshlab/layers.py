@@ -12,7 +12,8 @@ transform) stays as it was:
   ``P = P + (Y - P)``; that is ``Y`` bit for bit wherever ``Y - P`` is exact
   (Sterbenz), and a second pass (``P`` is then within an ulp of ``Y``)
   makes it so everywhere but at signed zeros, which the morph cannot
-  produce.  The result is read back and compared bit for bit; a layer
+  produce (a coordinate that moves across zero is often out of reach of
+  one pass: most real meshes take two).  The result is read back and compared bit for bit; a layer
   where it still differs (``Y`` holding ``-0.0``), and a layer without
   faces (the morph refuses those), is written through MeshLab's per-vertex
   function filter instead (exact, slower);
