@@ -2,17 +2,20 @@
  * laplacian.c -- builds the sparse operator K = diag(s) - W of a mesh or a
  * graph (paper section 2, eq. 2.2): CSR of the off-diagonal weights plus the
  * diagonal.  Phases, each O(entries):
- *   1. count and scatter every directed half-edge (a -> b) into row a
- *      (a counting sort; with T threads each thread takes a contiguous
- *      range of faces and owns, in every row, the slots after those of the
- *      threads before it, so rows hold their entries in face order exactly
- *      as a serial scatter would put them);
+ *   1. count (checking each face on the way) and scatter every directed
+ *      half-edge (a -> b) into row a (a counting sort; with T threads each
+ *      thread takes a contiguous range of faces and owns, in every row,
+ *      the slots after those of the threads before it, so rows hold their
+ *      entries in face order exactly as a serial scatter would put them;
+ *      triangle arrays have a path of their own, same order);
  *   2. merge the repeats within each row, keeping how many faces
  *      contributed to each entry (1 = boundary edge) and summed weights;
  *   3. turn multiplicities / cotangents / lengths into row weights;
- *   4. move the rows together (serial).
- * Phases 2 and 3 work row by row in place, so threads split the rows.  The
- * result is bitwise the same for every thread count.
+ *   4. move the rows together.
+ * Phases 2 and 3 work row by row, so threads split the rows; each thread
+ * packs its rows together as it merges them (in place: a row only moves
+ * down), and phase 4 only moves the T blocks.  The result is bitwise the
+ * same for every thread count (csrc/tests/test_build_paths.c).
  */
 #include "pysmooth.h"
 #include "checks.h"
