@@ -251,13 +251,14 @@ def _filtered_normals_c(topo, V, iterations):
     return out
 
 
-def _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations):
-    """(MeshEdges, is_feature) after checking the arguments."""
+def _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations, builder="numpy"):
+    """(MeshEdges, is_feature) after checking the arguments; ``builder``:
+    who filters the detection normals (the same bits either way)."""
     angle, steps, iterations, (fstart, fvert, arity) = _check(
         v, faces, angle, detect_on, presmooth_steps, normal_iterations
     )
     topo = MeshEdges(v.shape[0], fstart, fvert, arity)
-    normals = _detection_normals(v, faces, topo, detect_on, steps, iterations)
+    normals = _detection_normals(v, faces, topo, detect_on, steps, iterations, builder=builder)
     dihedral = topo.dihedral_angles(topo.face_normals(v) if normals is None else normals)
     with np.errstate(invalid="ignore"):
         sharp = dihedral > angle  # NaN (not two faces, zero area) is False
@@ -272,7 +273,7 @@ def feature_edges(
     undirected edge once (``i < j``, sorted) and ``is_feature`` (m,) bool
     (dihedral angle above ``angle`` degrees, boundary or non-manifold)."""
     v = valid.vertices(vertices)
-    topo, is_feature = _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations)
+    topo, is_feature = _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations, builder="c")
     return topo.edges.copy(), is_feature
 
 
