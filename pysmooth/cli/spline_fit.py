@@ -6,21 +6,32 @@ import pathlib
 import numpy as np
 
 from .._core.optional import require
+from ..filecheck import printable_name
+from ..files import save_mesh_atomic
 from ..grids import gridmesh, spline, wiener
-from .gridfiles import is_mesh, load_grid, save_grid
+from .gridfiles import MESH_SUFFIXES, check_grid_output, check_input, is_mesh, load_grid, save_grid
 
 
 def run(args):
     """``pysmooth spline-fit``."""
+    mesh_in = is_mesh(args.input)
+    if is_mesh(args.output) and not mesh_in:
+        raise ValueError(
+            f"cannot write {printable_name(args.output)}: a mesh output needs a range-map mesh "
+            f"input ({', '.join(MESH_SUFFIXES)})"
+        )
+    # the output and the options before any work (the input is not read yet)
+    check_grid_output(args.output, inputs=[args.input], force=args.force, meshes=mesh_in)
+    if args.mode == "lowpass" and args.cutoff is None:
+        raise ValueError("--mode lowpass needs --cutoff")
     grid = None
-    if is_mesh(args.input):
+    if mesh_in:
         # a range map: its grid of (rows, cols, 3) positions, holes filled
+        check_input(args.input, "mesh file")
         grid = gridmesh.load_rangemap(args.input)
         data, is_image = grid.xyz, False
     else:
         data, is_image = load_grid(args.input)
-    if is_mesh(args.output) and grid is None:
-        raise ValueError(f"{args.output}: a mesh output needs a range-map mesh input")
     if grid is not None:
         axes = (0, 1)
     else:
@@ -33,8 +44,6 @@ def run(args):
         )
         values = None
     elif args.mode == "lowpass":
-        if args.cutoff is None:
-            raise ValueError("--mode lowpass needs --cutoff")
         boundary = "mirror" if args.boundary == "open" else args.boundary
         out, values = wiener.ideal_lowpass(
             data, cutoff=args.cutoff, degree=args.degree, boundary=boundary, axes=axes, fitted=True
@@ -68,7 +77,7 @@ def run(args):
                 values = data
             ms = pymeshlab.MeshSet()
             ms.add_mesh(grid.to_mesh(values))
-            ms.save_current_mesh(str(args.output))
+            save_mesh_atomic(ms, args.output)
             return 0
     if pathlib.Path(args.output).suffix.lower() == ".png":
         save_grid(args.output, values if values is not None else data)
@@ -88,7 +97,8 @@ def register(subparsers):
         "with the scan's triangles).  A mesh input must be a range map (vertices "
         "on a scanner grid, e.g. pymeshlab's rangemaps/face000.ply); its grid is "
         "recovered by pysmooth.grids.gridmesh.load_rangemap and missing samples are "
-        "filled harmonically before the fit.",
+        "filled harmonically before the fit.  The output is written atomically and the "
+        "input is never overwritten without --force.",
     )
     p.add_argument("input")
     p.add_argument("output")
@@ -104,4 +114,5 @@ def register(subparsers):
     p.add_argument(
         "--values", action="store_true", help="write the fitted values instead of the control points (.npy)"
     )
+    p.add_argument("--force", action="store_true", help="allow overwriting the input file")
     p.set_defaults(func=run)

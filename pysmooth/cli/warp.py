@@ -4,12 +4,15 @@ source positions (*Wiener Splines* section 5.4, Fig. 11)."""
 import numpy as np
 
 from ..grids import spline
-from .gridfiles import load_grid, save_grid
+from .gridfiles import check_grid_output, load_grid, save_grid
+
+PRESETS = ("identity", "wave", "twist")
 
 
 def preset_grid(name, rows, cols, height, width, strength=0.08):
     """Control grid (rows, cols, 2) of source positions (row, col) in pixels:
     "identity", "wave" (sinusoidal shear) or "twist" (swirl about the centre)."""
+    _check_preset(name)
     gy, gx = np.meshgrid(np.linspace(0, height - 1, rows), np.linspace(0, width - 1, cols), indexing="ij")
     if name == "identity":
         return np.stack([gy, gx], axis=-1)
@@ -17,17 +20,21 @@ def preset_grid(name, rows, cols, height, width, strength=0.08):
         dy = strength * height * np.sin(2 * np.pi * gx / (width - 1))
         dx = strength * width * np.sin(2 * np.pi * gy / (height - 1))
         return np.stack([gy + dy, gx + dx], axis=-1)
-    if name == "twist":
-        cy, cx = (height - 1) / 2, (width - 1) / 2
-        ry, rx = gy - cy, gx - cx
-        r = np.hypot(ry / height, rx / width)
-        ang = 8 * strength * np.pi * np.exp(-((r / 0.3) ** 2))
-        c, s = np.cos(ang), np.sin(ang)
-        return np.stack([cy + c * ry - s * rx, cx + s * ry + c * rx], axis=-1)
-    raise ValueError(
-        f"unknown warp grid {name!r}; accepted: identity, wave, twist, or a .npy "
-        "file of shape (rows, cols, 2)"
-    )
+    # "twist"
+    cy, cx = (height - 1) / 2, (width - 1) / 2
+    ry, rx = gy - cy, gx - cx
+    r = np.hypot(ry / height, rx / width)
+    ang = 8 * strength * np.pi * np.exp(-((r / 0.3) ** 2))
+    c, s = np.cos(ang), np.sin(ang)
+    return np.stack([cy + c * ry - s * rx, cx + s * ry + c * rx], axis=-1)
+
+
+def _check_preset(name):
+    if name not in PRESETS:
+        raise ValueError(
+            f"unknown warp grid {name!r}; accepted: identity, wave, twist, or a .npy "
+            "file of shape (rows, cols, 2)"
+        )
 
 
 def warp_image(image, grid, out_shape=None, *, degree=3):
@@ -67,11 +74,15 @@ def warp_image(image, grid, out_shape=None, *, degree=3):
 
 
 def _warp(args):
+    grid_file = args.grid if args.grid.lower().endswith(".npy") else None
+    if grid_file is None:
+        _check_preset(args.grid)
+    # the output before any work: a .npy or .png, not one of the inputs
+    check_grid_output(args.output, inputs=[args.image, grid_file], force=args.force)
+    grid = None if grid_file is None else load_grid(grid_file)[0]
     image, _ = load_grid(args.image)
     h, w = image.shape[:2]
-    if args.grid.lower().endswith(".npy"):
-        grid = np.load(args.grid)
-    else:
+    if grid is None:
         grid = preset_grid(args.grid, args.rows, args.cols, h, w, args.strength)
     out = warp_image(image, grid, degree=args.degree)
     if image.ndim == 3 and image.shape[2] == 4:
@@ -85,7 +96,8 @@ def register(subparsers):
     q = subparsers.add_parser(
         "warp",
         help="warp an image with a spline-interpolated grid",
-        description="Section 5.4 of Wiener Splines (Fig. 11).",
+        description="Section 5.4 of Wiener Splines (Fig. 11).  OUTPUT (.png or .npy) is "
+        "written atomically; an input is never overwritten without --force.",
     )
     q.add_argument("image")
     q.add_argument("output")
@@ -96,4 +108,5 @@ def register(subparsers):
     q.add_argument("--cols", type=int, default=6)
     q.add_argument("--strength", type=float, default=0.06)
     q.add_argument("--degree", type=int, default=3)
+    q.add_argument("--force", action="store_true", help="allow overwriting an input file")
     q.set_defaults(func=_warp)

@@ -63,8 +63,8 @@ def plot_transfer_functions(meths, mapping, path):
 
 def plot_spectrum(edges, energy, *, ax=None, path=None, title=None, log=True):
     """Bars of energy per band on a log scale, like the paper's Fig. 10.
-    Draws on ``ax`` (or a new figure) and saves to ``path`` when given;
-    returns the axes."""
+    Draws on ``ax`` (or a new figure) and saves to ``path`` (atomically)
+    when given; returns the axes."""
     matplotlib = require("matplotlib", "plot")
 
     if ax is None and path is not None:
@@ -91,7 +91,9 @@ def plot_spectrum(edges, energy, *, ax=None, path=None, title=None, log=True):
     if title:
         ax.set_title(title)
     if path is not None:
-        (fig or ax.figure).savefig(path, dpi=120, bbox_inches="tight")
+        from ..files import savefig_atomic
+
+        savefig_atomic(fig or ax.figure, path, dpi=120, bbox_inches="tight")
         if fig is not None:
             plt.close(fig)
     return ax
