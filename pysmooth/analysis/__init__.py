@@ -7,10 +7,12 @@ and what to do with it.
 - ``kmax``: ``estimate_kmax``, a Lanczos bound of the spectrum;
 - ``passband``: ``choose_passband`` and the cumulative energy;
 - ``denoising``: parameter-free spectral Wiener denoising;
+- ``noise``: noise level estimates (from the spectrum, from local surface fits);
+- ``risk``: Stein's unbiased risk estimate of polynomial filters from moments;
 - ``geometry``: bounding-box diagonal, signed volume, surface area.
 """
 
-from .denoising import denoise, estimate_noise, gain_design, noise_shape, wiener_gain
+from .denoising import denoise, estimate_noise, gain_design, monotone_gain, noise_shape, wiener_gain
 from .geometry import bbox_diagonal, signed_volume, surface_area
 from .kmax import estimate_kmax
 from .moments import (
@@ -38,6 +40,7 @@ __all__ = [
     "gain_design",
     "indicator_coefficients",
     "jackson",
+    "monotone_gain",
     "noise_shape",
     "signed_volume",
     "spectral_density",
