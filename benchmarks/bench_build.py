@@ -143,7 +143,7 @@ def main(argv=None):
     )
     print(
         f"  {'peer: scipy coo_matrix(...).tocsr()':40s} {t_scipy[0] * 1e3:8.1f} {t_scipy[1] * 1e3:8.1f}   "
-        f"pysmooth {t_scipy[0] / t_e2e[0]:.2f}x faster (wall)"
+        f"scipy / pysmooth = {t_scipy[0] / t_e2e[0]:.2f} (wall)"
     )
     return 0
 
