@@ -57,11 +57,30 @@ def timed(fn, repeats, setup=None, warmup=1):
         out = fn(setup()) if setup else fn()
     times = []
     for _ in range(max(1, repeats)):
+        out = arg = None  # the previous result and argument are freed here, untimed
         arg = setup() if setup else None
         t0 = time.perf_counter()
         out = fn(arg) if setup else fn()
         times.append(time.perf_counter() - t0)
     return STAT["fn"](times), out
+
+
+def timed_pair(fa, fb, repeats, setup, warmup=1):
+    """Like timed for two calls, alternated (a, b, a, b, ...) on fresh
+    setup() arguments, so that a change in the machine's load between them
+    does not land on one side only.  Returns ((t_a, out_a), (t_b, out_b))."""
+    times, outs = ([], []), [None, None]
+    for i in range(warmup + max(1, repeats)):
+        for k, fn in enumerate((fa, fb)):
+            outs[k] = None  # the previous result is freed here, untimed
+            arg = setup()
+            t0 = time.perf_counter()
+            out = fn(arg)
+            t = time.perf_counter() - t0
+            if i >= warmup:
+                times[k].append(t)
+            outs[k], arg, out = out, None, None
+    return (STAT["fn"](times[0]), outs[0]), (STAT["fn"](times[1]), outs[1])
 
 
 def distance(A, B, diag):
@@ -407,14 +426,14 @@ def meshlab_filter_rows(ctx, V, F, design):
     rows = {}
     tab = Table(
         f"pymeshlab filters on a MeshSet holding {ctx.main_mesh} ({n} vertices), {STEPS} lambda|mu steps, "
-        "everything included (operator, read, write-back, normals, layer copy); ratio = MeshLab / pysmooth",
+        "everything included (operator, read, write-back, normals, layer copy); the two calls of a pair "
+        "alternate; ratio = MeshLab / pysmooth",
         ["call", "time", "ratio", "max diff (bbox)"],
         [78, 10, 8, 15],
     )
     diag = bbox_diagonal(V)
     for inplace in (False, True):
-        t_o, ms_o = timed(ours(inplace), R, setup=loaded)
-        t_t, ms_t = timed(theirs(inplace), R, setup=loaded)
+        (t_o, ms_o), (t_t, ms_t) = timed_pair(ours(inplace), theirs(inplace), R, loaded)
         d = distance(ms_o.current_mesh().vertex_matrix(), ms_t.current_mesh().vertex_matrix(), diag)[0]
         key = "inplace" if inplace else "new_layer"
         rows[key] = dict(pysmooth=t_o, meshlab=t_t, ratio=t_t / t_o, max_diff=d)
