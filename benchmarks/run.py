@@ -67,13 +67,15 @@ def timed(fn, repeats, setup=None, warmup=1):
 
 def timed_pair(fa, fb, repeats, setup, warmup=1):
     """Like timed for two calls, alternated (a, b, a, b, ...) on fresh
-    setup() arguments, so that a change in the machine's load between them
-    does not land on one side only.  Returns ((t_a, out_a), (t_b, out_b))."""
+    setup() arguments (setup: one function, or one for each side), so that
+    a change in the machine's load between them does not land on one side
+    only.  Returns ((t_a, out_a), (t_b, out_b))."""
+    setups = setup if isinstance(setup, tuple) else (setup, setup)
     times, outs = ([], []), [None, None]
     for i in range(warmup + max(1, repeats)):
         for k, fn in enumerate((fa, fb)):
             outs[k] = None  # the previous result is freed here, untimed
-            arg = setup()
+            arg = setups[k]()
             t0 = time.perf_counter()
             out = fn(arg)
             t = time.perf_counter() - t0
@@ -239,12 +241,25 @@ def section_taubin(ctx):
             ms.apply_coord_taubin_smoothing(lambda_=LAM, mu=MU, stepsmoothnum=STEPS)
             return ms.current_mesh().vertex_matrix()
 
-        t_e2e, Y = timed(lambda: taubin_pml(loaded()), R)
-        t_filt, _ = timed(taubin_pml, R, setup=loaded)
+        # alternated with pysmooth's own calls: the goal-setting ratio, kept
+        # apart from load changes
+        kw = rules["meshlab"]
+        L_m = pysmooth.Laplacian.from_mesh(V, F, **kw)
+        (t_ref, _), (t_e2e, Y) = timed_pair(
+            lambda _: pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, **kw), V, design),
+            lambda _: taubin_pml(loaded()),
+            R,
+            lambda: None,
+        )
+        (t_ref_f, _), (t_filt, _) = timed_pair(
+            lambda _: pysmooth.filter(L_m, V, design), taubin_pml, R, (lambda: None, loaded)
+        )
+        del L_m
         peers["pymeshlab"] = dict(
             total=t_e2e,
             filter=t_filt,
             per_pass=t_filt / passes,
+            paired=dict(total=t_ref, per_pass=t_ref_f / passes),
             vs="meshlab",
             diff=distance(Y, ours["meshlab"]["result"], diag),
             call="MeshSet + add_mesh(Mesh(V, F)) + apply_coord_taubin_smoothing(lambda_=0.5, mu=-0.53, "
@@ -345,9 +360,13 @@ def section_taubin(ctx):
         if not isinstance(p, dict):
             tab.add(f"  {name}", p, "", "", "")
             continue
-        p["ratio_total"] = p["total"] / ours[p["vs"]]["total"]
+        ref = p.get("paired", ours[p["vs"]])  # pymeshlab: pysmooth's calls alternated with its own
+        p["ratio_total"] = p["total"] / ref["total"]
         tab.add(f"  {name} (vs {p['vs']})", fmt_t(p["total"]), "", fmt_x(p["ratio_total"]), fmt_d(p["diff"]))
         if name == "pymeshlab":
+            tab.add(
+                '    (its pysmooth boundary="meshlab", alternated)', fmt_t(p["paired"]["total"]), "", "", ""
+            )
             p["ratio_total_1thread"] = p["total"] / ours["meshlab_1thread"]["total"]
             tab.add("  pymeshlab (vs meshlab, 1 thread)", "", "", fmt_x(p["ratio_total_1thread"]), "")
     tab.add("REUSES BUILT OPERATOR (pysmooth: Laplacian built; peers: as noted)", "", "", "", "")
@@ -356,7 +375,7 @@ def section_taubin(ctx):
     for name, p in peers.items():
         if not isinstance(p, dict):
             continue
-        p["ratio_pass"] = p["per_pass"] / ours[p["vs"]]["per_pass"]
+        p["ratio_pass"] = p["per_pass"] / p.get("paired", ours[p["vs"]])["per_pass"]
         tab.add(
             f"  {name} ({p['reuse_note']}; vs {p['vs']})",
             fmt_t(p["filter"]),
@@ -365,6 +384,10 @@ def section_taubin(ctx):
             "",
         )
         if name == "pymeshlab":
+            pp = p["paired"]["per_pass"]
+            tab.add(
+                '    (its pysmooth boundary="meshlab", alternated)', fmt_t(pp * passes), fmt_t(pp), "", ""
+            )
             p["ratio_pass_1thread"] = p["per_pass"] / ours["meshlab_1thread"]["per_pass"]
             tab.add(
                 "  pymeshlab (mesh already in a MeshSet; vs 1 thread)",
@@ -376,7 +399,9 @@ def section_taubin(ctx):
     tab.show()
     print(
         "  end to end: pysmooth = Laplacian.from_mesh + filter; pymeshlab = MeshSet + Mesh(V, F) + its filter + "
-        "vertex_matrix(); trimesh, Open3D = their mesh from numpy + filter + vertices.\n  Open3D's weights "
+        "vertex_matrix(); trimesh, Open3D = their mesh from numpy + filter + vertices.\n  pymeshlab's ratios "
+        "(default threads) divide by pysmooth calls alternated with pymeshlab's, so that load changes land "
+        "on both sides.\n  Open3D's weights "
         "are inverse edge lengths recomputed from the moving vertices (nonlinear); its diff is against "
         "pysmooth's fixed inverse-length operator."
     )
@@ -515,7 +540,7 @@ def section_vtk(ctx):
     res["vtk_polydata_from_numpy"] = timed(lambda: _peers.vtk_polydata(vtk, V, F), R)[0]
     tab = Table(
         f"windowed sinc, degree {VTK_DEGREE}, on {ctx.main_mesh} ({n} vertices; boundary vertices "
-        f"fixed); ratio = VTK / pysmooth (>1: pysmooth faster)",
+        f"fixed); ratio = VTK / pysmooth (>1: pysmooth faster), each pysmooth row alternated with the VTK row above it",
         ["implementation", "threads", "time", "ratio", "max / RMS diff to VTK (bbox)"],
         [66, 7, 10, 8, 28],
     )
@@ -537,33 +562,41 @@ def section_vtk(ctx):
     for nt in (1, 2):
         log(f"vtk: {nt} thread(s)")
         got = _vtk_threads(vtk, nt)
-        t_v, Yv = timed(vtk_e2e, R)
-        t_vr, _ = timed(vtk_reuse, R)
-        runs[f"vtk_{nt}"] = dict(time=t_v, time_polydata_built=t_vr, threads_reported=got)
-        e2e_rows.append(("VTK: vtkPolyData from V, F + filter Update + points", str(nt), fmt_t(t_v), "", ""))
-        reuse_rows.append(
-            ("VTK: polydata built (Update still builds its links)", str(nt), fmt_t(t_vr), "", "")
-        )
         for name, d in designs.items():
+            # each pysmooth design alternated with a VTK call: load changes land on both sides
             with pysmooth.num_threads(nt):
-                t_p, Yp = timed(
-                    lambda: pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, boundary="fixed"), V, d), R
+                (t_v, Yv), (t_p, Yp) = timed_pair(
+                    lambda _: vtk_e2e(),
+                    lambda _: pysmooth.filter(pysmooth.Laplacian.from_mesh(V, F, boundary="fixed"), V, d),
+                    R,
+                    lambda: None,
                 )
-                t_pr, _ = timed(lambda: pysmooth.filter(L, V, d), R)
+                (t_vr, _), (t_pr, _) = timed_pair(
+                    lambda _: vtk_reuse(), lambda _: pysmooth.filter(L, V, d), R, lambda: None
+                )
             dm = distance(Yp, Yv, diag)
             runs[f"pysmooth {name} {nt}"] = dict(
                 time=t_p,
+                vtk=t_v,
                 ratio=t_v / t_p,
                 time_operator_built=t_pr,
+                vtk_polydata_built=t_vr,
                 ratio_operator_built=t_vr / t_pr,
                 diff=dm,
                 degree=d.degree,
+                vtk_threads_reported=got,
             )
             e2e_rows.append(
-                (f"pysmooth {name}: from_mesh + filter", str(nt), fmt_t(t_p), fmt_x(t_v / t_p), fmt_d(dm))
+                ("VTK: vtkPolyData from V, F + filter Update + points", str(nt), fmt_t(t_v), "", "")
+            )
+            e2e_rows.append(
+                (f"  pysmooth {name}: from_mesh + filter", str(nt), fmt_t(t_p), fmt_x(t_v / t_p), fmt_d(dm))
             )
             reuse_rows.append(
-                (f"pysmooth {name}: reuses built operator", str(nt), fmt_t(t_pr), fmt_x(t_vr / t_pr), "")
+                ("VTK: polydata built (Update still builds its links)", str(nt), fmt_t(t_vr), "", "")
+            )
+            reuse_rows.append(
+                (f"  pysmooth {name}: reuses built operator", str(nt), fmt_t(t_pr), fmt_x(t_vr / t_pr), "")
             )
     _vtk_threads(vtk, 2)
 
