@@ -986,7 +986,8 @@ def section_scaling(ctx):
     tab.show()
     print(
         "  of copy bw: the fraction of the measured copy bandwidth one pass reaches, counting only its "
-        "minimal traffic 8(n+1) + 4 nnz + 48 n bytes (= bound / time per pass)"
+        "minimal traffic 8(n+1) + 4 nnz + 48 n bytes (= bound / time per pass;\n  the copy is memcpy with "
+        "non-temporal stores, the kernels' ordinary stores also read each output line: 100 % is out of reach)"
     )
     pv = [r["per_vertex_pass_ns"] for r in res["rows"]]
     if len(pv) > 1:
