@@ -41,7 +41,7 @@ def run(args):
         if args.noise is not None:
             noise = args.noise * bbox_diagonal(V) if args.relative else args.noise
         with stages.stage("denoise"):
-            Y, sigma = denoise(L, V, noise=noise)
+            Y, sigma = denoise(L, V, noise=noise, split=args.split)
         with stages.stage("save"):
             if volume:
                 files.write_meshio(files.replace_points(source, Y), out, encoding=encoding)
@@ -69,9 +69,9 @@ def _check_volume(args, out):
     from .. import files
 
     name = os.path.basename(args.mesh)
-    if args.weights != "uniform" or args.features is not None:
+    if args.weights != "uniform" or args.features is not None or args.split:
         raise ValueError(
-            f"{name} is a volume mesh: uniform weights only (no --weights cotangent, --features)"
+            f"{name} is a volume mesh: uniform weights only (no --weights cotangent, --features, --split)"
         )
     ext = os.path.splitext(out)[1].lower().lstrip(".")
     if ext not in files.MESHIO_SAVE_FORMATS:
@@ -98,6 +98,12 @@ def register(subparsers):
     )
     dn.add_argument("--weights", choices=("uniform", "cotangent"), default="uniform")
     dn.add_argument("--features", type=feature_angle, default=None, metavar="ANGLE", help=FEATURES_HELP)
+    dn.add_argument(
+        "--split",
+        action="store_true",
+        help="filter the motion along and across the normals with their own risk-optimal gains "
+        "(lower vertex error on every mesh of benchmarks/denoise_benchmark.py; 1.5-4x the time)",
+    )
     add_encoding_options(dn)
     dn.add_argument("--force", action="store_true", help="allow overwriting the input")
     dn.add_argument("-q", "--quiet", action="store_true", help="no progress bar")
