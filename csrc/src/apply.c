@@ -230,6 +230,69 @@ size_t ps_moment_work_size(int64_t n, int64_t d)
     return (size_t)(blocks * 2 * (uint64_t)d) * sizeof(double);
 }
 
+/* Rows [r0, r1) of one moment step: t0 <- 2 (t1 - alpha K t1) - t0 and the
+ * block's sums part = (<t0, t1>_M, <t0, t0>_M) per column, accumulated in
+ * row order.  The sums live in locals (registers) while the rows run; the
+ * narrow widths are constants so the column loops unroll.  Any width gives
+ * the same sums in the same order as the general loop. */
+static inline void moment_rows_n(const ps_operator *K, int64_t d, int64_t nc, double alpha,
+                                 const double *t1, double *t0, const double *mass,
+                                 int64_t r0, int64_t r1, double *part)
+{
+    double dot01[PS_COLUMN_BLOCK], dot00[PS_COLUMN_BLOCK], sum[PS_COLUMN_BLOCK];
+    for (int64_t c = 0; c < nc; c++)
+        dot01[c] = dot00[c] = 0.0;
+    for (int64_t i = r0; i < r1; i++) {
+        const double di = K->diag[i], mi = mass != NULL ? mass[i] : 1.0;
+        if (nc == 3 && d == 3)
+            gather3_f64(K, i, t1, &sum[0], &sum[1], &sum[2]);
+        else
+            gather_f64(K, i, d, 0, nc, t1, sum);
+        const double *restrict t1i = t1 + i * d;
+        double *restrict t0i = t0 + i * d;
+        for (int64_t c = 0; c < nc; c++) {
+            const double tn = 2.0 * (t1i[c] - alpha * (di * t1i[c] - sum[c])) - t0i[c];
+            t0i[c] = tn;
+            dot01[c] += mi * tn * t1i[c];
+            dot00[c] += mi * tn * tn;
+        }
+    }
+    for (int64_t c = 0; c < nc; c++) {
+        part[c] = dot01[c];
+        part[d + c] = dot00[c];
+    }
+}
+
+static void moment_block(const ps_operator *K, int64_t d, double alpha, const double *t1,
+                         double *t0, const double *mass, int64_t r0, int64_t r1, double *part)
+{
+    switch (d) {
+    case 1: moment_rows_n(K, 1, 1, alpha, t1, t0, mass, r0, r1, part); return;
+    case 3: moment_rows_n(K, 3, 3, alpha, t1, t0, mass, r0, r1, part); return;
+    case 4: moment_rows_n(K, 4, 4, alpha, t1, t0, mass, r0, r1, part); return;
+    default: break;
+    }
+    /* wide signals: column blocks, the sums in work */
+    for (int64_t c = 0; c < 2 * d; c++)
+        part[c] = 0.0;
+    for (int64_t i = r0; i < r1; i++) {
+        const double di = K->diag[i], mi = mass != NULL ? mass[i] : 1.0;
+        double sum[PS_COLUMN_BLOCK];
+        for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
+            const int64_t nc = d - c0 < PS_COLUMN_BLOCK ? d - c0 : PS_COLUMN_BLOCK;
+            gather_f64(K, i, d, c0, nc, t1, sum);
+            const double *restrict t1i = t1 + i * d + c0;
+            double *restrict t0i = t0 + i * d + c0;
+            for (int64_t c = 0; c < nc; c++) {
+                const double tn = 2.0 * (t1i[c] - alpha * (di * t1i[c] - sum[c])) - t0i[c];
+                t0i[c] = tn;
+                part[c0 + c] += mi * tn * t1i[c];
+                part[d + c0 + c] += mi * tn * tn;
+            }
+        }
+    }
+}
+
 int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
                              const double *t1, double *t0, const double *mass,
                              double *dots, void *work_buf, size_t work_bytes)
@@ -267,30 +330,9 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
     const int T = ps_internal_parallel_threads(n);
     PS_PARALLEL_FOR(T)
     for (int64_t b = 0; b < nb; b++) {
-        double *restrict part = work + b * 2 * d; /* overlaps neither signal */
         const int64_t r0 = b * PS_MOMENT_BLOCK;
         const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
-        for (int64_t c = 0; c < 2 * d; c++)
-            part[c] = 0.0;
-        for (int64_t i = r0; i < r1; i++) {
-            const double di = K->diag[i], mi = mass != NULL ? mass[i] : 1.0;
-            double sum[PS_COLUMN_BLOCK];
-            for (int64_t c0 = 0; c0 < d; c0 += PS_COLUMN_BLOCK) {
-                const int64_t nc = d - c0 < PS_COLUMN_BLOCK ? d - c0 : PS_COLUMN_BLOCK;
-                if (d == 3)
-                    gather3_f64(K, i, t1, &sum[0], &sum[1], &sum[2]);
-                else
-                    gather_f64(K, i, d, c0, nc, t1, sum);
-                const double *restrict t1i = t1 + i * d + c0;
-                double *restrict t0i = t0 + i * d + c0;
-                for (int64_t c = 0; c < nc; c++) {
-                    const double tn = 2.0 * (t1i[c] - alpha * (di * t1i[c] - sum[c])) - t0i[c];
-                    t0i[c] = tn;
-                    part[c0 + c] += mi * tn * t1i[c];
-                    part[d + c0 + c] += mi * tn * tn;
-                }
-            }
-        }
+        moment_block(K, d, alpha, t1, t0, mass, r0, r1, work + b * 2 * d);
     }
     for (int64_t c = 0; c < 2 * d; c++)
         dots[c] = 0.0;
