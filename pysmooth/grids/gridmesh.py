@@ -6,6 +6,7 @@ from collections import namedtuple
 import numpy as np
 
 from .._core.optional import require
+from ..filecheck.ply import TYPES as _PLY_TYPES  # plylib's type names -> numpy
 
 __all__ = [
     "grid_faces",
@@ -87,25 +88,6 @@ viewpoint   (3,) position of the camera;  axes  (3, 3) its x, y, z axes (rows);
 focal       focal length;  pixel_size  (2,) pixel size, same unit as focal;
 center      (2,) image centre in pixels;  viewport  (2,) image size (cols, rows).
 """
-
-_PLY_TYPES = {
-    "char": "i1",
-    "int8": "i1",
-    "uchar": "u1",
-    "uint8": "u1",
-    "short": "i2",
-    "int16": "i2",
-    "ushort": "u2",
-    "uint16": "u2",
-    "int": "i4",
-    "int32": "i4",
-    "uint": "u4",
-    "uint32": "u4",
-    "float": "f4",
-    "float32": "f4",
-    "double": "f8",
-    "float64": "f8",
-}
 
 
 def read_ply_camera(path):
