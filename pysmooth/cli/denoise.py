@@ -73,12 +73,7 @@ def _check_volume(args, out):
         raise ValueError(
             f"{name} is a volume mesh: uniform weights only (no --weights cotangent, --features, --split)"
         )
-    ext = os.path.splitext(out)[1].lower().lstrip(".")
-    if ext not in files.MESHIO_SAVE_FORMATS:
-        raise ValueError(
-            f"{name} is a volume mesh, written through meshio: use .{', .'.join(files.MESHIO_SAVE_FORMATS)}, "
-            f"not .{ext}"
-        )
+    files.check_volume_output(out, name)
 
 
 def register(subparsers):

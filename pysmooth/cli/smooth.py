@@ -137,12 +137,7 @@ def _volume(args, stages, mesh, src, out, dst):
         raise ValueError(
             f"{name} is a volume mesh: use --weights uniform or inverse_length, not {args.weights}"
         )
-    ext = os.path.splitext(out)[1].lower().lstrip(".")
-    if ext not in files.MESHIO_SAVE_FORMATS:
-        raise ValueError(
-            f"{name} is a volume mesh, written through meshio: use .{', .'.join(files.MESHIO_SAVE_FORMATS)}, "
-            f"not .{ext}"
-        )
+    files.check_volume_output(out, name)
     # MeshLab's rule one dimension up: boundary vertices move along the
     # boundary surface (pysmooth/operator/cells.py)
     boundary = {"meshlab": "surface"}.get(args.boundary, args.boundary)

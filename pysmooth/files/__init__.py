@@ -46,6 +46,7 @@ from .meshes import (
 from .meshio_files import (
     MESHIO_READ_FORMATS,
     MESHIO_SAVE_FORMATS,
+    check_volume_output,
     coordinates,
     mesh_kind,
     read_meshio,
@@ -96,4 +97,5 @@ __all__ = [
     "write_meshio",
     "surface_arrays",
     "coordinates",
+    "check_volume_output",
 ]

@@ -9,7 +9,14 @@ from .._core.optional import require
 from ..filecheck import MeshFileError, check_mesh_file, printable_name
 from . import layout
 from .atomic import check_output_name, one_line, temporary_name, write_into_folder
-from .meshio_files import MESHIO_SAVE_FORMATS, mesh_kind, read_meshio, reads_with_meshio, surface_arrays
+from .meshio_files import (
+    MESHIO_SAVE_FORMATS,
+    existing_file,
+    mesh_kind,
+    read_meshio,
+    reads_with_meshio,
+    surface_arrays,
+)
 from .plytext import binary_to_text
 
 # formats pymeshlab 2025.7 writes, measured by saving a small mesh to each
@@ -146,12 +153,8 @@ def load_meshset(path):
     (``pysmooth.files.read_meshio``)."""
     pymeshlab = require("pymeshlab", "meshlab")
 
-    path = os.fsdecode(os.fspath(path))
+    path = existing_file(path)
     name = printable_name(path)
-    if not os.path.exists(path):
-        raise FileNotFoundError(f"no such mesh file: {name}")
-    if not os.path.isfile(path):
-        raise ValueError(f"not a mesh file: {name}")
     if reads_with_meshio(path):
         mesh = read_meshio(path)
         if mesh_kind(mesh, path) != "surface":

@@ -68,6 +68,30 @@ VOLUME_CELLS = {"tetra": 4, "hexahedron": 8}
 SURFACE_CELLS = ("triangle",)
 
 
+def existing_file(path):
+    """``path`` as a str, or a one-line FileNotFoundError / ValueError when it
+    is not an existing regular file."""
+    path = os.fsdecode(os.fspath(path))
+    name = printable_name(path)
+    if not os.path.exists(path):
+        raise FileNotFoundError(f"no such mesh file: {name}")
+    if not os.path.isfile(path):
+        raise ValueError(f"not a mesh file: {name}")
+    return path
+
+
+def check_volume_output(out, name):
+    """A volume mesh (tetrahedra, hexahedra) is written through meshio:
+    ``out`` must have one of ``MESHIO_SAVE_FORMATS``; ``name`` is the input's
+    name for the message."""
+    ext = os.path.splitext(out)[1].lower().lstrip(".")
+    if ext not in MESHIO_SAVE_FORMATS:
+        raise ValueError(
+            f"{name} is a volume mesh, written through meshio: use .{', .'.join(MESHIO_SAVE_FORMATS)}, "
+            f"not .{ext}"
+        )
+
+
 def reads_with_meshio(path):
     """Whether ``path`` is read through meshio (by its extension)."""
     return layout.extension(path) in MESHIO_READ_FORMATS
@@ -83,12 +107,8 @@ def read_meshio(path):
 
     meshio = require("meshio", "interop")
 
-    path = os.fsdecode(os.fspath(path))
+    path = existing_file(path)
     name = printable_name(path)
-    if not os.path.exists(path):
-        raise FileNotFoundError(f"no such mesh file: {name}")
-    if not os.path.isfile(path):
-        raise ValueError(f"not a mesh file: {name}")
     try:
         check_file_name(path)
     except MeshFileError as exc:
