@@ -221,9 +221,7 @@ def _denoise_in_noise_axes(L, x, was_1d, *, noise, return_info, **kw):
     pilot (its M-weighted covariance), rotated back."""
     if noise is not None:
         raise ValueError("per_column='axes' estimates the noise itself: give noise=None")
-    kw.pop("seed", None)
-    _, s0, info0 = denoise(L, x, geometry=False, return_info=True, **kw)
-    pilot = apply_filter(L, x, info0["design"])
+    pilot, _ = denoise(L, x, geometry=False, **kw)
     m = mass_of(L, kw.get("mass"))
     R = x - pilot
     _, Q = np.linalg.eigh((R * m[:, None]).T @ R)
