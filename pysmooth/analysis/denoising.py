@@ -16,12 +16,15 @@ the mesh operator K; docs/spectrum.md, "Wiener denoising").
    high bands of the spectrum, and for vertex coordinates also from the
    residuals of local cubic fits, whichever is smaller (both err upwards,
    by whatever the clean signal holds at high frequency);
-4. forms the Wiener gain per band ``G_j = S_j / (S_j + N_j) = max(0, 1 -
-   sigma^2 d w_j / E_j)``, interpolates it smoothly in the angle with
-   ``G(0) = 1``, fits it by a Chebyshev polynomial and applies it with the C
-   kernel (``pysmooth.filter``).  Among filters of this degree it is, by
-   Stein's unbiased risk estimate (``pysmooth.analysis.risk``), as good as
-   the best band gains; SURE of the applied filter is returned in the info.
+4. forms the band gains of least risk: the Wiener gain ``G_j = S_j / (S_j +
+   N_j) = 1 - sigma^2 d w_j / E_j`` made non-increasing and clipped to
+   [0, 1] (``monotone_gain``: per band, Stein's unbiased risk estimate is
+   ``E_j (G_j - G*_j)^2`` plus a constant, so the best such gains are the
+   weighted isotonic regression of the Wiener gains), interpolates them
+   smoothly in the angle with ``G(0) = 1``, fits them by a Chebyshev
+   polynomial and applies it with the C kernel (``pysmooth.filter``); SURE
+   of the applied filter (``pysmooth.analysis.risk``) is returned in the
+   info.
 
 With ``split=True`` (vertex coordinates) the displacement is cut into its
 parts along and across the normals of the Wiener result, and each part gets
@@ -45,8 +48,8 @@ from .common import as_laplacian, mass_of
 from .moments import band_energies, chebyshev_interval, chebyshev_moments, theta_edges
 
 # vertices above which the defaults cut the work: 128 mat-vecs of moments, one
-# probe, a degree-64 gain (on the 10^6-vertex bunny as good as 256 / 16 / 256:
-# docs/spectrum.md, "Wiener denoising")
+# probe, a degree-64 gain (on the 10^6-vertex bunny as good as 4 probes and a
+# degree-128 gain: docs/spectrum.md, "Wiener denoising")
 LARGE = 250_000
 PILOT_DEGREE = 64  # degree of the Wiener pilot whose normals the local estimator uses
 LOCAL_VALID = 0.6  # the local estimate is used while sigma_spectral <= this x the median edge length
