@@ -21,8 +21,9 @@ signal X (the same sigma for every vertex and column):
     "geometric floor", measured on clean meshes in ``docs/spectrum.md``) is
     what it cannot tell from noise.
 
-``estimate_sigma`` combines them: the smaller (both err upwards), the local
-one only where it applies (``geometry``).
+``pysmooth.denoise`` combines them: the smaller (both err upwards), the
+local one only where it applies (its ``geometry=``; ``edge_rms`` tells
+whether the noise is small against the edges).
 """
 
 import numpy as np
