@@ -17,6 +17,7 @@ import argparse
 import time
 
 import numpy as np
+from bench_core import build_mesh  # the same ~1M-vertex subdivided bunny
 
 import pysmooth
 from pysmooth.analysis import bbox_diagonal
@@ -32,20 +33,6 @@ def best_time(fn, repeats):
     return best, out
 
 
-def bunny(quick):
-    import pymeshlab
-
-    from pysmooth.files import sample_mesh_path
-
-    ms = pymeshlab.MeshSet()
-    ms.load_new_mesh(sample_mesh_path("bunny.obj"))
-    if not quick:
-        # three midpoint passes over edges longer than 0.0016: ~1M vertices (as bench_core.py)
-        ms.meshing_surface_subdivision_midpoint(iterations=3, threshold=pymeshlab.PureValue(0.0016))
-    m = ms.current_mesh()
-    return m.vertex_matrix().copy(), m.face_matrix().copy()
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="the plain bunny (35k vertices)")
@@ -54,7 +41,7 @@ def main(argv=None):
         "--noise", type=float, default=0.003, help="noise of the denoise input (fraction of the diagonal)"
     )
     args = ap.parse_args(argv)
-    V, F = bunny(args.quick)
+    _, V, F = build_mesh(args.quick)
     n = len(V)
     X = V + args.noise * bbox_diagonal(V) * np.random.default_rng(0).standard_normal(V.shape)
     t_build, L = best_time(lambda: pysmooth.Laplacian.from_mesh(X, F), args.repeats)

@@ -2,6 +2,8 @@
 filters (nothing is downloaded)."""
 
 import os
+import subprocess
+import sys
 
 import numpy as np
 import pymeshlab
@@ -50,3 +52,15 @@ def cow():
 @pytest.fixture
 def rng():
     return np.random.default_rng(12345)
+
+
+def run_cli(*args, cwd=None):
+    """``python -m pysmooth ARGS`` in a subprocess: (exit code, stdout, stderr)."""
+    r = subprocess.run(
+        [sys.executable, "-m", "pysmooth", *map(str, args)],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        timeout=300,
+    )
+    return r.returncode, r.stdout, r.stderr

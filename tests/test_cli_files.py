@@ -9,11 +9,10 @@ smoothed coordinates are compared with the Python API on the same arrays.
 """
 
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from conftest import run_cli
 
 import pysmooth
 from pysmooth import files
@@ -24,17 +23,6 @@ plyfile = pytest.importorskip("plyfile")
 meshio = pytest.importorskip("meshio")
 
 TAUBIN = pysmooth.taubin(lam=0.5, mu=-0.53, steps=10)  # the CLI's default filter
-
-
-def run_cli(*args, cwd=None):
-    r = subprocess.run(
-        [sys.executable, "-m", "pysmooth", *map(str, args)],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=300,
-    )
-    return r.returncode, r.stdout, r.stderr
 
 
 def sphere(subdiv=3, noise=0.01, seed=0):

@@ -11,11 +11,10 @@ against the grid the range map was made from.
 """
 
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
+from conftest import run_cli
 
 from pysmooth import files
 from pysmooth.grids import gridmesh
@@ -23,17 +22,6 @@ from pysmooth.grids import gridmesh
 pymeshlab = pytest.importorskip("pymeshlab")
 mpimg = pytest.importorskip("matplotlib.image")
 ndimage = pytest.importorskip("scipy.ndimage")
-
-
-def run_cli(*args, cwd=None):
-    r = subprocess.run(
-        [sys.executable, "-m", "pysmooth", *map(str, args)],
-        capture_output=True,
-        text=True,
-        cwd=cwd,
-        timeout=300,
-    )
-    return r.returncode, r.stdout, r.stderr
 
 
 def one_error_line(err):

@@ -335,6 +335,24 @@ size_t ps_crease_normals_work_size(int64_t n, int64_t nfaces, int64_t ncorners)
     return normals_bytes(n, nfaces, ncorners, normals_threads_wanted());
 }
 
+/* Restores the max-heap order of a[0 .. end-1] below root. */
+static void sift_down(int32_t *a, int64_t root, int64_t end)
+{
+    for (;;) {
+        int64_t child = 2 * root + 1;
+        if (child >= end)
+            return;
+        if (child + 1 < end && a[child] < a[child + 1])
+            child++;
+        if (a[root] >= a[child])
+            return;
+        const int32_t t = a[root];
+        a[root] = a[child];
+        a[child] = t;
+        root = child;
+    }
+}
+
 /* Sorts a[0 .. len-1] increasingly (the faces around one face: a few
  * sorted runs, so insertion sort, with a heap sort for long lists). */
 static void sort_faces(int32_t *a, int64_t len)
@@ -350,40 +368,13 @@ static void sort_faces(int32_t *a, int64_t len)
         return;
     }
     /* heap sort: O(len log len), no scratch */
-    for (int64_t start = len / 2 - 1;; start--) {
-        for (int64_t root = start;;) {
-            int64_t child = 2 * root + 1;
-            if (child >= len)
-                break;
-            if (child + 1 < len && a[child] < a[child + 1])
-                child++;
-            if (a[root] >= a[child])
-                break;
-            const int32_t t = a[root];
-            a[root] = a[child];
-            a[child] = t;
-            root = child;
-        }
-        if (start == 0)
-            break;
-    }
+    for (int64_t start = len / 2 - 1; start >= 0; start--)
+        sift_down(a, start, len);
     for (int64_t end = len - 1; end > 0; end--) {
         const int32_t t = a[0];
         a[0] = a[end];
         a[end] = t;
-        for (int64_t root = 0;;) {
-            int64_t child = 2 * root + 1;
-            if (child >= end)
-                break;
-            if (child + 1 < end && a[child] < a[child + 1])
-                child++;
-            if (a[root] >= a[child])
-                break;
-            const int32_t s = a[root];
-            a[root] = a[child];
-            a[child] = s;
-            root = child;
-        }
+        sift_down(a, 0, end);
     }
 }
 

@@ -47,6 +47,20 @@ class CSRArrays:
     trusted: bool  # built by pysmooth's own C builders
 
 
+def c_faces(fstart, fvert, arity):
+    """The C view (``ps_faces *``) of checked faces (``validate.faces``) and
+    the bound on the operator entries they make (``ps_faces_entry_bound``).
+    The arrays must outlive the returned struct."""
+    cfaces = ffi.new("ps_faces *")
+    cfaces.nfaces = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
+    cfaces.fstart = ffi.NULL if fstart is None else ptr(fstart)
+    cfaces.arity = arity
+    cfaces.fvert = ptr_or_null(fvert)
+    bound = ffi.new("int64_t *")
+    check(lib.ps_faces_entry_bound(cfaces, bound), "faces")
+    return cfaces, int(bound[0])
+
+
 def faces_operator(vertices, faces, *, weights, boundary, fixed):
     """The CSR arrays of the Laplacian of a polygon mesh (the arguments of
     ``pysmooth.Laplacian.from_mesh``)."""
@@ -63,18 +77,12 @@ def faces_operator(vertices, faces, *, weights, boundary, fixed):
     if weights == "cotangent" and (arity != 3 if fstart is None else np.any(np.diff(fstart) != 3)):
         raise ValueError('weights="cotangent" needs a triangle mesh (every face with 3 vertices)')
     flags = valid.mask(fixed, n)
-    cfaces = ffi.new("ps_faces *")
-    cfaces.nfaces = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
-    cfaces.fstart = ffi.NULL if fstart is None else ptr(fstart)
-    cfaces.arity = arity
-    cfaces.fvert = ptr_or_null(fvert)
-    bound = ffi.new("int64_t *")
-    check(lib.ps_faces_entry_bound(cfaces, bound), "faces")
+    cfaces, bound = c_faces(fstart, fvert, arity)
     return _build(
         lib.ps_laplacian_from_faces,
         n,
         (cfaces,),
-        int(bound[0]),
+        bound,
         None if weights == "uniform" else v,
         w,
         b,

@@ -38,7 +38,7 @@ import numpy as np
 from .._core import check, ffi, lib, ptr, ptr_or_null
 from .._core import validate as valid
 from . import build
-from .build import CSRArrays
+from .build import CSRArrays, c_faces
 from .weighted import weighted_operator
 
 DETECT_ON = ("smoothed", "input")
@@ -360,14 +360,7 @@ def _features_operator_c(v, faces, angle, detect_on, presmooth_steps, normal_ite
         normals = np.ascontiguousarray(
             _detection_normals(v, faces, topo, detect_on, steps, iterations, builder="c"), dtype=np.float64
         )
-    cfaces = ffi.new("ps_faces *")
-    cfaces.nfaces = len(fvert) // max(arity, 1) if fstart is None else len(fstart) - 1
-    cfaces.fstart = ffi.NULL if fstart is None else ptr(fstart)
-    cfaces.arity = arity
-    cfaces.fvert = ptr_or_null(fvert)
-    bound = ffi.new("int64_t *")
-    check(lib.ps_faces_entry_bound(cfaces, bound), "faces")
-    cap = int(bound[0])
+    cfaces, cap = c_faces(fstart, fvert, arity)
     opt = ffi.new("ps_crease_options *")
     check(lib.ps_crease_options_init(opt), "crease options")
     opt.angle = angle

@@ -159,6 +159,7 @@ class Laplacian:
         self._order = None  # internal row r is vertex _order[r] (None: same numbering)
         self._inverse = None
         self._scipy = None
+        self._pattern = None  # internal_pattern, built once
         self._make_kernel()
         if not _trusted:
             marks = np.empty(max(int(lib.ps_operator_check_work_size(self.n)), 1), dtype=np.uint8)
@@ -355,7 +356,10 @@ class Laplacian:
     def internal_pattern(self):
         """The off-diagonal non-zeros of K as a 0/1 scipy CSR matrix in the
         internal row order (like ``weight_values``; rows of fixed vertices
-        are empty)."""
+        are empty).  Built once and kept, like ``to_scipy``'s matrix: it must
+        not be modified."""
+        if getattr(self, "_pattern", None) is not None:  # absent in pickles of 0.3.0
+            return self._pattern
         import scipy.sparse as sp
 
         rows = np.repeat(np.arange(self.n), np.diff(self._rowptr))
@@ -364,7 +368,8 @@ class Laplacian:
         rows, cols = rows[nz], cols[nz]
         indptr = np.zeros(self.n + 1, dtype=np.int64)
         np.cumsum(np.bincount(rows, minlength=self.n), out=indptr[1:])
-        return sp.csr_matrix((np.ones(cols.size), cols, indptr), shape=(self.n, self.n))
+        self._pattern = sp.csr_matrix((np.ones(cols.size), cols, indptr), shape=(self.n, self.n))
+        return self._pattern
 
     def to_scipy(self, *, copy=True):
         """K = diag(s) - W as a scipy.sparse CSR matrix in vertex order.
