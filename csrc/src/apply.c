@@ -37,6 +37,15 @@ static inline int empty_row(const ps_operator *K, int64_t i)
     return K->rowptr[i] == K->rowptr[i + 1] && K->diag[i] == 0.0;
 }
 
+/* The gathers must be inlined into each row loop (a call per row costs
+ * more than the row's arithmetic); -O3 alone does not inline the
+ * width-dispatching gather. */
+#if defined(__GNUC__) || defined(__clang__)
+#define PS_ROW_INLINE inline __attribute__((always_inline))
+#else
+#define PS_ROW_INLINE inline
+#endif
+
 #define REAL double
 #define SUFFIX _f64
 #include "apply_impl.h"

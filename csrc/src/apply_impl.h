@@ -17,35 +17,41 @@
 #define PS_CAT(a, b) PS_CAT2(a, b)
 #define FN(name) PS_CAT(name, SUFFIX)
 
-/* sum_j w_ij x_j for columns [c0, c0 + nc) of row i, nc <= PS_COLUMN_BLOCK. */
-static inline void FN(gather_n)(const ps_operator *K, int64_t i, int64_t d,
+/* sum_j w_ij x_j for columns [c0, c0 + nc) of row i, nc <= PS_COLUMN_BLOCK.
+ * The sums run in a local array that nothing else can point into, so with
+ * nc a constant (gather below) they stay in registers instead of being
+ * stored and reloaded through `sum` at every neighbour. */
+static PS_ROW_INLINE void FN(gather_n)(const ps_operator *K, int64_t i, int64_t d,
                                 int64_t c0, int64_t nc, const REAL *x,
                                 double *sum)
 {
     const int64_t k0 = K->rowptr[i], k1 = K->rowptr[i + 1];
+    double acc[PS_COLUMN_BLOCK];
     for (int64_t c = 0; c < nc; c++)
-        sum[c] = 0.0;
+        acc[c] = 0.0;
     if (K->val == NULL) {
         for (int64_t k = k0; k < k1; k++) {
             const REAL *xj = x + (int64_t)K->col[k] * d + c0;
             for (int64_t c = 0; c < nc; c++)
-                sum[c] += xj[c];
+                acc[c] += xj[c];
         }
         for (int64_t c = 0; c < nc; c++)
-            sum[c] *= K->rowscale[i];
+            sum[c] = acc[c] * K->rowscale[i];
     } else {
         for (int64_t k = k0; k < k1; k++) {
             const REAL *xj = x + (int64_t)K->col[k] * d + c0;
             const double wk = K->val[k];
             for (int64_t c = 0; c < nc; c++)
-                sum[c] += wk * xj[c];
+                acc[c] += wk * xj[c];
         }
+        for (int64_t c = 0; c < nc; c++)
+            sum[c] = acc[c];
     }
 }
 
 /* gather_n with the narrow widths (scalars, colours) as constants, so the
  * compiler unrolls their column loops; the same sums in the same order. */
-static inline void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
+static PS_ROW_INLINE void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
                               int64_t c0, int64_t nc, const REAL *x,
                               double *sum)
 {
@@ -54,12 +60,14 @@ static inline void FN(gather)(const ps_operator *K, int64_t i, int64_t d,
     case 2: FN(gather_n)(K, i, d, c0, 2, x, sum); break;
     case 3: FN(gather_n)(K, i, d, c0, 3, x, sum); break;
     case 4: FN(gather_n)(K, i, d, c0, 4, x, sum); break;
+    case 8: FN(gather_n)(K, i, d, c0, 8, x, sum); break;
+    case 16: FN(gather_n)(K, i, d, c0, 16, x, sum); break;
     default: FN(gather_n)(K, i, d, c0, nc, x, sum); break;
     }
 }
 
 /* The d == 3 case (coordinates), kept in registers: sum_j w_ij x_j. */
-static inline void FN(gather3)(const ps_operator *K, int64_t i, const REAL *x,
+static PS_ROW_INLINE void FN(gather3)(const ps_operator *K, int64_t i, const REAL *x,
                                double *s0, double *s1, double *s2)
 {
     const int64_t k0 = K->rowptr[i], k1 = K->rowptr[i + 1];

@@ -48,7 +48,10 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     # symmetric form S = R K R^-1 (R = sqrt(M)): same eigenvalues
     rng = np.random.default_rng(seed)
     q = rng.standard_normal(L.n)
-    q /= np.linalg.norm(q)
+    # dots by einsum, not BLAS: a threaded BLAS call leaves its threads
+    # spinning, and they take the cores from the C kernel's threads in the
+    # mat-vec that follows (on 2 cores this doubled the mat-vec's time)
+    q /= np.sqrt(np.einsum("i,i", q, q))
     # in the operator's internal numbering (the spectrum does not depend
     # on it): mat-vecs are then plain calls of the C kernel
     kernel = L.kernel
@@ -85,11 +88,11 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
             np.divide(q, r, out=u)
             w = K_times(u)
             w *= r
-            a = float(q @ w)
+            a = float(np.einsum("i,i", q, w))
             w -= a * q
             w -= b * q_prev
             alpha.append(a)
-            b = float(np.linalg.norm(w))
+            b = float(np.sqrt(np.einsum("i,i", w, w)))
             beta.append(b)
             if b < 1e-12 * max(abs(a), 1.0):
                 break
