@@ -9,8 +9,9 @@
  * (the product form, a series summing to 1); rounded factors are floats.
  * Then the aliasing rules, broken on purpose (work overlapping x or y, y a
  * shifted x, the operator's arrays as output: PS_EINVAL, nothing written),
- * the moment step against a plain loop (and its own size and overlap
- * errors), the thread count functions, ps_strerror and ps_version. */
+ * the moment step and the Lanczos step against plain loops (and their own
+ * size and overlap errors), the thread count functions, ps_strerror and
+ * ps_version. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -162,6 +163,76 @@ static void check_moments(fuzz_input *in, const ps_operator *K, int64_t n, int64
         FUZZ_ASSERT(fabs(t0[k] - ref[k]) <= 1e-12 * (1.0 + fabs(ref[k])));
     for (int64_t c = 0; c < 2 * d; c++)
         FUZZ_ASSERT(fabs(dots[c] - want[c]) <= 1e-12 * (1.0 + mag[c]));
+}
+
+/* ps_lanczos_step against a plain loop (r_next the same expression, z_next
+ * ps_matvec of it, 0 on empty rows), with vectors left out, and its
+ * errors. */
+static void check_lanczos(fuzz_input *in, const ps_operator *K, int64_t n)
+{
+    static double v[5 * MAXN], ref[MAXN], kref[MAXN], mass[MAXN], work[2 * MAXD + 8];
+    double coef[3], dots[2], want[2] = {0.0, 0.0}, mag[2] = {0.0, 0.0};
+    for (int64_t k = 0; k < 5 * n; k++)
+        v[k] = (double)(int8_t)take_u8(in) / 16.0;
+    for (int t = 0; t < 3; t++)
+        coef[t] = (double)(int8_t)take_u8(in) / 32.0;
+    const uint8_t how = take_u8(in);
+    const double *z = v, *r = how & 1 ? v + n : NULL, *rp = how & 2 ? v + 2 * n : NULL;
+    double *rn = v + 3 * n, *zn = how & 4 ? NULL : v + 4 * n;
+    const double *m = how & 8 ? mass : NULL;
+    for (int64_t i = 0; i < n; i++)
+        mass[i] = 0.25 + (double)take_u8(in) / 64.0;
+    if (how & 16) { /* a left-out vector's coefficient is not read */
+        if (r == NULL)
+            coef[1] = NAN;
+        if (rp == NULL)
+            coef[2] = INFINITY;
+    }
+    for (int64_t i = 0; i < n; i++) {
+        ref[i] = coef[0] * z[i];
+        if (r != NULL)
+            ref[i] += coef[1] * r[i];
+        if (rp != NULL)
+            ref[i] += coef[2] * rp[i];
+    }
+    FUZZ_ASSERT(ps_matvec(K, 1, ref, kref) == PS_OK);
+    for (int64_t i = 0; i < n; i++) {
+        const double mi = m != NULL ? m[i] : 1.0;
+        if (K->rowptr[i] == K->rowptr[i + 1])
+            kref[i] = 0.0;
+        want[0] += mi * ref[i] * ref[i];
+        mag[0] += mi * ref[i] * ref[i];
+        if (zn != NULL) {
+            want[1] += mi * ref[i] * kref[i];
+            mag[1] += fabs(mi * ref[i] * kref[i]);
+        }
+    }
+    const size_t ws = ps_moment_work_size(n, 1);
+    /* errors first: nothing written */
+    static double before[5 * MAXN];
+    memcpy(before, v, sizeof(double) * (size_t)(5 * n));
+    FUZZ_ASSERT(ps_lanczos_step(K, m, coef, z, r, rp, rn, zn, dots, work, ws - 1) ==
+                PS_ECAPACITY);
+    FUZZ_ASSERT(ps_lanczos_step(K, m, coef, z, r, rp, rn, zn, dots, NULL, ws) == PS_ENULL);
+    FUZZ_ASSERT(ps_lanczos_step(K, m, coef, z, r, rp, v + take_below(in, n), zn, dots, work,
+                                ws) == PS_EINVAL); /* r_next over z */
+    FUZZ_ASSERT(ps_lanczos_step(K, m, coef, z, r, rp, rn, rn + take_below(in, n), dots, work,
+                                ws) == PS_EINVAL);
+    FUZZ_ASSERT(ps_lanczos_step(K, m, coef, z, r, rp, rn, zn, rn + take_below(in, n), work,
+                                ws) == PS_EINVAL);
+    FUZZ_ASSERT(ps_lanczos_step(K, m, coef, z, r, rp, rn, zn, dots, rn, ws) == PS_EINVAL);
+    FUZZ_ASSERT(ps_lanczos_step(K, rn, coef, z, r, rp, rn, zn, dots, work, ws) == PS_EINVAL);
+    FUZZ_ASSERT(memcmp(before, v, sizeof(double) * (size_t)(5 * n)) == 0);
+    FUZZ_ASSERT(ps_lanczos_step(K, m, coef, z, r, rp, rn, zn, dots, work, ws) == PS_OK);
+    for (int64_t i = 0; i < n; i++) {
+        FUZZ_ASSERT(rn[i] == ref[i]);
+        if (zn != NULL)
+            FUZZ_ASSERT(zn[i] == kref[i]);
+    }
+    for (int c = 0; c < 2; c++)
+        FUZZ_ASSERT(fabs(dots[c] - want[c]) <= 1e-12 * (1.0 + mag[c]));
+    if (zn == NULL)
+        FUZZ_ASSERT(dots[1] == 0.0);
 }
 
 /* The functions without data: thread counts, error strings, the version. */
@@ -348,6 +419,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     check_aliasing(&in, &K, n, d, count, c, alpha);
     check_moments(&in, &K, n, d, alpha);
+    check_lanczos(&in, &K, n);
     check_misc(&in);
     return 0;
 }

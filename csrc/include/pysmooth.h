@@ -490,6 +490,39 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
                              double *dots, void *work, size_t work_bytes);
 
 /*
+ * One step of the Lanczos recurrence for the largest eigenvalues of K,
+ * self-adjoint in <x, y>_M = sum_i mass_i x_i y_i (mass NULL: all ones),
+ * fused into one sweep over the rows (about the cost of ps_matvec on a
+ * three-column signal):
+ *   r_next = coef[0] z + coef[1] r + coef[2] r_prev    (n values each)
+ *   z_next = K r_next   ((K x)_i as ps_matvec, 0 for an empty row)
+ *   dots[0] = <r_next, r_next>_M,   dots[1] = <r_next, z_next>_M
+ * The values r_next gathers at a row's neighbours are computed from z, r
+ * and r_prev there, so no sweep waits for a norm: the Lanczos vectors are
+ * kept unnormalised, v_j = r_j / s_j with s_j = ||r_j||_M.  From a start
+ * r_0 (given as z with coef {1, 0, 0}, r and r_prev NULL; z_next = K r_0):
+ *   alpha_j = <r_j, K r_j>_M / s_j^2,   beta_j = s_{j+1}, and
+ *   coef = {1 / s_j, -alpha_j / s_j, -s_j / s_{j-1}} with z = z_j, r = r_j,
+ *   r_prev = r_{j-1} (NULL for j = 0) give r_next = r_{j+1} = K v_j -
+ *   alpha_j v_j - beta_{j-1} v_{j-1} and its norm.
+ * z_next may be NULL: r_next and dots[0] only (dots[1] = 0), one streaming
+ * sweep (the last residual's norm).  r and r_prev may be NULL (zero
+ * vectors; their coefficients are then not read).  The sums are taken over
+ * blocks of PS_MOMENT_BLOCK rows in row order, then over the blocks in
+ * order, so they are bitwise the same for every thread count.  work is a
+ * scratch of work_bytes >= ps_moment_work_size(n, 1) bytes (0 for n = 0,
+ * when work may be NULL).  r_next, z_next, dots and work (written) must
+ * not overlap each other, z, r, r_prev, mass (n each) or the arrays of K:
+ * PS_EINVAL.
+ * Errors: PS_ENULL (K, coef, z, r_next, dots, work), PS_EINVAL,
+ * PS_ENONFINITE (a coefficient of a given vector), PS_ECAPACITY (work).
+ */
+int ps_lanczos_step(const ps_operator *K, const double *mass, const double *coef,
+                    const double *z, const double *r, const double *r_prev,
+                    double *r_next, double *z_next, double *dots, void *work,
+                    size_t work_bytes);
+
+/*
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
  * kernels, ps_matvec, ps_operator_permute and ps_gather_rows run on several

@@ -302,6 +302,17 @@ static void moment_block(const ps_operator *K, int64_t d, double alpha, const do
     }
 }
 
+/* dots[c] = the sum of the nb block partials work[b * width + c], taken in
+ * block order (so the same for any thread count), c = 0 .. width-1. */
+static void sum_blocks(const double *work, int64_t nb, int64_t width, double *dots)
+{
+    for (int64_t c = 0; c < width; c++)
+        dots[c] = 0.0;
+    for (int64_t b = 0; b < nb; b++)
+        for (int64_t c = 0; c < width; c++)
+            dots[c] += work[b * width + c];
+}
+
 int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
                              const double *t1, double *t0, const double *mass,
                              double *dots, void *work_buf, size_t work_bytes)
@@ -343,11 +354,123 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
         const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
         moment_block(K, d, alpha, t1, t0, mass, r0, r1, work + b * 2 * d);
     }
-    for (int64_t c = 0; c < 2 * d; c++)
-        dots[c] = 0.0;
-    for (int64_t b = 0; b < nb; b++) /* the blocks in order: any thread count */
-        for (int64_t c = 0; c < 2 * d; c++)
-            dots[c] += work[b * 2 * d + c];
+    sum_blocks(work, nb, 2 * d, dots);
+    return PS_OK;
+}
+
+/* Row j of the combination r_next = sum_t c[t] v[t] of nt terms (1 to 3):
+ * one expression for a row and for the neighbours it gathers, so the
+ * gathered values are the bits stored in r_next. */
+static PS_ROW_INLINE double lanczos_value(int nt, const double *const *v, const double *c,
+                                          int64_t j)
+{
+    double x = c[0] * v[0][j];
+    if (nt > 1)
+        x += c[1] * v[1][j];
+    if (nt > 2)
+        x += c[2] * v[2][j];
+    return x;
+}
+
+/* Rows [r0, r1) of a Lanczos step: r_next and z_next = K r_next (NULL:
+ * none), and the block's sums part = (<r_next, r_next>_M, <r_next,
+ * z_next>_M) in row order.  (K r)_i as ps_matvec computes it, 0 for an
+ * empty row. */
+static PS_ROW_INLINE void lanczos_rows(const ps_operator *K, int nt, const double *const *v,
+                                       const double *c, double *r_next, double *z_next,
+                                       const double *mass, int64_t r0, int64_t r1,
+                                       double *part)
+{
+    double nn = 0.0, nz = 0.0;
+    for (int64_t i = r0; i < r1; i++) {
+        const double x = lanczos_value(nt, v, c, i), mi = mass != NULL ? mass[i] : 1.0;
+        r_next[i] = x;
+        nn += mi * x * x;
+        if (z_next == NULL)
+            continue;
+        const int64_t k0 = K->rowptr[i], k1 = K->rowptr[i + 1];
+        double acc = 0.0, kx;
+        if (K->val == NULL) {
+            for (int64_t k = k0; k < k1; k++)
+                acc += lanczos_value(nt, v, c, K->col[k]);
+            const double sum = acc * K->rowscale[i];
+            kx = K->diag[i] * x - sum; /* the statements of ps_matvec: its bits */
+        } else {
+            for (int64_t k = k0; k < k1; k++)
+                acc += K->val[k] * lanczos_value(nt, v, c, K->col[k]);
+            kx = K->diag[i] * x - acc;
+        }
+        if (empty_row(K, i))
+            kx = 0.0;
+        z_next[i] = kx;
+        nz += mi * x * kx;
+    }
+    part[0] = nn;
+    part[1] = nz;
+}
+
+/* lanczos_rows with the number of terms a constant. */
+static void lanczos_block(const ps_operator *K, int nt, const double *const *v,
+                          const double *c, double *r_next, double *z_next,
+                          const double *mass, int64_t r0, int64_t r1, double *part)
+{
+    switch (nt) {
+    case 1: lanczos_rows(K, 1, v, c, r_next, z_next, mass, r0, r1, part); return;
+    case 2: lanczos_rows(K, 2, v, c, r_next, z_next, mass, r0, r1, part); return;
+    default: lanczos_rows(K, 3, v, c, r_next, z_next, mass, r0, r1, part); return;
+    }
+}
+
+int ps_lanczos_step(const ps_operator *K, const double *mass, const double *coef,
+                    const double *z, const double *r, const double *r_prev,
+                    double *r_next, double *z_next, double *dots, void *work_buf,
+                    size_t work_bytes)
+{
+    int err = check_signal(K, 1, sizeof(double), z, r_next);
+    if (err)
+        return err;
+    if (coef == NULL || dots == NULL || (K->n > 0 && work_buf == NULL))
+        return PS_ENULL;
+    /* the terms given, with their coefficients */
+    const double *v[3] = {z, r, r_prev};
+    double c[3] = {coef[0], coef[1], coef[2]};
+    int nt = 0;
+    for (int t = 0; t < 3; t++)
+        if (v[t] != NULL) {
+            if (!isfinite(c[t]))
+                return PS_ENONFINITE;
+            v[nt] = v[t];
+            c[nt++] = c[t];
+        }
+    const size_t need = ps_moment_work_size(K->n, 1);
+    if (work_bytes < need)
+        return PS_ECAPACITY;
+    /* r_next, z_next, dots and work (written) apart from each other, from
+     * z, r, r_prev, mass and the arrays of K */
+    const uint64_t bytes = (uint64_t)K->n * sizeof(double);
+    ps_range w[4] = {{r_next, bytes}, {z_next, bytes}, {dots, 2 * sizeof(double)},
+                     {work_buf, need}};
+    ps_range rd[8];
+    const int nk = ps_operator_ranges(K, rd);
+    if (nk < 0)
+        return PS_EINVAL;
+    const void *read[4] = {z, r, r_prev, mass};
+    for (int t = 0; t < 4; t++) {
+        rd[nk + t].p = read[t];
+        rd[nk + t].bytes = bytes;
+    }
+    if (!ps_apart(w, 4, rd, nk + 4))
+        return PS_EINVAL;
+    double *work = (double *)work_buf;
+    const int64_t n = K->n, nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
+    const int T = ps_internal_parallel_threads(n);
+    PS_PARALLEL_FOR(T)
+    for (int64_t b = 0; b < nb; b++) {
+        const int64_t r0 = b * PS_MOMENT_BLOCK;
+        const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
+        lanczos_block(K, nt, v, c, r_next, z_next, mass, r0, r1, work + b * 2);
+    }
+    sum_blocks(work, nb, 2, dots);
     return PS_OK;
 }
 
