@@ -1,6 +1,8 @@
 """An upper bound of the spectrum of an operator: a Lanczos estimate with a
 safety margin, capped by the Gershgorin bound ``L.kmax``."""
 
+import math
+
 import numpy as np
 
 from .._core import check as check_code
@@ -17,12 +19,15 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     from a seeded random start give the largest Ritz value theta and its
     residual ``r = beta_m |s_m|`` (``s_m``: last entry of the Ritz vector).
     Returned: ``theta + r + margin * theta``.  By default the plain
-    three-term recurrence runs (about ``1.5 steps`` mat-vecs' time); in
-    floating point it loses orthogonality and repeats converged Ritz values
-    ("ghosts"), but every Ritz value still lies within its residual (plus a
-    rounding term far below the margin) of an eigenvalue (Paige), so the
-    bound is the same.  ``reorthogonalize=True`` orthogonalises against all
-    earlier vectors (O(steps^2 n) work: the 0.2 behaviour).
+    three-term recurrence runs, each step one fused sweep of the C kernel
+    ``ps_lanczos_step`` (the mat-vec, the recurrence and both dot products;
+    about the time of one three-column mat-vec, and the same bits for any
+    thread count), plus one streaming sweep for the last residual's norm.
+    In floating point it loses orthogonality and repeats converged Ritz
+    values ("ghosts"), but every Ritz value still lies within its residual
+    (plus a rounding term far below the margin) of an eigenvalue (Paige), so
+    the bound is the same.  ``reorthogonalize=True`` orthogonalises against
+    all earlier vectors (numpy, O(steps^2 n) work: the 0.2 behaviour).
 
     When the bound holds: for a self-adjoint K some eigenvalue lies in
     ``[theta - r, theta + r]`` (Kahan's residual bound) and theta never
@@ -44,7 +49,6 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     m = mass_of(L, mass)
     steps = check.count(steps, "steps", minimum=1)
     steps = min(steps, L.n)
-    r = np.sqrt(m)
     # symmetric form S = R K R^-1 (R = sqrt(M)): same eigenvalues
     rng = np.random.default_rng(seed)
     q = rng.standard_normal(L.n)
@@ -56,50 +60,86 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     # on it): mat-vecs are then plain calls of the C kernel
     kernel = L.kernel
     if kernel.reordered:
-        r, q = r[kernel.order], q[kernel.order]
-    Kv = np.empty(L.n)
-
-    def K_times(v):
-        v = np.ascontiguousarray(v)
-        check_code(lib.ps_matvec(kernel.op, 1, ptr(v), ptr(Kv)), "estimate_kmax")
-        return Kv
-
-    alpha, beta = [], []
-    b = 0.0
+        m, q = m[kernel.order], q[kernel.order]
+    r = np.sqrt(m)
     if reorthogonalize:
-        Q = np.zeros((steps, L.n))
-        for j in range(steps):
-            Q[j] = q
-            w = r * K_times(q / r)
-            a = float(q @ w)
-            w = w - a * q - (b * Q[j - 1] if j else 0.0)
-            w -= Q[: j + 1].T @ (Q[: j + 1] @ w)  # full reorthogonalisation
-            w -= Q[: j + 1].T @ (Q[: j + 1] @ w)
-            alpha.append(a)
-            b = float(np.linalg.norm(w))
-            beta.append(b)
-            if b < 1e-12 * max(abs(a), 1.0):
-                break
-            q = w / b
-    else:
-        q_prev = np.zeros_like(q)
-        u = np.empty_like(q)
-        for _ in range(steps):
-            np.divide(q, r, out=u)
-            w = K_times(u)
-            w *= r
-            a = float(np.einsum("i,i", q, w))
-            w -= a * q
-            w -= b * q_prev
-            alpha.append(a)
-            b = float(np.sqrt(np.einsum("i,i", w, w)))
-            beta.append(b)
-            if b < 1e-12 * max(abs(a), 1.0):
-                break
-            q_prev, q = q, w / b
+        alpha, beta = _lanczos_reorthogonalized(kernel.op, r, q, steps)
+    else:  # in v-space, v = q / r: <q, S q> = <v, K v>_M
+        alpha, beta = _lanczos(kernel.op, np.ascontiguousarray(m), q / r, steps)
     T = np.diag(alpha) + np.diag(beta[:-1], 1) + np.diag(beta[:-1], -1)
     ritz, Z = np.linalg.eigh(T)
     # residual of the top Ritz pair: ||S z - theta z|| = beta_m |s_m|
     resid = abs(beta[-1] * Z[-1, -1])
     bound = min(float(ritz[-1] + max(resid, 1e-12 * abs(ritz[-1])) + margin * abs(ritz[-1])), float(L.kmax))
     return (bound, ritz) if return_ritz else bound
+
+
+def _lanczos(op, m, start, steps):
+    """``steps`` plain Lanczos steps in v-space (``v = q / sqrt(m)``: <q, S q>
+    is <v, K v>_M) from ``start``, one fused C sweep each
+    (``ps_lanczos_step``, the vectors normalised a step late so that no
+    sweep waits for a norm; pysmooth.h gives the recurrence).  Returns the
+    lists alpha and beta (``beta[-1]``: the norm of the last residual)."""
+    n = start.shape[0]
+    zs = [np.empty(n), np.empty(n)]
+    dots = np.empty(2)
+    work_bytes = int(lib.ps_moment_work_size(n, 1))
+    work = np.empty(max(-(-work_bytes // 8), 1))
+    coef = np.array([1.0, 0.0, 0.0])
+
+    def sweep(z, r, r_prev, r_next, z_next):
+        err = lib.ps_lanczos_step(
+            op, ptr(m), ptr(coef), ptr(z), ptr(r), ptr(r_prev), ptr(r_next), ptr(z_next),
+            ptr(dots), ptr(work), work_bytes,
+        )  # fmt: skip
+        check_code(err, "estimate_kmax")
+        return float(dots[0]), float(dots[1])
+
+    r, r_prev, r_next = np.empty(n), np.empty(n), np.empty(n)  # r_j, r_{j-1}, r_{j+1}: rotated
+    s2, rz = sweep(np.ascontiguousarray(start), None, None, r, zs[0])  # r_0, K r_0
+    alpha, beta = [], []
+    s_prev = 0.0
+    for j in range(steps):
+        s = math.sqrt(s2)
+        a = rz / s2
+        alpha.append(a)
+        coef[:] = (1.0 / s, -a / s, -s / s_prev if j else 0.0)
+        z_next = zs[(j + 1) % 2] if j + 1 < steps else None  # the last: its norm only
+        s2, rz = sweep(zs[j % 2], r, r_prev if j else None, r_next, z_next)
+        b = math.sqrt(s2)
+        beta.append(b)
+        if b < 1e-12 * max(abs(a), 1.0):
+            break
+        r_prev, r, r_next = r, r_next, r_prev
+        s_prev = s
+    return alpha, beta
+
+
+def _lanczos_reorthogonalized(op, r, q, steps):
+    """Lanczos on S = R K R^-1 from the unit vector q, each new vector
+    orthogonalised twice against all earlier ones (numpy)."""
+    n = q.shape[0]
+    Kv = np.empty(n)
+
+    def S_times(q):
+        v = np.ascontiguousarray(q / r)
+        check_code(lib.ps_matvec(op, 1, ptr(v), ptr(Kv)), "estimate_kmax")
+        return r * Kv
+
+    alpha, beta = [], []
+    b = 0.0
+    Q = np.zeros((steps, n))
+    for j in range(steps):
+        Q[j] = q
+        w = S_times(q)
+        a = float(q @ w)
+        w = w - a * q - (b * Q[j - 1] if j else 0.0)
+        w -= Q[: j + 1].T @ (Q[: j + 1] @ w)  # full reorthogonalisation
+        w -= Q[: j + 1].T @ (Q[: j + 1] @ w)
+        alpha.append(a)
+        b = float(np.linalg.norm(w))
+        beta.append(b)
+        if b < 1e-12 * max(abs(a), 1.0):
+            break
+        q = w / b
+    return alpha, beta
