@@ -20,8 +20,9 @@ Metrics, each against the clean mesh:
 - ``angle``: mean angle between the result's and the clean mesh's face
   normals, in degrees.
 
-Columns: ``ours`` = ``pysmooth.denoise(L, X)``; ``split`` = ``denoise(L, X,
-split=True)`` (normal and tangential parts with their own SURE gains);
+Columns: ``ours`` = ``pysmooth.denoise(L, X)`` (its defaults: up to 250,000
+vertices the normal and tangential parts get their own SURE gains, above
+one shared gain); ``plain`` = ``denoise(L, X, split=False)`` (one shared gain);
 ``known`` = ``denoise(L, X, noise=sigma)`` (the true sigma, a reference, not
 a competitor); then MeshLab's filters, each at its best grid point for that
 metric.  ``sigma est/true`` is ours.  MeshLab takes about 30 ms per Taubin
@@ -70,7 +71,7 @@ STEPS = [1, 2, 3, 5, 8, 12, 20, 30, 50, 80, 120, 200, 300, 500]
 BIG_KPB = [0.002, 0.01, 0.05]
 BIG_STEPS = [10, 20, 50, 100, 200, 500, 1000, 2000]
 METRICS = ("vrms", "dist", "angle")
-OURS = ("ours", "split", "known")
+OURS = ("ours", "plain", "known")
 PEERS = ("Taubin", "Laplacian", "HC", "two-step")
 # two-step settings that won on the 28k bunny (vertex RMS), used once on the 1M bunny
 BIG_TWO_STEP = {0.003: (6, 60.0, 20, 20), 0.01: (6, 60.0, 20, 20)}
@@ -315,10 +316,10 @@ def run_row(name, level, quick):
     row["sigma_spectral"] = info["sigma_spectral"]
     row["sigma_local"] = info["sigma_local"]
     t0 = time.perf_counter()
-    Ys, _ = denoise(L, X, split=True)
-    row["time_split"] = time.perf_counter() - t0
+    Yp, _ = denoise(L, X, split=False)
+    row["time_plain"] = time.perf_counter() - t0
     Yk, _ = denoise(L, X, noise=sigma)
-    for col, Z in (("ours", Y), ("split", Ys), ("known", Yk)):
+    for col, Z in (("ours", Y), ("plain", Yp), ("known", Yk)):
         row["res"][col] = M.full(Z)
     row["res"]["input"] = M.full(X)
     big = len(V) > 500_000
@@ -405,16 +406,18 @@ def print_tables(rows, out=sys.stdout):
     print("\n* = ours (no parameters) beats every MeshLab filter tuned for this metric", file=out)
     for m in METRICS:
         i = METRICS.index(m)
-        for col in ("ours", "split"):
+        for col in ("ours", "plain"):
             wins = sum(scaled(r, col)[i] < min(scaled(r, c)[i] for c in PEERS) for r in rows)
             print(f"{m:6s} {col:6s} beats every tuned MeshLab filter in {wins} of {len(rows)} rows", file=out)
-    print("\nsigma estimates (est/true): spectral, local, used; time of denoise (s), split (s)", file=out)
+    print(
+        "\nsigma estimates (est/true): spectral, local, used; time of denoise (s), split=False (s)", file=out
+    )
     for r in rows:
         sl = r["sigma_local"]
         print(
             f"{r['mesh']:10s} {100 * r['level']:5.2f}%  spectral {r['sigma_spectral'] / r['sigma']:6.3f}  "
             f"local {(sl / r['sigma']) if sl else float('nan'):6.3f}  used {r['sigma_est'] / r['sigma']:6.3f}  "
-            f"time {r['time']:6.2f}  split {r['time_split']:6.2f}",
+            f"time {r['time']:6.2f}  plain {r['time_plain']:6.2f}",
             file=out,
         )
     print("\nbest MeshLab settings (vrms | dist | angle)", file=out)

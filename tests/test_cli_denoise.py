@@ -1,6 +1,7 @@
-"""``pysmooth denoise --split`` through the real CLI (a subprocess): the
-output is what ``pysmooth.denoise(L, X, split=True)`` computes, it differs
-from the plain denoiser's, and a volume mesh refuses it in one line."""
+"""``pysmooth denoise --split / --no-split`` through the real CLI (a
+subprocess): the outputs are what ``pysmooth.denoise(L, X, split=...)``
+computes, the default splits on a small surface, one shared gain differs
+from it, and a volume mesh refuses ``--split`` in one line."""
 
 import numpy as np
 from test_cli_creases import assert_one_line_error, read, run
@@ -33,7 +34,14 @@ def test_split_equals_the_python_api(tmp_path):
     want, sigma = pysmooth.denoise(L, X, split=True)
     assert np.array_equal(Y, want)
     assert f"{sigma:.6g}" in r.stdout
-    plain, _ = pysmooth.denoise(L, X)
+    # on a mesh this size splitting is the default; --no-split gives one shared gain
+    r = run("denoise", "bone.ply", "default.ply", "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(read(tmp_path / "default.ply")[0], want)
+    r = run("denoise", "bone.ply", "plain.ply", "--no-split", "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    plain, _ = pysmooth.denoise(L, X, split=False)
+    assert np.array_equal(read(tmp_path / "plain.ply")[0], plain)
     assert np.abs(plain - want).max() > 1e-3 * np.abs(X).max()
 
 

@@ -48,7 +48,8 @@ def test_applied_filter_is_the_gain_design():
     L, spec = operator("bone", "uniform")
     V = mesh("bone")[0]
     X, sigma = noisy(V, 0.003, seed=2)
-    Y, s, info = denoise(L, X, return_info=True)
+    # one shared gain: the result is one polynomial filter of X
+    Y, s, info = denoise(L, X, split=False, return_info=True)
     d = info["design"]
     assert abs(d.response(0.0) - 1) < 1e-14
     want = spec.apply(d.response, X)

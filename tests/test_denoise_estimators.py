@@ -16,6 +16,7 @@ from conftest import created, load_sample
 import pysmooth
 from pysmooth.analysis import noise, risk
 from pysmooth.analysis.denoising import (
+    _monotone_qp,
     _nodes,
     denoise,
     gain_design,
@@ -239,7 +240,7 @@ def test_split_lowers_the_vertex_error_on_a_decimated_mesh():
     V, F = shape("cow.obj")
     X, sigma = noisy(V, 0.003, 6)
     L = pysmooth.Laplacian.from_mesh(X, F)
-    Y, _ = denoise(L, X, noise=sigma)
+    Y, _ = denoise(L, X, noise=sigma, split=False)
     Ys, _, info = denoise(L, X, noise=sigma, split=True, return_info=True)
     assert rms(Ys, V) < 0.98 * rms(Y, V)
     gn, gt = info["gain_normal"], info["gain_tangential"]
@@ -251,6 +252,82 @@ def test_split_lowers_the_vertex_error_on_a_decimated_mesh():
     assert 0.8 < info["sure"] / loss < 1.25
     with pytest.raises(ValueError):
         denoise(L, X[:, :2], split=True)
+
+
+def _qp_oracle(C, q):
+    """The same QP by SLSQP over the increments, G = 1 - cumsum(eps),
+    eps >= 0, sum(eps) <= 1: an independent solver."""
+    from scipy.optimize import minimize
+
+    m = len(q)
+
+    def f(e):
+        G = 1.0 - np.cumsum(e)
+        return (G - 1) @ C @ (G - 1) + 2 * q @ G
+
+    cons = [{"type": "ineq", "fun": lambda e: 1.0 - e.sum()}]
+    e = minimize(
+        f,
+        np.full(m, 0.5 / m),
+        bounds=[(0, 1)] * m,
+        constraints=cons,
+        method="SLSQP",
+        options=dict(maxiter=1000, ftol=1e-15),
+    ).x
+    # SLSQP may end a little outside the set: its point made feasible
+    G = np.minimum.accumulate(np.clip(1.0 - np.cumsum(e), 0.0, 1.0))
+    return G, (G - 1) @ C @ (G - 1) + 2 * q @ G
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_monotone_qp_is_the_constrained_optimum(seed):
+    """Gains whose unconstrained optimum lies above 1 in the first band (a
+    strong signal there, as a sphere's shape in the normal part): the QP
+    must return the constrained optimum, not a clipped relaxation."""
+    rng = np.random.default_rng(seed)
+    m = 12
+    A = rng.standard_normal((m, 3 * m)) * np.geomspace(30.0, 0.1, m)[:, None]
+    C = A @ A.T
+    q = np.abs(rng.standard_normal(m)) * np.geomspace(0.1, 5.0, m) * np.trace(C) / m / 50
+    q[0] = -0.3 * C[0, 0]  # pulls G_1 above 1 without the bound
+    G = _monotone_qp(C, q, np.ones(m))
+    assert np.all(np.diff(G) <= 1e-12) and G.min() >= 0 and G.max() <= 1
+    _, fmin = _qp_oracle(C, q)
+    got = (G - 1) @ C @ (G - 1) + 2 * q @ G
+    # the objective is flat along some directions: compare its values, not G
+    assert got <= fmin + 1e-9 * abs(fmin)
+
+
+def test_split_beats_one_gain_on_a_smooth_sphere():
+    """A sphere's shape lies in the lowest band of its normal part; the
+    split gains must keep it (a clipped QP shrank the sphere: 4x the error
+    of one shared gain)."""
+    V, F = created("create_sphere", subdiv=4)[1:]
+    for level in (0.001, 0.01):
+        X, sigma = noisy(V, level, 3)
+        L = pysmooth.Laplacian.from_mesh(X, F)
+        Yp, _ = denoise(L, X, noise=sigma, split=False)
+        Ys, _ = denoise(L, X, noise=sigma, split=True)
+        assert rms(Ys, V) < 0.97 * rms(Yp, V)  # 0.92 and 0.88 here
+
+
+def test_split_auto_resolves_like_its_documentation():
+    V, F = shape("bone.ply")
+    X, sigma = noisy(V, 0.003, 8)
+    L = pysmooth.Laplacian.from_mesh(X, F)
+    Ys, _ = denoise(L, X, noise=sigma, split=True)
+    assert np.array_equal(denoise(L, X, noise=sigma)[0], Ys)  # 3 columns, small mesh
+    Yp, _ = denoise(L, X, noise=sigma, split=False)
+    assert np.array_equal(denoise(L, X, noise=sigma, geometry=False)[0], Yp)
+    assert not np.array_equal(Ys, Yp)
+    # one column, and one gain per column: never split
+    assert np.array_equal(
+        denoise(L, X[:, 0], noise=sigma)[0], denoise(L, X[:, 0], noise=sigma, split=False)[0]
+    )
+    Yc, _ = denoise(L, X, noise=sigma, per_column=True)
+    assert np.array_equal(Yc, denoise(L, X, noise=sigma, per_column=True, split=False)[0])
+    with pytest.raises(ValueError, match="split"):
+        denoise(L, X, split="yes")
 
 
 def test_cut_work_against_the_dense_answer():
@@ -275,7 +352,7 @@ def test_cut_work_against_the_dense_answer():
     xs = _nodes(edges, kint)
     g = np.interp(th, np.concatenate([xs, [np.pi]]), np.concatenate([[1.0], G, [G[-1]]]))
     Y_dense = D.apply(lambda k: np.interp(np.arccos(np.clip(1 - 2 * k / kint, -1, 1)), th, g), X)
-    Y, _, info = denoise(L, X, noise=sigma, degree=128, probes=4, return_info=True)
+    Y, _, info = denoise(L, X, noise=sigma, degree=128, probes=4, split=False, return_info=True)
     assert abs(info["sigma_spectral"] / s_dense - 1) < 0.1
     assert rms(Y, Y_dense) < 0.1 * sigma
     assert rms(Y, V) < 1.02 * rms(Y_dense, V)

@@ -163,21 +163,33 @@ def hat_coefficients(edges, kmax, degree):
 
 def _monotone_qp(C, q, G0):
     """argmin over non-increasing G in [0, 1] of (G - 1)^T C (G - 1) + 2 q^T G
-    (C symmetric positive semi-definite): with ``G_j = sum_{l >= j} delta_l``,
-    ``delta >= 0``, a bounded least-squares problem; a small ridge towards
-    G0 settles directions C cannot see (bands holding no eigenvalue)."""
+    (C symmetric positive semi-definite).  With ``G_j = sum_{l >= j} delta_l``,
+    ``delta >= 0`` the gains are non-increasing and non-negative: a bounded
+    least-squares problem (a small ridge towards G0 settles directions C
+    cannot see: bands holding no eigenvalue).  It leaves out G_1 <= 1; when
+    its solution breaks that, the convex problem's optimum has G_1 = 1
+    (it lies on the constraint its relaxation breaks), so G_1 is fixed and
+    the rest solved the same way."""
     from scipy.optimize import lsq_linear
 
     m = C.shape[0]
     C = 0.5 * (C + C.T)
     scale = max(float(np.trace(C)) / max(m, 1), 1e-300)
     ridge = 1e-8 * scale
-    # (G - 1)^T C (G - 1) + 2 q^T G + ridge |G - G0|^2 = |R G - b|^2 + const
-    R = np.linalg.cholesky(C + ridge * np.eye(m)).T
-    b = np.linalg.solve(R.T, C @ np.ones(m) - q + ridge * G0)
-    U = np.triu(np.ones((m, m)))
-    delta = lsq_linear(R @ U, b, bounds=(0.0, 1.0), method="bvls").x
-    return np.clip(U @ delta, 0.0, 1.0)
+    G = np.ones(m)
+    for k in range(m):
+        # gains k.. free, 0..k-1 fixed at 1: the same problem on C[k:, k:]
+        Ck = C[k:, k:] + ridge * np.eye(m - k)
+        # (G - 1)^T C (G - 1) + 2 q^T G + ridge |G - G0|^2 = |R G - b|^2 + const
+        R = np.linalg.cholesky(Ck).T
+        b = np.linalg.solve(R.T, C[k:, k:] @ np.ones(m - k) - q[k:] + ridge * G0[k:])
+        U = np.triu(np.ones((m - k, m - k)))
+        delta = lsq_linear(R @ U, b, bounds=(0.0, np.inf), method="bvls").x
+        Gk = U @ delta
+        if Gk[0] <= 1.0:
+            G[k:] = np.clip(Gk, 0.0, 1.0)
+            return G
+    return G
 
 
 def _split_gains(L, x, Y, edges, kint, tau, sigma, degree, mass, split_bands=None, split_degree=None):
@@ -253,7 +265,7 @@ def denoise(
     seed=0,
     return_info=False,
     geometry="auto",
-    split=False,
+    split="auto",
     split_bands=None,
     split_degree=None,
 ):
@@ -285,9 +297,16 @@ def denoise(
         (``pysmooth.analysis.noise.local_noise``).  "auto": when X has 3
         columns, one gain is shared and most vertices have a well-defined
         tangent plane.
-    split : filter the normal and tangential parts of the displacement with
-        separate SURE-optimal band gains (X must be vertex coordinates; the
-        result is then no longer one polynomial filter of X).
+    split : True, False or "auto" (default): filter the normal and
+        tangential parts of the displacement with separate SURE-optimal
+        band gains (X must be vertex coordinates; the result is then no
+        longer one polynomial filter of X).  "auto": split when X has 3
+        columns, one gain is shared, ``geometry`` is not False and L has at
+        most 250,000 vertices.  Splitting lowered the vertex error on 31 of
+        the 32 rows of benchmarks/denoise_benchmark.py against 24 of 32
+        without (docs/denoise_results.md) for 1.5-4x the time; above
+        250,000 vertices it costs 6-7x the plain call, beyond the mat-vec
+        budget the large-mesh defaults keep.
 
     Returns ``(Y, sigma)``: the denoised signal (X's shape) and the noise
     level used (with ``per_column=True`` one per column); with ``return_info=True`` also a dict with the edges, band
@@ -327,6 +346,10 @@ def denoise(
         raise ValueError(f"filter_degree ({fdeg}) must not exceed degree ({degree}): SURE needs its square")
     if geometry not in ("auto", True, False):
         raise ValueError(f"geometry must be 'auto', True or False, got {geometry!r}")
+    if split == "auto":
+        split = d == 3 and not per_column and geometry is not False and not large
+    elif split not in (False, True):
+        raise ValueError(f"split must be True, False or 'auto', got {split!r}")
     if split and (d != 3 or per_column):
         raise ValueError("split=True needs (n, 3) vertex coordinates and one shared gain")
     kint = chebyshev_interval(L, kmax)

@@ -1,6 +1,7 @@
 """``pysmooth denoise``: parameter-free spectral Wiener denoising of a mesh
 file's coordinates."""
 
+import argparse
 import os
 
 from .options import FEATURES_HELP, Stages, add_encoding_options, feature_angle
@@ -41,7 +42,9 @@ def run(args):
         if args.noise is not None:
             noise = args.noise * bbox_diagonal(V) if args.relative else args.noise
         with stages.stage("denoise"):
-            Y, sigma = denoise(L, V, noise=noise, split=args.split)
+            # a volume's inner vertices have no tangent plane: never split there
+            split = False if volume else ("auto" if args.split is None else args.split)
+            Y, sigma = denoise(L, V, noise=noise, split=split)
         with stages.stage("save"):
             if volume:
                 files.write_meshio(files.replace_points(source, Y), out, encoding=encoding)
@@ -69,7 +72,7 @@ def _check_volume(args, out):
     from .. import files
 
     name = os.path.basename(args.mesh)
-    if args.weights != "uniform" or args.features is not None or args.split:
+    if args.weights != "uniform" or args.features is not None or args.split is True:
         raise ValueError(
             f"{name} is a volume mesh: uniform weights only (no --weights cotangent, --features, --split)"
         )
@@ -95,9 +98,11 @@ def register(subparsers):
     dn.add_argument("--features", type=feature_angle, default=None, metavar="ANGLE", help=FEATURES_HELP)
     dn.add_argument(
         "--split",
-        action="store_true",
+        action=argparse.BooleanOptionalAction,
+        default=None,
         help="filter the motion along and across the normals with their own risk-optimal gains "
-        "(lower vertex error on every mesh of benchmarks/denoise_benchmark.py; 1.5-4x the time)",
+        "(lower vertex error on 31 of 32 rows of benchmarks/denoise_benchmark.py; 1.5-4x the time); "
+        "default: split on surfaces of at most 250,000 vertices",
     )
     add_encoding_options(dn)
     dn.add_argument("--force", action="store_true", help="allow overwriting the input")
