@@ -300,7 +300,7 @@ def test_monotone_qp_is_the_constrained_optimum(seed):
 
 def test_split_beats_one_gain_on_a_smooth_sphere():
     """A sphere's shape lies in the lowest band of its normal part; the
-    split gains must keep it (a clipped QP shrank the sphere: 4x the error
+    split gains must keep it (a clipped QP shrank the sphere: up to 4x the error
     of one shared gain)."""
     V, F = created("create_sphere", subdiv=4)[1:]
     for level in (0.001, 0.01):
