@@ -272,9 +272,22 @@ static inline void moment_rows_n(const ps_operator *K, int64_t d, int64_t nc, do
     }
 }
 
-static void moment_block(const ps_operator *K, int64_t d, double alpha, const double *t1,
-                         double *t0, const double *mass, int64_t r0, int64_t r1, double *part)
+typedef struct moment_args {
+    const ps_operator *K;
+    int64_t d;
+    double alpha;
+    const double *t1;
+    double *t0;
+    const double *mass;
+} moment_args;
+
+static void moment_block(const void *args, int64_t r0, int64_t r1, double *part)
 {
+    const moment_args *a = args;
+    const ps_operator *K = a->K;
+    const int64_t d = a->d;
+    const double alpha = a->alpha, *t1 = a->t1, *mass = a->mass;
+    double *t0 = a->t0;
     switch (d) {
     case 1: moment_rows_n(K, 1, 1, alpha, t1, t0, mass, r0, r1, part); return;
     case 3: moment_rows_n(K, 3, 3, alpha, t1, t0, mass, r0, r1, part); return;
@@ -302,10 +315,24 @@ static void moment_block(const ps_operator *K, int64_t d, double alpha, const do
     }
 }
 
-/* dots[c] = the sum of the nb block partials work[b * width + c], taken in
- * block order (so the same for any thread count), c = 0 .. width-1. */
-static void sum_blocks(const double *work, int64_t nb, int64_t width, double *dots)
+/* A kernel's rows [r0, r1), summing into part (its own width values). */
+typedef void (*ps_block_fn)(const void *args, int64_t r0, int64_t r1, double *part);
+
+/* Runs fn over the blocks of PS_MOMENT_BLOCK rows of an n-row operator (in
+ * parallel), each block's width sums into its own slot of work, then
+ * dots[c] = the sum of the blocks' sums c in block order: the same for any
+ * thread count. */
+static void block_sums(int64_t n, int64_t width, ps_block_fn fn, const void *args,
+                       double *work, double *dots)
 {
+    const int64_t nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
+    const int T = ps_internal_parallel_threads(n);
+    PS_PARALLEL_FOR(T)
+    for (int64_t b = 0; b < nb; b++) {
+        const int64_t r0 = b * PS_MOMENT_BLOCK;
+        const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
+        fn(args, r0, r1, work + b * width);
+    }
     for (int64_t c = 0; c < width; c++)
         dots[c] = 0.0;
     for (int64_t b = 0; b < nb; b++)
@@ -344,17 +371,8 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
     r[nk + 1].bytes = (uint64_t)K->n * sizeof(double);
     if (t1 == t0 || !ps_apart(w, 3, r, nk + 2))
         return PS_EINVAL;
-    double *work = (double *)work_buf;
-    const int64_t n = K->n, nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
-    /* each block of rows sums into its own slot of work, in row order */
-    const int T = ps_internal_parallel_threads(n);
-    PS_PARALLEL_FOR(T)
-    for (int64_t b = 0; b < nb; b++) {
-        const int64_t r0 = b * PS_MOMENT_BLOCK;
-        const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
-        moment_block(K, d, alpha, t1, t0, mass, r0, r1, work + b * 2 * d);
-    }
-    sum_blocks(work, nb, 2 * d, dots);
+    const moment_args args = {K, d, alpha, t1, t0, mass};
+    block_sums(K->n, 2 * d, moment_block, &args, (double *)work_buf, dots);
     return PS_OK;
 }
 
@@ -409,15 +427,23 @@ static PS_ROW_INLINE void lanczos_rows(const ps_operator *K, int nt, const doubl
     part[1] = nz;
 }
 
+typedef struct lanczos_args {
+    const ps_operator *K;
+    int nt;
+    const double *v[3];
+    double c[3];
+    double *r_next, *z_next;
+    const double *mass;
+} lanczos_args;
+
 /* lanczos_rows with the number of terms a constant. */
-static void lanczos_block(const ps_operator *K, int nt, const double *const *v,
-                          const double *c, double *r_next, double *z_next,
-                          const double *mass, int64_t r0, int64_t r1, double *part)
+static void lanczos_block(const void *args, int64_t r0, int64_t r1, double *part)
 {
-    switch (nt) {
-    case 1: lanczos_rows(K, 1, v, c, r_next, z_next, mass, r0, r1, part); return;
-    case 2: lanczos_rows(K, 2, v, c, r_next, z_next, mass, r0, r1, part); return;
-    default: lanczos_rows(K, 3, v, c, r_next, z_next, mass, r0, r1, part); return;
+    const lanczos_args *a = args;
+    switch (a->nt) {
+    case 1: lanczos_rows(a->K, 1, a->v, a->c, a->r_next, a->z_next, a->mass, r0, r1, part); return;
+    case 2: lanczos_rows(a->K, 2, a->v, a->c, a->r_next, a->z_next, a->mass, r0, r1, part); return;
+    default: lanczos_rows(a->K, 3, a->v, a->c, a->r_next, a->z_next, a->mass, r0, r1, part); return;
     }
 }
 
@@ -431,16 +457,15 @@ int ps_lanczos_step(const ps_operator *K, const double *mass, const double *coef
         return err;
     if (coef == NULL || dots == NULL || (K->n > 0 && work_buf == NULL))
         return PS_ENULL;
-    /* the terms given, with their coefficients */
-    const double *v[3] = {z, r, r_prev};
-    double c[3] = {coef[0], coef[1], coef[2]};
-    int nt = 0;
+    /* the vectors given, with their coefficients */
+    lanczos_args a = {K, 0, {NULL, NULL, NULL}, {0.0, 0.0, 0.0}, r_next, z_next, mass};
+    const double *given[3] = {z, r, r_prev};
     for (int t = 0; t < 3; t++)
-        if (v[t] != NULL) {
-            if (!isfinite(c[t]))
+        if (given[t] != NULL) {
+            if (!isfinite(coef[t]))
                 return PS_ENONFINITE;
-            v[nt] = v[t];
-            c[nt++] = c[t];
+            a.v[a.nt] = given[t];
+            a.c[a.nt++] = coef[t];
         }
     const size_t need = ps_moment_work_size(K->n, 1);
     if (work_bytes < need)
@@ -461,16 +486,7 @@ int ps_lanczos_step(const ps_operator *K, const double *mass, const double *coef
     }
     if (!ps_apart(w, 4, rd, nk + 4))
         return PS_EINVAL;
-    double *work = (double *)work_buf;
-    const int64_t n = K->n, nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
-    const int T = ps_internal_parallel_threads(n);
-    PS_PARALLEL_FOR(T)
-    for (int64_t b = 0; b < nb; b++) {
-        const int64_t r0 = b * PS_MOMENT_BLOCK;
-        const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
-        lanczos_block(K, nt, v, c, r_next, z_next, mass, r0, r1, work + b * 2);
-    }
-    sum_blocks(work, nb, 2, dots);
+    block_sums(K->n, 2, lanczos_block, &a, (double *)work_buf, dots);
     return PS_OK;
 }
 
