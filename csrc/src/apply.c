@@ -376,50 +376,65 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
     return PS_OK;
 }
 
-/* Row j of the combination r_next = sum_t c[t] v[t] of nt terms (1 to 3):
- * one expression for a row and for the neighbours it gathers, so the
- * gathered values are the bits stored in r_next. */
-static PS_ROW_INLINE double lanczos_value(int nt, const double *const *v, const double *c,
+typedef struct lanczos_args {
+    const ps_operator *K;
+    int nt;             /* terms of the combination, 1 to 3 */
+    const double *v[3]; /* its vectors (the given ones of z, r, r_prev) */
+    double c[3];        /* and their coefficients */
+    double *r_next, *z_next;
+    const double *mass;
+} lanczos_args;
+
+/* Row j of the combination r_next = sum_t c_t v_t of nt terms: one
+ * expression for a row and for the neighbours it gathers, so the gathered
+ * values are the bits stored in r_next. */
+static PS_ROW_INLINE double lanczos_value(int nt, const double *v0, const double *v1,
+                                          const double *v2, double c0, double c1, double c2,
                                           int64_t j)
 {
-    double x = c[0] * v[0][j];
+    double x = c0 * v0[j];
     if (nt > 1)
-        x += c[1] * v[1][j];
+        x += c1 * v1[j];
     if (nt > 2)
-        x += c[2] * v[2][j];
+        x += c2 * v2[j];
     return x;
 }
 
-/* Rows [r0, r1) of a Lanczos step: r_next and z_next = K r_next (NULL:
- * none), and the block's sums part = (<r_next, r_next>_M, <r_next,
- * z_next>_M) in row order.  (K r)_i as ps_matvec computes it, 0 for an
- * empty row. */
-static PS_ROW_INLINE void lanczos_rows(const ps_operator *K, int nt, const double *const *v,
-                                       const double *c, double *r_next, double *z_next,
-                                       const double *mass, int64_t r0, int64_t r1,
+/* Rows [r0, r1) of a Lanczos step with nt terms: r_next and z_next = K
+ * r_next, and the block's sums part = (<r_next, r_next>_M,
+ * <r_next, z_next>_M) in row order.  (K r)_i as ps_matvec computes it, 0
+ * for an empty row.  Everything the rows read is in locals (stores to
+ * r_next could alias the coefficients for all the compiler knows). */
+static PS_ROW_INLINE void lanczos_rows(const lanczos_args *a, int nt, int64_t r0, int64_t r1,
                                        double *part)
 {
+    const double *const v0 = a->v[0], *const v1 = a->v[1], *const v2 = a->v[2];
+    const double c0 = a->c[0], c1 = a->c[1], c2 = a->c[2];
+    const double *const mass = a->mass, *const diag = a->K->diag;
+    const double *const val = a->K->val, *const rowscale = a->K->rowscale;
+    const int64_t *const rowptr = a->K->rowptr;
+    const int32_t *const col = a->K->col;
+    double *const r_next = a->r_next, *const z_next = a->z_next;
     double nn = 0.0, nz = 0.0;
     for (int64_t i = r0; i < r1; i++) {
-        const double x = lanczos_value(nt, v, c, i), mi = mass != NULL ? mass[i] : 1.0;
+        const double x = lanczos_value(nt, v0, v1, v2, c0, c1, c2, i);
+        const double mi = mass != NULL ? mass[i] : 1.0;
         r_next[i] = x;
         nn += mi * x * x;
-        if (z_next == NULL)
-            continue;
-        const int64_t k0 = K->rowptr[i], k1 = K->rowptr[i + 1];
+        const int64_t k0 = rowptr[i], k1 = rowptr[i + 1];
         double acc = 0.0, kx;
-        if (K->val == NULL) {
+        if (val == NULL) {
             for (int64_t k = k0; k < k1; k++)
-                acc += lanczos_value(nt, v, c, K->col[k]);
-            const double sum = acc * K->rowscale[i];
-            kx = K->diag[i] * x - sum; /* the statements of ps_matvec: its bits */
+                acc += lanczos_value(nt, v0, v1, v2, c0, c1, c2, col[k]);
+            const double sum = acc * rowscale[i];
+            kx = diag[i] * x - sum; /* the statements of ps_matvec: its bits */
         } else {
             for (int64_t k = k0; k < k1; k++)
-                acc += K->val[k] * lanczos_value(nt, v, c, K->col[k]);
-            kx = K->diag[i] * x - acc;
+                acc += val[k] * lanczos_value(nt, v0, v1, v2, c0, c1, c2, col[k]);
+            kx = diag[i] * x - acc;
         }
-        if (empty_row(K, i))
-            kx = 0.0;
+        if (k0 == k1 && diag[i] == 0.0)
+            kx = 0.0; /* an empty row */
         z_next[i] = kx;
         nz += mi * x * kx;
     }
@@ -427,23 +442,39 @@ static PS_ROW_INLINE void lanczos_rows(const ps_operator *K, int nt, const doubl
     part[1] = nz;
 }
 
-typedef struct lanczos_args {
-    const ps_operator *K;
-    int nt;
-    const double *v[3];
-    double c[3];
-    double *r_next, *z_next;
-    const double *mass;
-} lanczos_args;
+/* lanczos_rows without z_next: r_next and <r_next, r_next>_M only (a
+ * separate loop: the test for z_next in the row loop cost 8 %). */
+static PS_ROW_INLINE void lanczos_norm_rows(const lanczos_args *a, int nt, int64_t r0,
+                                            int64_t r1, double *part)
+{
+    const double *const v0 = a->v[0], *const v1 = a->v[1], *const v2 = a->v[2];
+    const double c0 = a->c[0], c1 = a->c[1], c2 = a->c[2], *const mass = a->mass;
+    double *const r_next = a->r_next;
+    double nn = 0.0;
+    for (int64_t i = r0; i < r1; i++) {
+        const double x = lanczos_value(nt, v0, v1, v2, c0, c1, c2, i);
+        r_next[i] = x;
+        nn += (mass != NULL ? mass[i] : 1.0) * x * x;
+    }
+    part[0] = nn;
+    part[1] = 0.0;
+}
 
-/* lanczos_rows with the number of terms a constant. */
+/* lanczos_rows or lanczos_norm_rows with the number of terms a constant. */
 static void lanczos_block(const void *args, int64_t r0, int64_t r1, double *part)
 {
     const lanczos_args *a = args;
+    if (a->z_next == NULL) {
+        switch (a->nt) {
+        case 1: lanczos_norm_rows(a, 1, r0, r1, part); return;
+        case 2: lanczos_norm_rows(a, 2, r0, r1, part); return;
+        default: lanczos_norm_rows(a, 3, r0, r1, part); return;
+        }
+    }
     switch (a->nt) {
-    case 1: lanczos_rows(a->K, 1, a->v, a->c, a->r_next, a->z_next, a->mass, r0, r1, part); return;
-    case 2: lanczos_rows(a->K, 2, a->v, a->c, a->r_next, a->z_next, a->mass, r0, r1, part); return;
-    default: lanczos_rows(a->K, 3, a->v, a->c, a->r_next, a->z_next, a->mass, r0, r1, part); return;
+    case 1: lanczos_rows(a, 1, r0, r1, part); return;
+    case 2: lanczos_rows(a, 2, r0, r1, part); return;
+    default: lanczos_rows(a, 3, r0, r1, part); return;
     }
 }
 
