@@ -506,8 +506,8 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
  *   r_prev = r_{j-1} (NULL for j = 0) give r_next = r_{j+1} = K v_j -
  *   alpha_j v_j - beta_{j-1} v_{j-1} and its norm.
  * z_next may be NULL: r_next and dots[0] only (dots[1] = 0), one streaming
- * sweep (the last residual's norm).  r and r_prev may be NULL (zero
- * vectors; their coefficients are then not read).  The sums are taken over
+ * sweep (the last residual's norm).  coef holds 3 values; r and r_prev
+ * may be NULL (zero vectors; their coefficients are then not read).  The sums are taken over
  * blocks of PS_MOMENT_BLOCK rows in row order, then over the blocks in
  * order, so they are bitwise the same for every thread count.  work is a
  * scratch of work_bytes >= ps_moment_work_size(n, 1) bytes (0 for n = 0,
