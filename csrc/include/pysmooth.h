@@ -507,9 +507,10 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
  *   alpha_j v_j - beta_{j-1} v_{j-1} and its norm.
  * z_next may be NULL: r_next and dots[0] only (dots[1] = 0), one streaming
  * sweep (the last residual's norm).  coef holds 3 values; r and r_prev
- * may be NULL (zero vectors; their coefficients are then not read).  The sums are taken over
- * blocks of PS_MOMENT_BLOCK rows in row order, then over the blocks in
- * order, so they are bitwise the same for every thread count.  work is a
+ * may be NULL (zero vectors; their coefficients are then not read).  The
+ * sums are taken over blocks of PS_MOMENT_BLOCK rows in row order, then
+ * over the blocks in order, so they are bitwise the same for every thread
+ * count.  work is a
  * scratch of work_bytes >= ps_moment_work_size(n, 1) bytes (0 for n = 0,
  * when work may be NULL).  r_next, z_next, dots and work (written) must
  * not overlap each other, z, r, r_prev, mass (n each) or the arrays of K:
