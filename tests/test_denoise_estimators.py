@@ -24,7 +24,7 @@ from pysmooth.analysis.denoising import (
     monotone_gain,
     wiener_gain,
 )
-from pysmooth.analysis.moments import band_energies, chebyshev_moments, theta_edges
+from pysmooth.analysis.moments import band_energies, chebyshev_moments, chebyshev_terms, theta_edges
 
 
 @functools.cache
@@ -252,6 +252,29 @@ def test_split_lowers_the_vertex_error_on_a_decimated_mesh():
     assert 0.8 < info["sure"] / loss < 1.25
     with pytest.raises(ValueError):
         denoise(L, X[:, :2], split=True)
+
+
+def test_chebyshev_terms_are_the_recurrence_on_the_matrix():
+    """The split gains' terms T_j(I - 2K/kmax) X, against the recurrence on
+    scipy's matrix of K (vertex order), and their moments against
+    chebyshev_moments'."""
+    V, F = shape("bone.ply")
+    X, _ = noisy(V, 0.003, 9)
+    L = pysmooth.Laplacian.from_mesh(X, F)
+    K = L.to_scipy()
+    kint = float(L.kmax)
+    want = [X, X - (2 / kint) * (K @ X)]
+    for _ in range(2, 13):
+        want.append(2 * (want[-1] - (2 / kint) * (K @ want[-1])) - want[-2])
+    seen = []
+    for j, t in chebyshev_terms(L, X, 12, kmax=kint):
+        got = L.kernel.to_external(np.ascontiguousarray(t))
+        assert np.abs(got - want[j]).max() < 1e-12 * np.abs(want[j]).max() + 1e-15, j
+        seen.append(j)
+    assert seen == list(range(13))
+    mu, _ = chebyshev_moments(L, X, 6, kmax=kint, per_column=True)
+    dots = [float((L.mass[:, None] * want[0] * w).sum()) for w in want]
+    assert np.allclose(mu.sum(axis=1), dots, rtol=1e-10, atol=1e-12 * abs(dots[0]))
 
 
 def _qp_oracle(C, q):

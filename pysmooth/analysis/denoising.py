@@ -45,7 +45,7 @@ from ..design import ChebyshevDesign
 from . import noise as noise_estimators
 from . import risk
 from .common import as_laplacian, mass_of
-from .moments import band_energies, chebyshev_interval, chebyshev_moments, theta_edges
+from .moments import band_energies, chebyshev_interval, chebyshev_moments, chebyshev_terms, theta_edges
 
 # vertices above which the defaults cut the work: 128 mat-vecs of moments, one
 # probe, a degree-64 gain (on the 10^6-vertex bunny as good as 4 probes and a
@@ -53,6 +53,10 @@ from .moments import band_energies, chebyshev_interval, chebyshev_moments, theta
 LARGE = 250_000
 PILOT_DEGREE = 64  # degree of the Wiener pilot whose normals the local estimator uses
 LOCAL_VALID = 0.6  # the local estimate is used while sigma_spectral <= this x the median edge length
+# split="auto" splits up to this many vertices: the split keeps the normal
+# component of every Chebyshev term, (split degree + 1) x 8 bytes a vertex
+# (264 at the large-mesh degree 32: about 1 GB here)
+SPLIT_MAX = 4_000_000
 
 
 def noise_shape(L, edges, *, degree, kmax, probes=16, seed=0, mass=None):
@@ -192,35 +196,47 @@ def _monotone_qp(C, q, G0):
     return G
 
 
-def _split_gains(L, x, Y, edges, kint, tau, sigma, degree, mass, split_bands=None, split_degree=None):
+def _split_gains(L, x, Y, mu, edges, kint, tau, sigma, degree, mass, split_bands=None, split_degree=None):
     """Band gains for the normal and the tangential part of the displacement
-    (SURE, in the mass norm): the hats H_j = h_j(K) x, the normals of Y, and
-    for each part the box-constrained quadratic SURE of ``sum_j (G_j - 1)
-    P H_j`` with divergence ``tr(M h_j)`` (normal part) or twice it."""
+    (SURE, in the mass norm), over the hats H_j = h_j(K) x and the normals
+    of Y: for each part the box-constrained quadratic SURE of ``sum_j (G_j -
+    1) P H_j`` with divergence ``tr(M h_j)`` (normal part) or twice it.
+
+    With ``h_j = sum_k c_jk T_k`` the Gram matrices need no hat signal: the
+    full one is ``c G c^T`` with ``G_kl = <T_k x, T_l x>_M = (mu_{k+l} +
+    mu_{|k-l|}) / 2`` from the moments ``mu`` (summed over the columns), and
+    the normal one is the same over the normal components ``n . T_k x``,
+    which one recurrence of ``degree`` mat-vecs gives.  The result takes one
+    filter more (the tangential gains')."""
     large = x.shape[0] > LARGE
-    edges = theta_edges((16 if large else len(edges) - 1) if split_bands is None else split_bands, kint)
+    edges = theta_edges(len(edges) - 1 if split_bands is None else split_bands, kint)
     degree = min(degree, 32 if large else 64) if split_degree is None else min(split_degree, degree)
-    nh = len(edges)
-    Hc = hat_coefficients(edges, kint, degree)
+    Hc = hat_coefficients(edges, kint, degree)  # (hats, degree + 1)
     m = mass_of(L, mass)
     nrm = noise_estimators.vertex_normals(L, Y)
-    H = np.empty((nh, x.shape[0], 3))
-    for j in range(nh):
-        H[j] = apply_filter(L, x, ChebyshevDesign(Hc[j], kmax=kint))
-    Hn = np.einsum("jni,ni->jn", H, nrm)
-    Cn = (Hn * m[None, :]) @ Hn.T
-    Cf = np.einsum("jni,kni->jk", H * m[None, :, None], H)
+    kernel = L.kernel
+    nrm_i, m_i = kernel.to_internal(nrm), kernel.to_internal(m)
+    # the normal component of every term, in the internal order
+    Tn = np.empty((degree + 1, x.shape[0]))
+    for j, t in chebyshev_terms(L, x, degree, kmax=kint):
+        np.einsum("ni,ni->n", t, nrm_i, out=Tn[j])
+    k = np.arange(degree + 1)
+    G_full = 0.5 * (mu[k[:, None] + k[None, :]] + mu[np.abs(k[:, None] - k[None, :])])
+    Cf = Hc @ G_full @ Hc.T
+    Cn = Hc @ ((Tn * m_i) @ Tn.T) @ Hc.T
     Ct = Cf - Cn
-    t = np.array([risk.trace(tau, Hc[j]) for j in range(nh)])
+    t = np.array([risk.trace(tau, Hc[j]) for j in range(len(Hc))])
     s2 = float(sigma) ** 2
     # node 0 (k = 0) keeps gain 1: solve for the others
-    G0 = np.ones(nh - 1)
+    G0 = np.ones(len(Hc) - 1)
     gn = _monotone_qp(Cn[1:, 1:], s2 * t[1:], G0)
     gt = _monotone_qp(Ct[1:, 1:], 2 * s2 * t[1:], G0)
     Gn = np.concatenate([[1.0], gn])
     Gt = np.concatenate([[1.0], gt])
-    Dn = np.tensordot(Gn - 1.0, Hn, 1)  # normal displacement (scalar per vertex)
-    Dfull = np.tensordot(Gt - 1.0, H, 1)
+    # normal displacement sum_j (Gn_j - 1) n . H_j (a scalar per vertex), and
+    # the tangential part of sum_j (Gt_j - 1) H_j = f_t(K) x - x
+    Dn = kernel.to_external(np.ascontiguousarray((Gn - 1.0) @ Hc @ Tn))
+    Dfull = apply_filter(L, x, ChebyshevDesign(Gt @ Hc, kmax=kint)) - x
     Dt = Dfull - np.einsum("ni,ni->n", Dfull, nrm)[:, None] * nrm
     out = x + Dn[:, None] * nrm + Dt
     sure = (
@@ -302,11 +318,12 @@ def denoise(
         band gains (X must be vertex coordinates; the result is then no
         longer one polynomial filter of X).  "auto": split when X has 3
         columns, one gain is shared, ``geometry`` is not False and L has at
-        most 250,000 vertices.  Splitting lowered the vertex error on 31 of
-        the 32 rows of benchmarks/denoise_benchmark.py against 24 of 32
-        without (docs/denoise_results.md) for 1.5-4x the time; above
-        250,000 vertices it costs 6-7x the plain call, beyond the mat-vec
-        budget the large-mesh defaults keep.
+        most 4,000,000 vertices (the split keeps 264 bytes a vertex above
+        250,000 vertices, 520 below).  Splitting lowered the vertex error
+        on every row of benchmarks/denoise_benchmark.py
+        (docs/denoise_results.md) for 1.5-4x the time of one shared gain.
+    split_bands, split_degree : bands and polynomial degree of the split
+        gains (default ``bands``, and 64, or 32 above 250,000 vertices).
 
     Returns ``(Y, sigma)``: the denoised signal (X's shape) and the noise
     level used (with ``per_column=True`` one per column); with ``return_info=True`` also a dict with the edges, band
@@ -347,7 +364,7 @@ def denoise(
     if geometry not in ("auto", True, False):
         raise ValueError(f"geometry must be 'auto', True or False, got {geometry!r}")
     if split == "auto":
-        split = d == 3 and not per_column and geometry is not False and not large
+        split = d == 3 and not per_column and geometry is not False and n <= SPLIT_MAX
     elif split not in (False, True):
         raise ValueError(f"split must be True, False or 'auto', got {split!r}")
     if split and (d != 3 or per_column):
@@ -418,7 +435,7 @@ def denoise(
         sure = risk.sure(mu.sum(axis=1), tau, design.coeffs, sigma, d)
         if split:
             Y, gn, gt, sure = _split_gains(
-                L, x, Y, edges, kint, tau, sigma, fdeg, mass, split_bands, split_degree
+                L, x, Y, mu.sum(axis=1), edges, kint, tau, sigma, fdeg, mass, split_bands, split_degree
             )
             info.update(gain_normal=gn, gain_tangential=gt)
     out = Y.reshape(n) if was_1d else Y

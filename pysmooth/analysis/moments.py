@@ -129,6 +129,38 @@ def chebyshev_moments(L, X, degree, *, kmax=None, mass=None, per_column=False):
     return (mu if per_column else mu.sum(axis=1)), kint
 
 
+def chebyshev_terms(L, X, degree, *, kmax):
+    """Yield ``(j, T_j(I - 2K/kmax) X)`` for j = 0..degree: one mat-vec a
+    term (the moment kernel's recurrence).  The terms are in the operator's
+    internal vertex order (``L.kernel.to_external`` maps them back) and
+    their arrays are reused: copy what you keep."""
+    kernel = L.kernel
+    x, _ = check.signal(X, L.n, name="X", reorder=kernel.reorder_hook())
+    a = 2.0 / float(kmax)
+    d = x.shape[1]
+    v0 = x  # our own copy: the recurrence overwrites it
+    yield 0, v0
+    if degree < 1:
+        return
+    v1 = np.empty_like(v0)
+    check_code(lib.ps_matvec(kernel.op, d, ptr(v0), ptr(v1)), "chebyshev_terms")
+    v1 *= -a
+    v1 += v0
+    yield 1, v1
+    dots = np.empty(2 * d)  # the step's dot products, not needed here
+    work_bytes = int(lib.ps_moment_work_size(L.n, d))
+    work = np.empty(max(-(-work_bytes // 8), 1))
+    for j in range(2, degree + 1):
+        check_code(
+            lib.ps_chebyshev_moment_step(
+                kernel.op, d, a, ptr(v1), ptr(v0), ptr(None), ptr(dots), ptr(work), work_bytes
+            ),
+            "chebyshev_terms",
+        )
+        v0, v1 = v1, v0
+        yield j, v1
+
+
 def band_energies(mu, edges, kint):
     """Energy per band ``[edges[j], edges[j+1])`` from moments ``mu`` (shape
     (2N+1,) or (2N+1, d)), Jackson-damped; a last edge at or above ``kint``
