@@ -101,8 +101,8 @@ def register(subparsers):
         action=argparse.BooleanOptionalAction,
         default=None,
         help="filter the motion along and across the normals with their own risk-optimal gains "
-        "(lower vertex error on 31 of 32 rows of benchmarks/denoise_benchmark.py; 1.5-4x the time); "
-        "default: split on surfaces of at most 250,000 vertices",
+        "(lower vertex error on every row of benchmarks/denoise_benchmark.py, for 1.5-4x the time); "
+        "default: split on surfaces of at most 4,000,000 vertices",
     )
     add_encoding_options(dn)
     dn.add_argument("--force", action="store_true", help="allow overwriting the input")
