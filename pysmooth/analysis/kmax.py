@@ -52,19 +52,19 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     # symmetric form S = R K R^-1 (R = sqrt(M)): same eigenvalues
     rng = np.random.default_rng(seed)
     q = rng.standard_normal(L.n)
-    # dots by einsum, not BLAS: a threaded BLAS call leaves its threads
-    # spinning, and they take the cores from the C kernel's threads in the
-    # mat-vec that follows (on 2 cores this doubled the mat-vec's time)
-    q /= np.sqrt(np.einsum("i,i", q, q))
     # in the operator's internal numbering (the spectrum does not depend
     # on it): mat-vecs are then plain calls of the C kernel
     kernel = L.kernel
     if kernel.reordered:
-        m, q = m[kernel.order], q[kernel.order]
+        m, q = kernel.to_internal(m), kernel.to_internal(q)
     r = np.sqrt(m)
     if reorthogonalize:
+        # dots by einsum, not BLAS: a threaded BLAS call leaves its threads
+        # spinning, and they take the cores from the C kernel's threads in
+        # the mat-vec that follows (on 2 cores this doubled its time)
+        q /= np.sqrt(np.einsum("i,i", q, q))
         alpha, beta = _lanczos_reorthogonalized(kernel.op, r, q, steps)
-    else:  # in v-space, v = q / r: <q, S q> = <v, K v>_M
+    else:  # in v-space, v = q / r: <q, S q> = <v, K v>_M (q need not be a unit vector)
         alpha, beta = _lanczos(kernel.op, np.ascontiguousarray(m), q / r, steps)
     T = np.diag(alpha) + np.diag(beta[:-1], 1) + np.diag(beta[:-1], -1)
     ritz, Z = np.linalg.eigh(T)
