@@ -75,3 +75,19 @@ def test_exhausted_krylov_space_gives_the_exact_top(weights):
         assert len(ritz) <= L.n
         assert np.isclose(ritz[-1], top, rtol=1e-12)
         assert top <= b <= top * (1.01 + 1e-9)
+
+
+def test_reorthogonalized_path_finds_the_same_top():
+    """reorthogonalize=True (numpy) and the default C path: both bounds hold
+    against the dense top eigenvalue and their top Ritz values agree (the
+    top converges first, ghosts or not)."""
+    _, V, F = created("create_sphere", subdiv=3)
+    V = V * (1 + 0.1 * np.sin(5 * V[:, :1]))
+    L = pysmooth.Laplacian.from_mesh(V, F, weights="cotangent")
+    r = np.sqrt(L.mass)
+    top = np.linalg.eigvalsh(r[:, None] * L.to_scipy().toarray() / r[None, :]).max()
+    b0, ritz0 = pysmooth.estimate_kmax(L, steps=40, return_ritz=True)
+    b1, ritz1 = pysmooth.estimate_kmax(L, steps=40, return_ritz=True, reorthogonalize=True)
+    assert top <= b0 < top * 1.05 and top <= b1 < top * 1.05
+    assert np.isclose(ritz0[-1], ritz1[-1], rtol=1e-8)
+    assert np.all(np.diff(ritz1) > 1e-9)  # no repeated (ghost) values with reorthogonalisation
