@@ -403,10 +403,12 @@ static PS_ROW_INLINE double lanczos_value(int nt, const double *v0, const double
 /* Rows [r0, r1) of a Lanczos step with nt terms: r_next and z_next = K
  * r_next, and the block's sums part = (<r_next, r_next>_M,
  * <r_next, z_next>_M) in row order.  (K r)_i as ps_matvec computes it, 0
- * for an empty row.  Everything the rows read is in locals (stores to
+ * for an empty row.  weighted (K->val given) and massed (mass given) are
+ * constants where this is inlined: the row loop tests neither (testing
+ * both there cost 8 %).  Everything the rows read is in locals (stores to
  * r_next could alias the coefficients for all the compiler knows). */
-static PS_ROW_INLINE void lanczos_rows(const lanczos_args *a, int nt, int64_t r0, int64_t r1,
-                                       double *part)
+static PS_ROW_INLINE void lanczos_rows(const lanczos_args *a, int nt, int weighted, int massed,
+                                       int64_t r0, int64_t r1, double *part)
 {
     const double *const v0 = a->v[0], *const v1 = a->v[1], *const v2 = a->v[2];
     const double c0 = a->c[0], c1 = a->c[1], c2 = a->c[2];
@@ -418,12 +420,12 @@ static PS_ROW_INLINE void lanczos_rows(const lanczos_args *a, int nt, int64_t r0
     double nn = 0.0, nz = 0.0;
     for (int64_t i = r0; i < r1; i++) {
         const double x = lanczos_value(nt, v0, v1, v2, c0, c1, c2, i);
-        const double mi = mass != NULL ? mass[i] : 1.0;
+        const double mi = massed ? mass[i] : 1.0;
         r_next[i] = x;
         nn += mi * x * x;
         const int64_t k0 = rowptr[i], k1 = rowptr[i + 1];
         double acc = 0.0, kx;
-        if (val == NULL) {
+        if (!weighted) {
             for (int64_t k = k0; k < k1; k++)
                 acc += lanczos_value(nt, v0, v1, v2, c0, c1, c2, col[k]);
             const double sum = acc * rowscale[i];
@@ -440,6 +442,23 @@ static PS_ROW_INLINE void lanczos_rows(const lanczos_args *a, int nt, int64_t r0
     }
     part[0] = nn;
     part[1] = nz;
+}
+
+/* lanczos_rows with weighted and massed constants. */
+static PS_ROW_INLINE void lanczos_rows_nt(const lanczos_args *a, int nt, int64_t r0,
+                                          int64_t r1, double *part)
+{
+    if (a->K->val == NULL) {
+        if (a->mass != NULL)
+            lanczos_rows(a, nt, 0, 1, r0, r1, part);
+        else
+            lanczos_rows(a, nt, 0, 0, r0, r1, part);
+    } else {
+        if (a->mass != NULL)
+            lanczos_rows(a, nt, 1, 1, r0, r1, part);
+        else
+            lanczos_rows(a, nt, 1, 0, r0, r1, part);
+    }
 }
 
 /* lanczos_rows without z_next: r_next and <r_next, r_next>_M only (a
@@ -472,9 +491,9 @@ static void lanczos_block(const void *args, int64_t r0, int64_t r1, double *part
         }
     }
     switch (a->nt) {
-    case 1: lanczos_rows(a, 1, r0, r1, part); return;
-    case 2: lanczos_rows(a, 2, r0, r1, part); return;
-    default: lanczos_rows(a, 3, r0, r1, part); return;
+    case 1: lanczos_rows_nt(a, 1, r0, r1, part); return;
+    case 2: lanczos_rows_nt(a, 2, r0, r1, part); return;
+    default: lanczos_rows_nt(a, 3, r0, r1, part); return;
     }
 }
 
