@@ -65,7 +65,7 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
         q /= np.sqrt(np.einsum("i,i", q, q))
         alpha, beta = _lanczos_reorthogonalized(kernel.op, r, q, steps)
     else:  # in v-space, v = q / r: <q, S q> = <v, K v>_M (q need not be a unit vector)
-        alpha, beta = _lanczos(kernel.op, np.ascontiguousarray(m), q / r, steps)
+        alpha, beta = _lanczos(kernel.op, np.ascontiguousarray(m), np.divide(q, r, out=q), r, steps)
     T = np.diag(alpha) + np.diag(beta[:-1], 1) + np.diag(beta[:-1], -1)
     ritz, Z = np.linalg.eigh(T)
     # residual of the top Ritz pair: ||S z - theta z|| = beta_m |s_m|
@@ -74,12 +74,16 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     return (bound, ritz) if return_ritz else bound
 
 
-def _lanczos(op, m, start, steps):
+def _lanczos(op, m, start, spare, steps):
     """``steps`` plain Lanczos steps in v-space (``v = q / sqrt(m)``: <q, S q>
     is <v, K v>_M) from ``start``, one fused C sweep each
     (``ps_lanczos_step``, the vectors normalised a step late so that no
     sweep waits for a norm; pysmooth.h gives the recurrence).  Returns the
-    lists alpha and beta (``beta[-1]``: the norm of the last residual)."""
+    lists alpha and beta (``beta[-1]``: the norm of the last residual).
+
+    start and spare (n values each, C-contiguous) are overwritten: they are
+    two of the five vectors the recurrence needs, already in memory (fresh
+    arrays cost their page faults in the first sweeps, ~1 ms per 10^5 rows)."""
     n = start.shape[0]
     zs = [np.empty(n), np.empty(n)]
     dots = np.empty(2)
@@ -95,8 +99,8 @@ def _lanczos(op, m, start, steps):
         check_code(err, "estimate_kmax")
         return float(dots[0]), float(dots[1])
 
-    r, r_prev, r_next = np.empty(n), np.empty(n), np.empty(n)  # r_j, r_{j-1}, r_{j+1}: rotated
-    s2, rz = sweep(np.ascontiguousarray(start), None, None, r, zs[0])  # r_0, K r_0
+    s2, rz = sweep(start, None, None, spare, zs[0])  # r_0, K r_0
+    r, r_prev, r_next = spare, None, start  # r_j, r_{j-1}, r_{j+1}: rotated
     alpha, beta = [], []
     s_prev = 0.0
     for j in range(steps):
@@ -105,7 +109,9 @@ def _lanczos(op, m, start, steps):
         alpha.append(a)
         coef[:] = (1.0 / s, -a / s, -s / s_prev if j else 0.0)
         z_next = zs[(j + 1) % 2] if j + 1 < steps else None  # the last: its norm only
-        s2, rz = sweep(zs[j % 2], r, r_prev if j else None, r_next, z_next)
+        if r_next is None:  # the third vector, first needed now
+            r_next = np.empty(n)
+        s2, rz = sweep(zs[j % 2], r, r_prev, r_next, z_next)
         b = math.sqrt(s2)
         beta.append(b)
         if b < 1e-12 * max(abs(a), 1.0):
