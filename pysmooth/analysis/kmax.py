@@ -59,12 +59,13 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
         m, q = kernel.to_internal(m), kernel.to_internal(q)
     r = np.sqrt(m)
     if reorthogonalize:
-        # dots by einsum, not BLAS: a threaded BLAS call leaves its threads
-        # spinning, and they take the cores from the C kernel's threads in
-        # the mat-vec that follows (on 2 cores this doubled its time)
         q /= np.sqrt(np.einsum("i,i", q, q))
         alpha, beta = _lanczos_reorthogonalized(kernel.op, r, q, steps)
-    else:  # in v-space, v = q / r: <q, S q> = <v, K v>_M (q need not be a unit vector)
+    else:
+        # in v-space, v = q / r: <q, S q> = <v, K v>_M; no numpy vector work
+        # at all (a threaded BLAS call would also leave its threads spinning
+        # on the cores the C kernel's threads need), and q need not be a
+        # unit vector (its norm is the first sum of the first sweep)
         alpha, beta = _lanczos(kernel.op, np.ascontiguousarray(m), np.divide(q, r, out=q), r, steps)
     T = np.diag(alpha) + np.diag(beta[:-1], 1) + np.diag(beta[:-1], -1)
     ritz, Z = np.linalg.eigh(T)
