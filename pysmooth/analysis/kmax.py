@@ -51,7 +51,7 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     steps = min(steps, L.n)
     # symmetric form S = R K R^-1 (R = sqrt(M)): same eigenvalues
     rng = np.random.default_rng(seed)
-    q = rng.standard_normal(L.n)
+    q = q_vertex = rng.standard_normal(L.n)
     # in the operator's internal numbering (the spectrum does not depend
     # on it): mat-vecs are then plain calls of the C kernel
     kernel = L.kernel
@@ -66,7 +66,8 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
         # at all (a threaded BLAS call would also leave its threads spinning
         # on the cores the C kernel's threads need), and q need not be a
         # unit vector (its norm is the first sum of the first sweep)
-        alpha, beta = _lanczos(kernel.op, np.ascontiguousarray(m), np.divide(q, r, out=q), r, steps)
+        spare = [r] if q is q_vertex else [r, q_vertex]  # arrays no longer needed
+        alpha, beta = _lanczos(kernel.op, np.ascontiguousarray(m), np.divide(q, r, out=q), spare, steps)
     T = np.diag(alpha) + np.diag(beta[:-1], 1) + np.diag(beta[:-1], -1)
     ritz, Z = np.linalg.eigh(T)
     # residual of the top Ritz pair: ||S z - theta z|| = beta_m |s_m|
@@ -82,11 +83,13 @@ def _lanczos(op, m, start, spare, steps):
     sweep waits for a norm; pysmooth.h gives the recurrence).  Returns the
     lists alpha and beta (``beta[-1]``: the norm of the last residual).
 
-    start and spare (n values each, C-contiguous) are overwritten: they are
-    two of the five vectors the recurrence needs, already in memory (fresh
-    arrays cost their page faults in the first sweeps, ~1 ms per 10^5 rows)."""
+    start and the arrays of the list spare (n values each, C-contiguous)
+    are overwritten: they are some of the five vectors the recurrence
+    needs (fresh arrays cost their page faults in the first sweeps, on the
+    10^6-vertex bunny up to 10 ms each)."""
     n = start.shape[0]
-    zs = [np.empty(n), np.empty(n)]
+    bufs = [spare[k] if k < len(spare) else np.empty(n) for k in range(4)]
+    zs = bufs[2:]
     dots = np.empty(2)
     work_bytes = int(lib.ps_moment_work_size(n, 1))
     work = np.empty(max(-(-work_bytes // 8), 1))
@@ -100,8 +103,8 @@ def _lanczos(op, m, start, spare, steps):
         check_code(err, "estimate_kmax")
         return float(dots[0]), float(dots[1])
 
-    s2, rz = sweep(start, None, None, spare, zs[0])  # r_0, K r_0
-    r, r_prev, r_next = spare, None, start  # r_j, r_{j-1}, r_{j+1}: rotated
+    s2, rz = sweep(start, None, None, bufs[0], zs[0])  # r_0, K r_0
+    r, r_prev, r_next = bufs[0], bufs[1], start  # r_j, r_{j-1}, r_{j+1}: rotated
     alpha, beta = [], []
     s_prev = 0.0
     for j in range(steps):
@@ -110,9 +113,7 @@ def _lanczos(op, m, start, spare, steps):
         alpha.append(a)
         coef[:] = (1.0 / s, -a / s, -s / s_prev if j else 0.0)
         z_next = zs[(j + 1) % 2] if j + 1 < steps else None  # the last: its norm only
-        if r_next is None:  # the third vector, first needed now
-            r_next = np.empty(n)
-        s2, rz = sweep(zs[j % 2], r, r_prev, r_next, z_next)
+        s2, rz = sweep(zs[j % 2], r, r_prev if j else None, r_next, z_next)
         b = math.sqrt(s2)
         beta.append(b)
         if b < 1e-12 * max(abs(a), 1.0):
