@@ -53,10 +53,10 @@ def main(argv=None):
     calls = (
         ("estimate_kmax(L)", lambda: pysmooth.estimate_kmax(L)),
         ("spectrum(L, X) (defaults)", lambda: pysmooth.spectrum(L, X)),
-        ("denoise(L, X) (defaults)", lambda: pysmooth.denoise(L, X)),
-        ("denoise(L, X, noise=sigma) (sigma given)", lambda: pysmooth.denoise(L, X, noise=1e-3)),
+        ("denoise(L, X) (defaults: split gains)", lambda: pysmooth.denoise(L, X)),
+        ("denoise(L, X, split=False) (one gain)", lambda: pysmooth.denoise(L, X, split=False)),
+        ("denoise(L, X, split=False, noise=sigma)", lambda: pysmooth.denoise(L, X, split=False, noise=1e-3)),
         ("denoise(L, X, geometry=False) (spectral sigma)", lambda: pysmooth.denoise(L, X, geometry=False)),
-        ("denoise(L, X, split=True)", lambda: pysmooth.denoise(L, X, split=True)),
     )
     for label, call in calls:
         t = best_time(call, args.repeats)[0]
