@@ -128,6 +128,14 @@ def test_pymeshlab_filter_adds_a_layer():
     Yd, s = denoise(pysmooth.Laplacian.from_mesh(X, F), X)
     assert np.allclose(Y, Yd, atol=1e-12) and out["noise"] == s
     assert rms(Y, V) < 0.45 * rms(X, V)
+    # split=False: one shared gain, as the Python call
+    ms.set_current_mesh(0)
+    out = apply_coord_spectral_denoising(ms, split=False)
+    Yp, s = denoise(pysmooth.Laplacian.from_mesh(X, F), X, split=False)
+    assert np.allclose(ms.current_mesh().vertex_matrix(), Yp, atol=1e-12) and out["noise"] == s
+    assert np.abs(Yp - Yd).max() > 1e-3 * sigma
+    with pytest.raises(TypeError, match="split"):
+        apply_coord_spectral_denoising(ms, split="no")
 
 
 def test_cli(tmp_path):

@@ -334,6 +334,24 @@ def test_split_beats_one_gain_on_a_smooth_sphere():
         assert rms(Ys, V) < 0.97 * rms(Yp, V)  # 0.92 and 0.88 here
 
 
+def test_split_on_a_flat_patch_with_normal_noise():
+    """An open plane with noise along its normal only: the split cuts the
+    normal noise to well below one shared gain's."""
+    from pysmooth.grids.gridmesh import grid_faces
+
+    k = 40
+    u, v = np.meshgrid(np.arange(k, dtype=float), np.arange(k, dtype=float), indexing="ij")
+    V = np.column_stack([u.ravel(), v.ravel(), np.zeros(k * k)])
+    X = V.copy()
+    X[:, 2] += 0.05 * np.random.default_rng(4).standard_normal(k * k)
+    L = pysmooth.Laplacian.from_mesh(X, grid_faces(k, k))
+    Yp, _ = denoise(L, X, noise=0.05, split=False)
+    Ys, _ = denoise(L, X, noise=0.05, split=True)
+    z = lambda Y: float(np.sqrt((Y[:, 2] ** 2).mean()))  # noqa: E731
+    assert z(Ys) < 0.5 * z(Yp)  # 0.012 against 0.030 (input 0.05)
+    assert rms(Ys, V) < 0.85 * rms(Yp, V)
+
+
 def test_split_auto_resolves_like_its_documentation():
     V, F = shape("bone.ply")
     X, sigma = noisy(V, 0.003, 8)

@@ -178,15 +178,21 @@ def _monotone_qp(C, q, G0):
 
     m = C.shape[0]
     C = 0.5 * (C + C.T)
-    scale = max(float(np.trace(C)) / max(m, 1), 1e-300)
+    # C is a Gram matrix made by differences (the tangential part's is the
+    # full one minus the normal one): rounding can leave it slightly
+    # indefinite, most where a part holds almost no energy (a flat patch's
+    # tangential part), so its negative eigenvalues are cut to 0
+    scale = max(float(np.trace(C)) / max(m, 1), float(np.abs(q).max(initial=0.0)), 1e-300)
     ridge = 1e-8 * scale
     G = np.ones(m)
     for k in range(m):
         # gains k.. free, 0..k-1 fixed at 1: the same problem on C[k:, k:]
-        Ck = C[k:, k:] + ridge * np.eye(m - k)
+        lam, vec = np.linalg.eigh(C[k:, k:])
+        d = np.sqrt(np.maximum(lam, 0.0) + ridge)
         # (G - 1)^T C (G - 1) + 2 q^T G + ridge |G - G0|^2 = |R G - b|^2 + const
-        R = np.linalg.cholesky(Ck).T
-        b = np.linalg.solve(R.T, C[k:, k:] @ np.ones(m - k) - q[k:] + ridge * G0[k:])
+        # with R = diag(d) vec^T (R^T R = C + ridge I)
+        R = d[:, None] * vec.T
+        b = (vec.T @ (C[k:, k:] @ np.ones(m - k) - q[k:] + ridge * G0[k:])) / d
         U = np.triu(np.ones((m - k, m - k)))
         delta = lsq_linear(R @ U, b, bounds=(0.0, np.inf), method="bvls").x
         Gk = U @ delta

@@ -597,6 +597,7 @@ def apply_coord_spectral_denoising(
     fixed=None,
     inplace=False,
     features=None,
+    split=True,
 ):
     """Parameter-free spectral Wiener denoising of the vertex coordinates
     (``pysmooth.denoise``): the power spectrum of the mesh is
@@ -626,11 +627,16 @@ def apply_coord_spectral_denoising(
     features : float or None, default None
         crease angle in degrees: denoise with the crease-preserving
         operator (``Laplacian.from_mesh_with_features``), uniform weights.
+    split : bool, default True
+        give the motion along the normals and across them their own
+        risk-optimal gains (``pysmooth.denoise``'s default, which splits on
+        meshes of at most 4,000,000 vertices); False: one shared gain.
 
     The returned dict also holds ``noise`` (the level used, mesh units) and
     ``noise_relative`` (as a fraction of the bounding-box diagonal).
     """
     relative = _check_bool(relative, "relative")
+    split = _check_bool(split, "split")
     if noise is not None and (isinstance(noise, bool) or not np.isfinite(float(noise)) or float(noise) < 0):
         raise ValueError(f"noise must be a non-negative number or None, got {noise!r}")
     found = {}
@@ -640,7 +646,9 @@ def apply_coord_spectral_denoising(
 
         diag = float(np.linalg.norm(X.max(axis=0) - X.min(axis=0)))
         sigma = None if noise is None else float(noise) * (diag if relative else 1.0)
-        Y, found["noise"] = denoise(L, X, noise=sigma, bands=bands, degree=degree)
+        Y, found["noise"] = denoise(
+            L, X, noise=sigma, bands=bands, degree=degree, split="auto" if split else False
+        )
         found["noise_relative"] = found["noise"] / diag if diag else 0.0
         return Y
 
