@@ -26,11 +26,11 @@ the mesh operator K; docs/spectrum.md, "Wiener denoising").
    of the applied filter (``pysmooth.analysis.risk``) is returned in the
    info.
 
-With ``split=True`` (vertex coordinates) the displacement is cut into its
-parts along and across the normals of the Wiener result, and each part gets
-its own band gains, those that minimise SURE for that part: the tangential
-part (the sampling of the surface) and the normal part (its shape) have
-different spectra.
+With ``split`` (vertex coordinates; by default on meshes of at most
+4,000,000 vertices) the displacement is cut into its parts along and across
+the normals of the Wiener result, and each part gets its own band gains,
+those that minimise SURE for that part: the tangential part (the sampling
+of the surface) and the normal part (its shape) have different spectra.
 
 One gain is used for all columns (rotating the coordinates rotates the
 result) unless ``per_column=True``.
