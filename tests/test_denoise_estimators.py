@@ -369,6 +369,14 @@ def test_split_auto_resolves_like_its_documentation():
     assert np.array_equal(Yc, denoise(L, X, noise=sigma, per_column=True, split=False)[0])
     with pytest.raises(ValueError, match="split"):
         denoise(L, X, split="yes")
+    # a volume's operator: its inner vertices have no tangent plane, never split
+    from test_cli_files import cube_tetrahedra
+
+    P, T = cube_tetrahedra()
+    Lv = pysmooth.Laplacian.from_cells(P, T)
+    assert Lv.volume and not L.volume
+    Pn = P + 0.01 * np.random.default_rng(8).standard_normal(P.shape)
+    assert np.array_equal(denoise(Lv, Pn, noise=0.01)[0], denoise(Lv, Pn, noise=0.01, split=False)[0])
 
 
 def test_cut_work_against_the_dense_answer():

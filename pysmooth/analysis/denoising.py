@@ -323,9 +323,10 @@ def denoise(
         tangential parts of the displacement with separate SURE-optimal
         band gains (X must be vertex coordinates; the result is then no
         longer one polynomial filter of X).  "auto": split when X has 3
-        columns, one gain is shared, ``geometry`` is not False and L has at
-        most 4,000,000 vertices (the split keeps 264 bytes a vertex above
-        250,000 vertices, 520 below).  Splitting lowered the vertex error
+        columns, one gain is shared, ``geometry`` is not False, L is not a
+        volume's (``L.volume``) and has at most 4,000,000 vertices (the
+        split keeps 264 bytes a vertex above 250,000 vertices, 520
+        below).  Splitting lowered the vertex error
         on every row of benchmarks/denoise_benchmark.py
         (docs/denoise_results.md) for 1.5-4x the time of one shared gain.
     split_bands, split_degree : bands and polynomial degree of the split
@@ -370,7 +371,7 @@ def denoise(
     if geometry not in ("auto", True, False):
         raise ValueError(f"geometry must be 'auto', True or False, got {geometry!r}")
     if split == "auto":
-        split = d == 3 and not per_column and geometry is not False and n <= SPLIT_MAX
+        split = d == 3 and not per_column and geometry is not False and not L.volume and n <= SPLIT_MAX
     elif split not in (False, True):
         raise ValueError(f"split must be True, False or 'auto', got {split!r}")
     if split and (d != 3 or per_column):

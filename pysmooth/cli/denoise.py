@@ -42,9 +42,8 @@ def run(args):
         if args.noise is not None:
             noise = args.noise * bbox_diagonal(V) if args.relative else args.noise
         with stages.stage("denoise"):
-            # a volume's inner vertices have no tangent plane: never split there
-            split = False if volume else ("auto" if args.split is None else args.split)
-            Y, sigma = denoise(L, V, noise=noise, split=split)
+            # "auto" never splits a volume's operator: its inner vertices have no tangent plane
+            Y, sigma = denoise(L, V, noise=noise, split="auto" if args.split is None else args.split)
         with stages.stage("save"):
             if volume:
                 files.write_meshio(files.replace_points(source, Y), out, encoding=encoding)

@@ -83,6 +83,9 @@ class Laplacian:
         vertices whose row is empty (fixed, boundary-fixed or unreferenced).
     weights, boundary : str
         how the operator was built.
+    volume : bool
+        built from volume cells (``from_cells``): its vertices are points of
+        a solid, not of a surface with a tangent plane.
     factor_dtype : numpy dtype
         the precision lambda-mu factors are rounded to before they are
         applied: float32 for ``boundary="meshlab"`` (pymeshlab passes lambda
@@ -99,6 +102,8 @@ class Laplacian:
     >>> L.matvec(np.array([0.0, 1.0, 0.0]))
     array([-1.,  1., -1.])
     """
+
+    volume = False  # a class default: pickles written before it existed read False
 
     def __init__(
         self,
@@ -502,7 +507,9 @@ class Laplacian:
         from .cells import cells_operator
 
         arrays = cells_operator(vertices, cells, weights=weights, boundary=boundary, fixed=fixed)
-        return cls._from_arrays(arrays, reorder)
+        L = cls._from_arrays(arrays, reorder)
+        L.volume = True
+        return L
 
     @classmethod
     def from_mesh_with_features(
