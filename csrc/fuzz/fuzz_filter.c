@@ -10,8 +10,9 @@
  * Then the aliasing rules, broken on purpose (work overlapping x or y, y a
  * shifted x, the operator's arrays as output: PS_EINVAL, nothing written),
  * the moment step and the Lanczos step against plain loops (and their own
- * size and overlap errors), the thread count functions, ps_strerror and
- * ps_version. */
+ * size and overlap errors), ps_vertex_normals against its definition (an
+ * eigenvector of the least eigenvalue; its errors), the thread count
+ * functions, ps_strerror and ps_version. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
 
@@ -235,6 +236,96 @@ static void check_lanczos(fuzz_input *in, const ps_operator *K, int64_t n)
         FUZZ_ASSERT(dots[1] == 0.0);
 }
 
+/* ps_vertex_normals: points of any magnitude (fuzzed bytes times 2^e,
+ * e in -600 .. 600), then checked against the definition: rows with fewer
+ * than 2 neighbours (entries to another vertex with a non-zero weight) get
+ * (0, 0, 1); the others a unit eigenvector u of the covariance C of their
+ * points (scaled by the same power of two, as the kernel) with
+ * |C u - (u'Cu) u| and u'Cu - C_jj (an upper bound of the least
+ * eigenvalue) within rounding of |C|, its largest component positive.
+ * Errors: a non-finite point, the output over the points or the weights
+ * (PS_EINVAL), NULL: nothing written. */
+static void check_normals(fuzz_input *in, const ps_operator *K, int64_t n)
+{
+    static double p[3 * MAXN + 3], u[3 * MAXN + 3], before[3 * MAXN + 3];
+    const int e = (int)take_below(in, 1201) - 600;
+    for (int64_t k = 0; k < 3 * n; k++)
+        p[k] = ldexp((double)(int8_t)take_u8(in) + (double)take_u8(in) / 256.0, e);
+    for (int64_t k = 0; k < 3 * n + 3; k++)
+        u[k] = before[k] = 9.0;
+    FUZZ_ASSERT(ps_vertex_normals(NULL, p, u) == PS_ENULL);
+    FUZZ_ASSERT(ps_vertex_normals(K, NULL, u) == PS_ENULL);
+    FUZZ_ASSERT(ps_vertex_normals(K, p, NULL) == PS_ENULL);
+    FUZZ_ASSERT(ps_vertex_normals(K, p, p + take_below(in, 3 * n)) == PS_EINVAL);
+    FUZZ_ASSERT(ps_vertex_normals(K, u + take_below(in, 3 * n), u) == PS_EINVAL);
+    if (K->val != NULL && K->rowptr[n] > 0)
+        FUZZ_ASSERT(ps_vertex_normals(K, p, (double *)K->val) == PS_EINVAL);
+    const int64_t bad = take_below(in, 3 * n);
+    const double keep = p[bad];
+    p[bad] = take_u8(in) & 1 ? NAN : -INFINITY;
+    FUZZ_ASSERT(ps_vertex_normals(K, p, u) == PS_ENONFINITE);
+    p[bad] = keep;
+    FUZZ_ASSERT(memcmp(u, before, sizeof(double) * (size_t)(3 * n + 3)) == 0);
+    FUZZ_ASSERT(ps_vertex_normals(K, p, u) == PS_OK);
+    FUZZ_ASSERT(memcmp(u + 3 * n, before, 3 * sizeof(double)) == 0);
+    for (int64_t i = 0; i < n; i++) {
+        const double *ui = u + 3 * i;
+        int64_t cnt = 0;
+        double c[3] = {0.0, 0.0, 0.0};
+        const double sc = ldexp(1.0, -e);
+        for (int pass = 0; pass < 2; pass++)
+            for (int64_t k = K->rowptr[i] - 1; k < K->rowptr[i + 1]; k++) {
+                const int64_t j = k < K->rowptr[i] ? i : K->col[k];
+                if (k >= K->rowptr[i]) {
+                    const double w = K->val != NULL ? K->val[k] : K->rowscale[i];
+                    if (j == i || w == 0.0)
+                        continue;
+                    cnt += pass == 0;
+                }
+                if (pass == 0)
+                    for (int t = 0; t < 3; t++)
+                        c[t] += sc * p[3 * j + t];
+            }
+        if (cnt < 2) {
+            FUZZ_ASSERT(ui[0] == 0.0 && ui[1] == 0.0 && ui[2] == 1.0);
+            continue;
+        }
+        for (int t = 0; t < 3; t++)
+            c[t] /= (double)(cnt + 1);
+        double C[3][3] = {{0}};
+        for (int64_t k = K->rowptr[i] - 1; k < K->rowptr[i + 1]; k++) {
+            const int64_t j = k < K->rowptr[i] ? i : K->col[k];
+            if (k >= K->rowptr[i]) {
+                const double w = K->val != NULL ? K->val[k] : K->rowscale[i];
+                if (j == i || w == 0.0)
+                    continue;
+            }
+            double dlt[3];
+            for (int t = 0; t < 3; t++)
+                dlt[t] = sc * p[3 * j + t] - c[t];
+            for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++)
+                    C[a][b] += dlt[a] * dlt[b];
+        }
+        const double norm = fabs(C[0][0]) + fabs(C[1][1]) + fabs(C[2][2]);
+        double cu[3], ucu = 0.0;
+        for (int a = 0; a < 3; a++) {
+            cu[a] = C[a][0] * ui[0] + C[a][1] * ui[1] + C[a][2] * ui[2];
+            ucu += ui[a] * cu[a];
+        }
+        FUZZ_ASSERT(fabs(ui[0] * ui[0] + ui[1] * ui[1] + ui[2] * ui[2] - 1.0) < 1e-14);
+        for (int a = 0; a < 3; a++) {
+            FUZZ_ASSERT(fabs(cu[a] - ucu * ui[a]) <= 1e-12 * norm);
+            FUZZ_ASSERT(ucu <= C[a][a] + 1e-12 * norm);
+        }
+        int big = 0;
+        for (int a = 1; a < 3; a++)
+            if (fabs(ui[a]) > fabs(ui[big]))
+                big = a;
+        FUZZ_ASSERT(ui[big] > 0.0);
+    }
+}
+
 /* The functions without data: thread counts, error strings, the version. */
 static void check_misc(fuzz_input *in)
 {
@@ -420,6 +511,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     check_aliasing(&in, &K, n, d, count, c, alpha);
     check_moments(&in, &K, n, d, alpha);
     check_lanczos(&in, &K, n);
+    check_normals(&in, &K, n);
     check_misc(&in);
     return 0;
 }

@@ -524,6 +524,26 @@ int ps_lanczos_step(const ps_operator *K, const double *mass, const double *coef
                     size_t work_bytes);
 
 /*
+ * PCA vertex normals: normals[3 i .. 3 i + 2] is the unit eigenvector of
+ * the least eigenvalue of the covariance of the points of row i and of its
+ * neighbours (points: n x 3 row-major, in K's row order), centred on their
+ * mean.  The neighbours of row i are its entries k with col[k] != i and a
+ * non-zero weight (val[k], or rowscale[i] when val is NULL): the graph of
+ * K, as pysmooth's Laplacian.internal_pattern.  A row with fewer than two
+ * neighbours (an empty row, say) gets (0, 0, 1).  The eigenvector is found
+ * by cyclic Jacobi rotations (accurate when the two larger eigenvalues are
+ * close, the usual case on a surface) of the covariance of the points
+ * scaled by a power of two (no overflow, the same bits otherwise); its
+ * sign makes its largest-magnitude component (the first of equal ones)
+ * positive.  Coincident points (a zero covariance) give (1, 0, 0).  Rows
+ * are independent: bitwise the same for every thread count.  normals must
+ * not overlap points or the arrays of K (PS_EINVAL); a non-finite
+ * coordinate anywhere in points is PS_ENONFINITE.  On error nothing is
+ * written.  Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE.
+ */
+int ps_vertex_normals(const ps_operator *K, const double *points, double *normals);
+
+/*
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
  * kernels, ps_matvec, ps_operator_permute and ps_gather_rows run on several

@@ -89,7 +89,8 @@ static void child(void)
     void *bw = malloc(ws);
     outputs o1, o2, p1, p2;
     double *lz = malloc(sizeof(double) * (size_t)(2 * N)); /* a Lanczos step's r_next, z_next */
-    MUST(e && x && y1 && y2 && w && lz && order && inverse && bw);
+    double *nv = malloc(sizeof(double) * (size_t)(3 * N)); /* vertex normals */
+    MUST(e && x && y1 && y2 && w && lz && nv && order && inverse && bw);
     MUST(alloc_outputs(&o1) && alloc_outputs(&o2) && alloc_outputs(&p1) && alloc_outputs(&p2));
     for (int64_t k = 0; k < ne; k++) { /* a path, numbered in a scattered order */
         e[2 * k] = (int32_t)((k * 7919) % N);
@@ -112,6 +113,7 @@ static void child(void)
     const double lc[3] = {0.5, -0.25, 0.125};
     double ld1[2], ld2[2];
     MUST(ps_lanczos_step(&K, NULL, lc, x, x + N, x + 2 * N, lz, lz + N, ld1, bw, ws) == PS_OK);
+    MUST(ps_vertex_normals(&K, x, nv) == PS_OK);
     MUST(ps_operator_bfs_renumber(&K, order, inverse, p1.rowptr, p1.col, NULL, p1.rs,
                                   p1.diag) == PS_OK);
 
@@ -134,6 +136,8 @@ static void child(void)
     MUST(ps_lanczos_step(&K, NULL, lc, x, x + N, x + 2 * N, w, w + N, ld2, bw, ws) == PS_OK);
     MUST(memcmp(lz, w, sizeof(double) * (size_t)(2 * N)) == 0);
     MUST(memcmp(ld1, ld2, sizeof ld1) == 0);
+    MUST(ps_vertex_normals(&K, x, w) == PS_OK);
+    MUST(memcmp(nv, w, sizeof(double) * (size_t)(3 * N)) == 0);
     MUST(ps_operator_permute(&K, order, inverse, p2.rowptr, p2.col, NULL, p2.rs, p2.diag) ==
          PS_OK);
     MUST(same(&p1, &p2, out1.nnz));

@@ -30,8 +30,8 @@ FLAGS="$PS_CFLAGS -Werror -g -O1 -fno-omit-frame-pointer -fsanitize=fuzzer,addre
 # The targets (csrc/fuzz/<name>.c) and what they reach:
 #   fuzz_operator  builders, entry bound, options, operator check
 #   fuzz_filter    filters (double, float), mat-vec, moment step, Lanczos
-#                  step, round to float, thread counts, error strings,
-#                  version
+#                  step, vertex normals, round to float, thread counts,
+#                  error strings, version
 #   fuzz_reorder   BFS order, renumbering, permutation, gathering rows
 #   fuzz_fft       plans, c2c in and out of place, r2c, c2r
 #   fuzz_creases   the crease builder, its options and scratch size

@@ -28,6 +28,9 @@ whether the noise is small against the edges).
 
 import numpy as np
 
+from .._core import check as check_code
+from .._core import lib, ptr
+
 MAD_SCALE = 0.6744897501960817  # median |N(0, 1)|
 
 
@@ -246,21 +249,16 @@ def local_noise(L, X, *, return_info=False, **kw):
 
 def vertex_normals(L, Y):
     """Unit normals of the points Y (n, 3) at every vertex: the least
-    principal axis of the vertex and its neighbours in L's graph (no faces
-    needed; the sign is arbitrary).  Vertices with fewer than two
-    neighbours get (0, 0, 1)."""
+    principal axis of the vertex and its neighbours in L's graph (the
+    off-diagonal non-zeros of K; no faces needed), by the C kernel
+    ``ps_vertex_normals`` (its sign makes the largest-magnitude component
+    positive).  Vertices with fewer than two neighbours (fixed or isolated
+    ones, say) get (0, 0, 1).  Y must be finite (else ValueError)."""
     kernel = L.kernel
-    y = kernel.to_internal(np.ascontiguousarray(Y, dtype=np.float64))
-    A = kernel.pattern()
-    n = y.shape[0]
-    rows = np.arange(n)
-    cnt = np.diff(A.indptr)
-    out = np.tile(np.array([0.0, 0.0, 1.0]), (n, 1))
-    good = rows[cnt >= 2]
-    if good.size:
-        # high-valence vertices in chunks of similar width keep the padding small
-        order = good[np.argsort(cnt[good], kind="stable")]
-        for chunk in np.array_split(order, max(1, order.size // 65536)):
-            idx, mask, _ = _padded(A[chunk], int(cnt[chunk].max()))
-            out[chunk] = _normals(y, idx, mask, chunk)[0]
+    y = np.ascontiguousarray(Y, dtype=np.float64)
+    if y.shape != (kernel.n, 3):
+        raise ValueError(f"vertex_normals: Y must have shape ({kernel.n}, 3), got {y.shape}")
+    y = kernel.to_internal(y)
+    out = np.empty((kernel.n, 3))
+    check_code(lib.ps_vertex_normals(kernel.op, ptr(y), ptr(out)), "vertex_normals")
     return kernel.to_external(out)
