@@ -315,14 +315,18 @@ static void moment_block(const void *args, int64_t r0, int64_t r1, double *part)
     }
 }
 
-/* A kernel's rows [r0, r1), summing into part (its own width values). */
-typedef void (*ps_block_fn)(const void *args, int64_t r0, int64_t r1, double *part);
+/* The kernels block_sums runs.  It calls them directly (not through a
+ * pointer, which kept them from being inlined into the parallel loop:
+ * 5 % of a moment step). */
+typedef enum { PS_BLOCKS_MOMENT, PS_BLOCKS_LANCZOS } ps_block_kind;
 
-/* Runs fn over the blocks of PS_MOMENT_BLOCK rows of an n-row operator (in
- * parallel), each block's width sums into its own slot of work, then
- * dots[c] = the sum of the blocks' sums c in block order: the same for any
- * thread count. */
-static void block_sums(int64_t n, int64_t width, ps_block_fn fn, const void *args,
+static void lanczos_block(const void *args, int64_t r0, int64_t r1, double *part);
+
+/* Runs the kernel of that kind over the blocks of PS_MOMENT_BLOCK rows of
+ * an n-row operator (in parallel), each block's width sums into its own
+ * slot of work, then dots[c] = the sum of the blocks' sums c in block
+ * order: the same for any thread count. */
+static void block_sums(int64_t n, int64_t width, ps_block_kind kind, const void *args,
                        double *work, double *dots)
 {
     const int64_t nb = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
@@ -331,7 +335,10 @@ static void block_sums(int64_t n, int64_t width, ps_block_fn fn, const void *arg
     for (int64_t b = 0; b < nb; b++) {
         const int64_t r0 = b * PS_MOMENT_BLOCK;
         const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
-        fn(args, r0, r1, work + b * width);
+        if (kind == PS_BLOCKS_MOMENT)
+            moment_block(args, r0, r1, work + b * width);
+        else
+            lanczos_block(args, r0, r1, work + b * width);
     }
     for (int64_t c = 0; c < width; c++)
         dots[c] = 0.0;
@@ -372,7 +379,7 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
     if (t1 == t0 || !ps_apart(w, 3, r, nk + 2))
         return PS_EINVAL;
     const moment_args args = {K, d, alpha, t1, t0, mass};
-    block_sums(K->n, 2 * d, moment_block, &args, (double *)work_buf, dots);
+    block_sums(K->n, 2 * d, PS_BLOCKS_MOMENT, &args, (double *)work_buf, dots);
     return PS_OK;
 }
 
@@ -536,7 +543,7 @@ int ps_lanczos_step(const ps_operator *K, const double *mass, const double *coef
     }
     if (!ps_apart(w, 4, rd, nk + 4))
         return PS_EINVAL;
-    block_sums(K->n, 2, lanczos_block, &a, (double *)work_buf, dots);
+    block_sums(K->n, 2, PS_BLOCKS_LANCZOS, &a, (double *)work_buf, dots);
     return PS_OK;
 }
 
