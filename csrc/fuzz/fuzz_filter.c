@@ -236,6 +236,20 @@ static void check_lanczos(fuzz_input *in, const ps_operator *K, int64_t n)
         FUZZ_ASSERT(dots[1] == 0.0);
 }
 
+/* The points of row i's normal: the vertex itself, then each entry to
+ * another vertex with a non-zero weight, in row order; returns how many. */
+static int64_t row_points(const ps_operator *K, int64_t i, int64_t *pts)
+{
+    int64_t m = 0;
+    pts[m++] = i;
+    for (int64_t k = K->rowptr[i]; k < K->rowptr[i + 1]; k++) {
+        const double w = K->val != NULL ? K->val[k] : K->rowscale[i];
+        if (K->col[k] != i && w != 0.0)
+            pts[m++] = K->col[k];
+    }
+    return m;
+}
+
 /* ps_vertex_normals: points of any magnitude (fuzzed bytes times 2^e,
  * e in -600 .. 600), then checked against the definition: rows with fewer
  * than 2 neighbours (entries to another vertex with a non-zero weight) get
@@ -268,41 +282,26 @@ static void check_normals(fuzz_input *in, const ps_operator *K, int64_t n)
     FUZZ_ASSERT(memcmp(u, before, sizeof(double) * (size_t)(3 * n + 3)) == 0);
     FUZZ_ASSERT(ps_vertex_normals(K, p, u) == PS_OK);
     FUZZ_ASSERT(memcmp(u + 3 * n, before, 3 * sizeof(double)) == 0);
+    const double sc = ldexp(1.0, -e);
+    static int64_t pts[MAXN + 1];
     for (int64_t i = 0; i < n; i++) {
         const double *ui = u + 3 * i;
-        int64_t cnt = 0;
-        double c[3] = {0.0, 0.0, 0.0};
-        const double sc = ldexp(1.0, -e);
-        for (int pass = 0; pass < 2; pass++)
-            for (int64_t k = K->rowptr[i] - 1; k < K->rowptr[i + 1]; k++) {
-                const int64_t j = k < K->rowptr[i] ? i : K->col[k];
-                if (k >= K->rowptr[i]) {
-                    const double w = K->val != NULL ? K->val[k] : K->rowscale[i];
-                    if (j == i || w == 0.0)
-                        continue;
-                    cnt += pass == 0;
-                }
-                if (pass == 0)
-                    for (int t = 0; t < 3; t++)
-                        c[t] += sc * p[3 * j + t];
-            }
+        const int64_t cnt = row_points(K, i, pts) - 1; /* neighbours */
         if (cnt < 2) {
             FUZZ_ASSERT(ui[0] == 0.0 && ui[1] == 0.0 && ui[2] == 1.0);
             continue;
         }
+        double c[3] = {0.0, 0.0, 0.0};
+        for (int64_t r = 0; r <= cnt; r++)
+            for (int t = 0; t < 3; t++)
+                c[t] += sc * p[3 * pts[r] + t];
         for (int t = 0; t < 3; t++)
             c[t] /= (double)(cnt + 1);
         double C[3][3] = {{0}};
-        for (int64_t k = K->rowptr[i] - 1; k < K->rowptr[i + 1]; k++) {
-            const int64_t j = k < K->rowptr[i] ? i : K->col[k];
-            if (k >= K->rowptr[i]) {
-                const double w = K->val != NULL ? K->val[k] : K->rowscale[i];
-                if (j == i || w == 0.0)
-                    continue;
-            }
+        for (int64_t r = 0; r <= cnt; r++) {
             double dlt[3];
             for (int t = 0; t < 3; t++)
-                dlt[t] = sc * p[3 * j + t] - c[t];
+                dlt[t] = sc * p[3 * pts[r] + t] - c[t];
             for (int a = 0; a < 3; a++)
                 for (int b = 0; b < 3; b++)
                     C[a][b] += dlt[a] * dlt[b];
