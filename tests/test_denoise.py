@@ -162,3 +162,17 @@ def test_cli(tmp_path):
     png = str(tmp_path / "spec.png")
     assert main(["spectrum", src, "--plot", png, "--bands", "8"]) == 0
     assert open(png, "rb").read()[:4] == b"\x89PNG"
+
+
+def test_split_gram_by_blocks_matches_one_product():
+    """The split's normal Gram matrix, summed over blocks of vertices, is
+    ``(T * m) @ T.T``: blocks that do not divide n, one block, and n < block."""
+    from pysmooth.analysis.denoising import _weighted_gram
+
+    rng = np.random.default_rng(3)
+    T = rng.standard_normal((7, 1000))
+    m = rng.uniform(0.5, 2.0, 1000)
+    want = (T * m) @ T.T
+    for block in (1, 64, 333, 1000, 4096):
+        got = _weighted_gram(T, m, block=block)
+        assert np.allclose(got, want, rtol=1e-13, atol=1e-12)

@@ -38,6 +38,8 @@ def reference(L, Y):
 
 def check_against_reference(L, Y):
     got = noise.vertex_normals(L, Y)
+    # the internal-order variant holds the same rows, in the operator's order
+    assert np.array_equal(L.kernel.to_external(noise.internal_vertex_normals(L, Y)), got)
     ref, ratio, good = reference(L, Y)
     assert got.shape == Y.shape
     # (0, 0, 1) rows: the same
@@ -112,7 +114,9 @@ def test_split_denoise_changes_only_by_rounding(monkeypatch):
     X = V + 0.002 * np.linalg.norm(np.ptp(V, axis=0)) * np.random.default_rng(1).standard_normal(V.shape)
     L = pysmooth.Laplacian.from_mesh(V, F)
     Y, sigma = pysmooth.denoise(L, X, split=True)
-    monkeypatch.setattr(noise, "vertex_normals", lambda L, Y: reference(L, Y)[0])
+    monkeypatch.setattr(
+        noise, "internal_vertex_normals", lambda L, Y: L.kernel.to_internal(reference(L, Y)[0])
+    )
     Yr, sigma_r = pysmooth.denoise(L, X, split=True)
     assert not np.array_equal(Y, Yr)  # the numpy normals were used
     assert np.abs(Y - Yr).max() < 1e-8 * np.abs(Yr).max()

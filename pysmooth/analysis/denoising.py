@@ -57,6 +57,7 @@ LOCAL_VALID = 0.6  # the local estimate is used while sigma_spectral <= this x t
 # component of every Chebyshev term, (split degree + 1) x 8 bytes a vertex
 # (264 at the large-mesh degree 32: about 1 GB here)
 SPLIT_MAX = 4_000_000
+GRAM_BLOCK = 32768  # vertices per block of the split's Gram matrix (a few MB of terms)
 
 
 def noise_shape(L, edges, *, degree, kmax, probes=16, seed=0, mass=None):
@@ -202,6 +203,17 @@ def _monotone_qp(C, q, G0):
     return G
 
 
+def _weighted_gram(T, m, block=GRAM_BLOCK):
+    """``(T * m) @ T.T`` for a (terms, n) array T and weights m, summed over
+    blocks of vertices: no (terms, n) temporary (at 4 * 10^6 vertices and
+    33 terms that would be 1 GB)."""
+    G = np.zeros((T.shape[0], T.shape[0]))
+    for s in range(0, T.shape[1], block):
+        t = T[:, s : s + block]
+        G += (t * m[s : s + block]) @ t.T
+    return G
+
+
 def _split_gains(L, x, Y, mu, edges, kint, tau, sigma, degree, mass, split_bands=None, split_degree=None):
     """Band gains for the normal and the tangential part of the displacement
     (SURE, in the mass norm), over the hats H_j = h_j(K) x and the normals
@@ -219,9 +231,8 @@ def _split_gains(L, x, Y, mu, edges, kint, tau, sigma, degree, mass, split_bands
     degree = min(degree, 32 if large else 64) if split_degree is None else min(split_degree, degree)
     Hc = hat_coefficients(edges, kint, degree)  # (hats, degree + 1)
     m = mass_of(L, mass)
-    nrm = noise_estimators.vertex_normals(L, Y)
     kernel = L.kernel
-    nrm_i, m_i = kernel.to_internal(nrm), kernel.to_internal(m)
+    nrm_i, m_i = noise_estimators.internal_vertex_normals(L, Y), kernel.to_internal(m)
     # the normal component of every term, in the internal order
     Tn = np.empty((degree + 1, x.shape[0]))
     for j, t in chebyshev_terms(L, x, degree, kmax=kint):
@@ -229,7 +240,7 @@ def _split_gains(L, x, Y, mu, edges, kint, tau, sigma, degree, mass, split_bands
     k = np.arange(degree + 1)
     G_full = 0.5 * (mu[k[:, None] + k[None, :]] + mu[np.abs(k[:, None] - k[None, :])])
     Cf = Hc @ G_full @ Hc.T
-    Cn = Hc @ ((Tn * m_i) @ Tn.T) @ Hc.T
+    Cn = Hc @ _weighted_gram(Tn, m_i) @ Hc.T
     Ct = Cf - Cn
     t = np.array([risk.trace(tau, Hc[j]) for j in range(len(Hc))])
     s2 = float(sigma) ** 2
@@ -242,6 +253,8 @@ def _split_gains(L, x, Y, mu, edges, kint, tau, sigma, degree, mass, split_bands
     # normal displacement sum_j (Gn_j - 1) n . H_j (a scalar per vertex), and
     # the tangential part of sum_j (Gt_j - 1) H_j = f_t(K) x - x
     Dn = kernel.to_external(np.ascontiguousarray((Gn - 1.0) @ Hc @ Tn))
+    del Tn  # (degree + 1) x 8 bytes a vertex: not held through the filter below
+    nrm = kernel.to_external(nrm_i)
     Dfull = apply_filter(L, x, ChebyshevDesign(Gt @ Hc, kmax=kint)) - x
     Dt = Dfull - np.einsum("ni,ni->n", Dfull, nrm)[:, None] * nrm
     out = x + Dn[:, None] * nrm + Dt

@@ -254,6 +254,13 @@ def vertex_normals(L, Y):
     ``ps_vertex_normals`` (its sign makes the largest-magnitude component
     positive).  Vertices with fewer than two neighbours (fixed or isolated
     ones, say) get (0, 0, 1).  Y must be finite (else ValueError)."""
+    return L.kernel.to_external(internal_vertex_normals(L, Y))
+
+
+def internal_vertex_normals(L, Y):
+    """``vertex_normals(L, Y)`` in the operator's internal vertex order
+    (``L.kernel.to_external`` maps them back), for callers that work in
+    that order."""
     kernel = L.kernel
     y = np.ascontiguousarray(Y, dtype=np.float64)
     if y.shape != (kernel.n, 3):
@@ -261,4 +268,4 @@ def vertex_normals(L, Y):
     y = kernel.to_internal(y)
     out = np.empty((kernel.n, 3))
     check_code(lib.ps_vertex_normals(kernel.op, ptr(y), ptr(out)), "vertex_normals")
-    return kernel.to_external(out)
+    return out
