@@ -38,6 +38,7 @@ from pysmooth.files import sample_mesh_path  # noqa: E402
 
 SECTIONS = ("taubin", "vtk", "analysis", "fft", "bound", "scaling")
 LAM, MU, STEPS = 0.5, -0.53, 10
+GOAL_MESH = "bunny1M"  # the mesh the performance goals are stated for
 VTK_DEGREE, VTK_PASS_BAND = 20, 0.1
 
 
@@ -682,8 +683,8 @@ def section_analysis(ctx):
     res = {"mesh": ctx.main_mesh, "n": n}
     tab = Table(
         f"analysis on {ctx.main_mesh} ({n} vertices, {pysmooth.get_num_threads()} threads)",
-        ["step", "time", "per vertex"],
-        [52, 10, 12],
+        ["step", "time", "per vertex", "passes"],
+        [52, 10, 12, 8],
     )
     for label, kw in (
         ("Laplacian.from_mesh (uniform, graph)", {}),
@@ -694,26 +695,43 @@ def section_analysis(ctx):
         log(f"analysis: {label}")
         t, _ = timed(lambda: pysmooth.Laplacian.from_mesh(V, F, **kw), ctx.repeats)
         res[label] = t
-        tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
+        tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns", "")
     from pysmooth import denoise, estimate_kmax, spectrum
 
     L = pysmooth.Laplacian.from_mesh(V, F)
     noisy = V + np.random.default_rng(0).normal(scale=1e-3 * bbox_diagonal(V), size=V.shape)
+    # the unit of the analysis rows: one lambda|mu pass on the same operator
+    # and the same (n, 3) signal, timed around each call (load changes land
+    # on both)
+    taubin = pysmooth.design.taubin(lam=LAM, mu=MU, steps=STEPS)
+    passes = 2 * STEPS
+    res["pass"] = []
     for label, call in (
         ("spectrum(L, V) (defaults)", lambda: spectrum(L, V)),
         ("estimate_kmax(L)", lambda: estimate_kmax(L)),
         ("denoise(L, V + noise)", lambda: denoise(L, noisy)),
+        ("denoise(L, V + noise, split=False)", lambda: denoise(L, noisy, split=False)),
     ):
         log(f"analysis: {label}")
         try:
-            t, _ = timed(call, R, warmup=0 if n > 100_000 else 1)
+            (t_pass, _), (t, _) = timed_pair(
+                lambda _: pysmooth.filter(L, V, taubin), lambda _: call(), R, lambda: None,
+                warmup=0 if n > 100_000 else 1,
+            )  # fmt: skip
+            t_pass /= passes
             res[label] = t
-            tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns")
+            res[label + " passes"] = t / t_pass
+            res["pass"].append(t_pass)
+            tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns", f"{t / t_pass:.0f}")
         except Exception as exc:
             res[label] = f"failed: {exc}"
-            tab.add(label, "failed", "")
+            tab.add(label, "failed", "", "")
             log(f"  failed: {exc!r}")
     tab.show()
+    print(
+        "  passes: the call's time over one lambda|mu pass of the same operator on V, "
+        f"timed alternately with it ({', '.join(fmt_t(t) for t in res['pass'])})"
+    )
     return res
 
 
@@ -1042,6 +1060,87 @@ def run_section_child(name, args):
         return recorded
 
 
+def _get(d, *keys):
+    """d[k0][k1]... or None where a section did not run or failed."""
+    for k in keys:
+        if not isinstance(d, dict) or k not in d:
+            return None
+        d = d[k]
+    return d
+
+
+def print_goals(sections):
+    """One table of the figures the performance goals are stated in, read
+    from the sections' results (rows of sections that did not run say so)."""
+    rows = []
+
+    def row(label, value, goal, met, unit="x"):
+        if value is None:
+            rows.append((label, "not run", goal, ""))
+            return
+        shown = f"{value:.2f}x" if unit == "x" else f"{value:.0f}{unit}"
+        rows.append(
+            (label, shown, goal, "" if met is None or not judged else ("yes" if met(value) else "no"))
+        )
+
+    taubin, vtk, an, sc = (sections.get(k) for k in ("taubin", "vtk", "analysis", "scaling"))
+    meshes = {m for m in (_get(taubin, "mesh"), _get(vtk, "mesh"), _get(an, "mesh")) if m}
+    judged = meshes <= {GOAL_MESH}  # the goals are stated for that mesh
+    pml = _get(taubin, "peers", "pymeshlab")
+    e2e = None if pml is None else pml["total"] / pml["paired"]["total"]
+    row("lambda|mu 10 steps from arrays, pymeshlab / pysmooth", e2e, ">= 25x", lambda v: v >= 25)
+    reuse = None if pml is None else pml["per_pass"] / pml["paired"]["per_pass"]
+    row("  the same, both reusing built state (labelled reuse)", reuse, "", None)
+    for nt in (1, 2):
+        r = _get(vtk, "runs", f"pysmooth mirror (same polynomial, N=20) {nt}", "ratio")
+        row(
+            f"window N=20 from arrays, VTK / pysmooth, {nt} thread{'s' * (nt > 1)}",
+            r,
+            ">= 3x",
+            lambda v: v >= 3,
+        )
+    r = _get(taubin, "meshlab_filter", "new_layer", "ratio")
+    row("pymeshlab filter (new layer) vs copy layer + Taubin", r, ">= 4x", lambda v: v >= 4)
+    for label, goal in (
+        ("estimate_kmax(L)", 30),
+        ("spectrum(L, V) (defaults)", 60),
+        ("denoise(L, V + noise)", 300),
+        ("denoise(L, V + noise, split=False)", 300),
+    ):
+        v = _get(an, label + " passes")
+        row(f"{label}, lambda|mu passes", v, f"<= {goal}", lambda v, g=goal: v <= g, unit="")
+    b = _get(an, "Laplacian.from_mesh (uniform, graph)")
+    row(
+        "operator build (uniform), ms", None if b is None else 1e3 * b, "<= 60", lambda v: v <= 60, unit=" ms"
+    )
+    pv = [r["per_vertex_pass_ns"] for r in (_get(sc, "rows") or [])]
+    row(
+        "filter time per vertex and pass, max / min over sizes",
+        max(pv) / min(pv) if pv else None,
+        "<= 1.3x",
+        lambda v: v <= 1.3,
+    )
+    row(
+        "peak memory of smoothing, x the mesh arrays (uniform)",
+        _get(sc, "memory", "multiple"),
+        "<= 3x",
+        lambda v: v <= 3,
+    )
+    fft = [r for r in (_get(sections.get("fft"), "fft") or []) if r.get("pyfftw")]
+    worst = max((r["pysmooth"] / r["pyfftw"] for r in fft), default=None)
+    row("FFT, pysmooth / pyfftw (1 thread, plan reused), worst size", worst, "~1x", lambda v: v <= 1.2)
+    width = max(len(r[0]) for r in rows)
+    on = ", ".join(sorted(meshes)) or "-"
+    print(f'\nthe performance goals (benchmarks/README.md, "goals"), from this run on {on}')
+    if not judged:
+        print(f"  (the goals are stated for {GOAL_MESH}: not judged here)")
+    print(f"  {'figure':{width}s} {'measured':>10s} {'goal':>8s} {'met':>4s}")
+    print("  " + "-" * (width + 25))
+    for label, value, goal, met in rows:
+        print(f"  {label:{width}s} {value:>10s} {goal:>8s} {met:>4s}")
+    print("  cotangent weights' peak memory: python benchmarks/bench_memory.py")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="bunny only, tiny FFTs, 2 repeats (CI smoke test)")
@@ -1127,6 +1226,7 @@ def main(argv=None):
             log(f"section {name} (child process)")
             results["sections"][name] = run_section_child(name, args)
             save()
+        print_goals(results["sections"])
         print(f"\nresults written to {args.json}")
         return 0
     for name in only:
@@ -1146,6 +1246,7 @@ def main(argv=None):
         save()
     save()
     if not args.child:
+        print_goals(results["sections"])
         print(f"\nresults written to {args.json}")
     return 0
 
