@@ -108,3 +108,15 @@ def test_fft_leaves_input_untouched_and_matches_numpy_on_strided_axes():
         np.testing.assert_allclose(pf.rfft(r, axis=axis), np.fft.rfft(r, axis=axis), rtol=0, atol=1e-12)
         c = np.fft.rfft(r, axis=axis)
         np.testing.assert_allclose(pf.irfft(c, n=r.shape[axis], axis=axis), r, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [8200, 2**14, 3 * 2**13, 2**16, 10007])
+def test_long_lines_along_a_strided_axis(n):
+    # lines longer than the blocked paths take (one line at a time, gathered
+    # into the scratch): the line and the transform's scratch are distinct
+    rng = np.random.default_rng(n)
+    x = rng.standard_normal((n, 3)) + 1j * rng.standard_normal((n, 3))
+    for f, g in ((pf.fft, np.fft.fft), (pf.ifft, np.fft.ifft)):
+        assert relerr(f(x, axis=0), g(x, axis=0)) < 1e-13
+    y = x.copy()
+    assert relerr(pf.fftn(y, axes=(0, 1)), np.fft.fftn(x, axes=(0, 1))) < 1e-13

@@ -22,7 +22,11 @@
 
 #define FFT_MAX_DIRECT_PRIME 53
 #define FFT_MAX_FACTORS 64
-#define FFT_RADIX8_MIN 8192
+#define FFT_RADIX8_MIN ((int64_t)1 << 50) /* see cplan_make_direct */
+/* Lengths from FFT_SPLIT_MIN on are split in two (n = n1 n2, see
+ * csplit), the sub-transforms done FFT_SPLIT_LINES lines at a time. */
+#define FFT_SPLIT_MIN ((int64_t)1 << 50)
+#define FFT_SPLIT_LINES 16
 
 static const double PS_TWO_PI = 6.283185307179586476925286766559;
 
@@ -36,13 +40,20 @@ typedef struct cplan {
     int64_t m;                   /* convolution length (0: direct)         */
     double *chirp;               /* n complex: exp(-i pi j^2 / n)          */
     double *bk;                  /* m complex: DFT of the conjugate chirp / m */
-    struct cplan *inner;         /* length-m direct plan                   */
+    struct cplan *inner;         /* length-m plan                          */
+    /* split (four-step): n = n1 n2 (n1 == 0: not split) */
+    int64_t n1, n2;
+    struct cplan *p1, *p2;       /* direct plans of lengths n1 and n2      */
+    double *tw2;                 /* n complex: at j1 + n1 k2, w^(j1 k2),
+                                    w = exp(-2 pi i / n)                   */
 } cplan;
 
 struct ps_fft_plan {
     int64_t n;
     int kind;            /* PS_FFT_COMPLEX or PS_FFT_REAL                   */
     cplan *c;            /* complex plan: length n, or n/2 for even real     */
+    cplan *cb;           /* direct plan of c's length for the blocked paths
+                            (c itself unless c is split; NULL: no blocks)    */
     double *rtw;         /* real, even n: n/2 + 1 twiddles exp(-2 pi i k/n)  */
     size_t work;         /* doubles of scratch the transforms need           */
     int64_t block;       /* lines per block in the strided (blocked) paths   */
@@ -61,6 +72,9 @@ static void cplan_free(cplan *p)
     free(p->chirp);
     free(p->bk);
     cplan_free(p->inner);
+    cplan_free(p->p1);
+    cplan_free(p->p2);
+    free(p->tw2);
     free(p);
 }
 
@@ -196,14 +210,67 @@ static int cplan_make_bluestein(cplan *p)
     return PS_OK;
 }
 
+static int cplan_new_direct(int64_t n, cplan **out)
+{
+    cplan *p = calloc(1, sizeof *p);
+    if (!p)
+        return PS_ENOMEM;
+    p->n = n;
+    int err = cplan_make_direct(p);
+    if (err) {
+        cplan_free(p);
+        return err;
+    }
+    *out = p;
+    return PS_OK;
+}
+
+/* n = n1 n2 with n1 the largest divisor <= sqrt(n); 0 when n1 < 8 (n
+ * prime or nearly so: not worth splitting). */
+static int64_t split_factor(int64_t n)
+{
+    int64_t best = 1;
+    for (int64_t d = 2; d * d <= n; d++)
+        if (n % d == 0)
+            best = d;
+    return best >= 8 ? best : 0;
+}
+
+static int cplan_make_split(cplan *p, int64_t n1)
+{
+    int64_t n = p->n, n2 = n / n1;
+    p->n1 = n1;
+    p->n2 = n2;
+    int err = cplan_new_direct(n1, &p->p1);
+    if (!err)
+        err = cplan_new_direct(n2, &p->p2);
+    if (err)
+        return err;
+    p->tw2 = malloc(sizeof(double) * 2 * (size_t)n);
+    if (!p->tw2)
+        return PS_ENOMEM;
+    for (int64_t k2 = 0; k2 < n2; k2++)
+        for (int64_t j1 = 0; j1 < n1; j1++) {
+            double *w = p->tw2 + 2 * (j1 + n1 * k2);
+            unit_root(j1 * k2, n, &w[0], &w[1]);
+        }
+    return PS_OK;
+}
+
 static int cplan_make(int64_t n, cplan **out)
 {
     cplan *p = calloc(1, sizeof *p);
     if (!p)
         return PS_ENOMEM;
     p->n = n;
-    int err = largest_prime_factor_ok(n) ? cplan_make_direct(p)
-                                         : cplan_make_bluestein(p);
+    int64_t n1 = 0;
+    int err;
+    if (!largest_prime_factor_ok(n))
+        err = cplan_make_bluestein(p);
+    else if (n >= FFT_SPLIT_MIN && (n1 = split_factor(n)) > 0)
+        err = cplan_make_split(p, n1);
+    else
+        err = cplan_make_direct(p);
     if (err) {
         cplan_free(p);
         return err;
@@ -215,6 +282,10 @@ static int cplan_make(int64_t n, cplan **out)
 /* doubles of scratch cexec needs */
 static size_t cwork(const cplan *p)
 {
+    if (p->n1) {  /* the intermediate array, a block and its scratch */
+        int64_t big = p->n1 > p->n2 ? p->n1 : p->n2;
+        return 2 * (size_t)p->n + 4 * (size_t)(FFT_SPLIT_LINES * big);
+    }
     if (p->m == 0)
         return 2 * (size_t)p->n;
     return 2 * (size_t)p->m + cwork(p->inner);
@@ -222,64 +293,91 @@ static size_t cwork(const cplan *p)
 
 /* ----------------------------------------------------------- execution */
 
-/* One Stockham stage of radix rad: x holds sp interleaved sub-problems of
- * length rad * m (element j of sub-problem q at q + sp * j); writes y. */
-static inline void pass2(int64_t sp, int64_t m, const double *x, double *y,
-                  const double *tw, double sg)
+/* Butterflies.  bflyR reads the R complex inputs a, a + as, a + 2 as, ...
+ * (offsets in doubles) and writes the outputs to b, b + bs, ...; output k
+ * is multiplied by the twiddle w[k - 1] (imaginary part times sg) when TW
+ * (TW = 0: all twiddles one).  All inputs are read before any output is
+ * written, so a == b is allowed.  The arithmetic is written on (re, im)
+ * pairs so that gcc's SLP vectoriser keeps one complex value per SSE2
+ * register. */
+static inline void put(double *b, double cr, double ci, const double *w,
+                       double sg, int TW)
 {
-    for (int64_t j = 0; j < m; j++) {
-        double wr = tw[2 * j], wi = sg * tw[2 * j + 1];
-        const double *a0 = x + 2 * sp * j, *a1 = x + 2 * sp * (j + m);
-        double *b0 = y + 2 * sp * 2 * j, *b1 = b0 + 2 * sp;
-        for (int64_t q = 0; q < sp; q++) {
-            double r0 = a0[2 * q], i0 = a0[2 * q + 1];
-            double r1 = a1[2 * q], i1 = a1[2 * q + 1];
-            b0[2 * q] = r0 + r1;
-            b0[2 * q + 1] = i0 + i1;
-            double dr = r0 - r1, di = i0 - i1;
-            b1[2 * q] = wr * dr - wi * di;
-            b1[2 * q + 1] = wr * di + wi * dr;
-        }
+    if (TW) {
+        double wr = w[0], wi = sg * w[1];
+        b[0] = wr * cr - wi * ci;
+        b[1] = wr * ci + wi * cr;
+    } else {
+        b[0] = cr;
+        b[1] = ci;
     }
 }
 
-static inline void pass4(int64_t sp, int64_t m, const double *x, double *y,
-                  const double *tw, double sg)
+static inline void bfly2(const double *a, int64_t as, double *b, int64_t bs,
+                         const double *w, double sg, int TW)
 {
-    for (int64_t j = 0; j < m; j++) {
-        const double *w = tw + 6 * j;
-        double w1r = w[0], w1i = sg * w[1], w2r = w[2], w2i = sg * w[3],
-               w3r = w[4], w3i = sg * w[5];
-        const double *a0 = x + 2 * sp * j, *a1 = x + 2 * sp * (j + m),
-                     *a2 = x + 2 * sp * (j + 2 * m), *a3 = x + 2 * sp * (j + 3 * m);
-        double *b0 = y + 2 * sp * 4 * j, *b1 = b0 + 2 * sp, *b2 = b1 + 2 * sp,
-               *b3 = b2 + 2 * sp;
-        for (int64_t q = 0; q < sp; q++) {
-            double r0 = a0[2 * q], i0 = a0[2 * q + 1];
-            double r1 = a1[2 * q], i1 = a1[2 * q + 1];
-            double r2 = a2[2 * q], i2 = a2[2 * q + 1];
-            double r3 = a3[2 * q], i3 = a3[2 * q + 1];
-            double sr02 = r0 + r2, si02 = i0 + i2, dr02 = r0 - r2, di02 = i0 - i2;
-            double sr13 = r1 + r3, si13 = i1 + i3, dr13 = r1 - r3, di13 = i1 - i3;
-            /* forward: b1 = d02 - i d13, b3 = d02 + i d13 (sg = -1) */
-            double c1r = dr02 + sg * di13, c1i = di02 - sg * dr13;
-            double c3r = dr02 - sg * di13, c3i = di02 + sg * dr13;
-            double c2r = sr02 - sr13, c2i = si02 - si13;
-            b0[2 * q] = sr02 + sr13;
-            b0[2 * q + 1] = si02 + si13;
-            b1[2 * q] = w1r * c1r - w1i * c1i;
-            b1[2 * q + 1] = w1r * c1i + w1i * c1r;
-            b2[2 * q] = w2r * c2r - w2i * c2i;
-            b2[2 * q + 1] = w2r * c2i + w2i * c2r;
-            b3[2 * q] = w3r * c3r - w3i * c3i;
-            b3[2 * q + 1] = w3r * c3i + w3i * c3r;
-        }
-    }
+    double r0 = a[0], i0 = a[1], r1 = a[as], i1 = a[as + 1];
+    b[0] = r0 + r1;
+    b[1] = i0 + i1;
+    put(b + bs, r0 - r1, i0 - i1, w, sg, TW);
 }
 
-/* Radix-8 butterfly on inputs a0..a7 (complex stride 2 sp * m apart, at
- * offset 2 q), outputs b0..b7 (2 sp apart); TW = 0 skips the twiddles (all
- * one for j = 0).  All inputs are read before any output is written. */
+static inline void bfly4(const double *a, int64_t as, double *b, int64_t bs,
+                         const double *w, double sg, int TW)
+{
+    double r0 = a[0], i0 = a[1], r1 = a[as], i1 = a[as + 1];
+    double r2 = a[2 * as], i2 = a[2 * as + 1], r3 = a[3 * as], i3 = a[3 * as + 1];
+    double sr02 = r0 + r2, si02 = i0 + i2, dr02 = r0 - r2, di02 = i0 - i2;
+    double sr13 = r1 + r3, si13 = i1 + i3, dr13 = r1 - r3, di13 = i1 - i3;
+    /* forward: c1 = d02 - i d13, c3 = d02 + i d13 (sg = 1) */
+    b[0] = sr02 + sr13;
+    b[1] = si02 + si13;
+    put(b + bs, dr02 + sg * di13, di02 - sg * dr13, w, sg, TW);
+    put(b + 2 * bs, sr02 - sr13, si02 - si13, w + 2, sg, TW);
+    put(b + 3 * bs, dr02 - sg * di13, di02 + sg * dr13, w + 4, sg, TW);
+}
+
+static inline void bfly3(const double *a, int64_t as, double *b, int64_t bs,
+                         const double *w, double sg, int TW)
+{
+    const double s3 = -0.86602540378443864676372317075294 * sg;
+    double r0 = a[0], i0 = a[1], r1 = a[as], i1 = a[as + 1];
+    double r2 = a[2 * as], i2 = a[2 * as + 1];
+    double sr = r1 + r2, si = i1 + i2;
+    double mr = r0 - 0.5 * sr, mi = i0 - 0.5 * si;
+    double dr = s3 * (r1 - r2), di = s3 * (i1 - i2);
+    /* c1 = m + i s3 (a1 - a2), s3 = -sqrt(3)/2 forward */
+    b[0] = r0 + sr;
+    b[1] = i0 + si;
+    put(b + bs, mr - di, mi + dr, w, sg, TW);
+    put(b + 2 * bs, mr + di, mi - dr, w + 2, sg, TW);
+}
+
+static inline void bfly5(const double *a, int64_t as, double *b, int64_t bs,
+                         const double *w, double sg, int TW)
+{
+    const double c1 = 0.30901699437494742410229341718282,   /* cos 2pi/5 */
+                 c2 = -0.80901699437494742410229341718282,  /* cos 4pi/5 */
+                 s1 = -0.95105651629515357211643933337938 * sg,  /* -sin 2pi/5 */
+                 s2 = -0.58778525229247312916870595463907 * sg;  /* -sin 4pi/5 */
+    double r0 = a[0], i0 = a[1], r1 = a[as], i1 = a[as + 1];
+    double r2 = a[2 * as], i2 = a[2 * as + 1], r3 = a[3 * as], i3 = a[3 * as + 1];
+    double r4 = a[4 * as], i4 = a[4 * as + 1];
+    double p1r = r1 + r4, p1i = i1 + i4, m1r = r1 - r4, m1i = i1 - i4;
+    double p2r = r2 + r3, p2i = i2 + i3, m2r = r2 - r3, m2i = i2 - i3;
+    double ar = r0 + c1 * p1r + c2 * p2r, ai = i0 + c1 * p1i + c2 * p2i;
+    double br = r0 + c2 * p1r + c1 * p2r, bi = i0 + c2 * p1i + c1 * p2i;
+    /* sin terms times i: i*(s m) = (-s m_i, s m_r) */
+    double er = -(s1 * m1i + s2 * m2i), ei = s1 * m1r + s2 * m2r;
+    double fr = -(s2 * m1i - s1 * m2i), fi = s2 * m1r - s1 * m2r;
+    b[0] = r0 + p1r + p2r;
+    b[1] = i0 + p1i + p2i;
+    put(b + bs, ar + er, ai + ei, w, sg, TW);
+    put(b + 2 * bs, br + fr, bi + fi, w + 2, sg, TW);
+    put(b + 3 * bs, br - fr, bi - fi, w + 4, sg, TW);
+    put(b + 4 * bs, ar - er, ai - ei, w + 6, sg, TW);
+}
+
 static inline void bfly8(const double *a, int64_t as, double *b, int64_t bs,
                          const double *w, double sg, int TW)
 {
@@ -311,119 +409,51 @@ static inline void bfly8(const double *a, int64_t as, double *b, int64_t bs,
     double t1r = h * (o1r + sg * o1i), t1i = h * (o1i - sg * o1r);
     double t2r = sg * o2i, t2i = -sg * o2r;
     double t3r = h * (sg * o3i - o3r), t3i = h * (-sg * o3r - o3i);
-    double cr[8], ci[8];
-    cr[0] = e0r + o0r; ci[0] = e0i + o0i;
-    cr[4] = e0r - o0r; ci[4] = e0i - o0i;
-    cr[1] = e1r + t1r; ci[1] = e1i + t1i;
-    cr[5] = e1r - t1r; ci[5] = e1i - t1i;
-    cr[2] = e2r + t2r; ci[2] = e2i + t2i;
-    cr[6] = e2r - t2r; ci[6] = e2i - t2i;
-    cr[3] = e3r + t3r; ci[3] = e3i + t3i;
-    cr[7] = e3r - t3r; ci[7] = e3i - t3i;
-    b[0] = cr[0];
-    b[1] = ci[0];
-    for (int k = 1; k < 8; k++) {
-        if (TW) {
-            double wr = w[2 * (k - 1)], wi = sg * w[2 * (k - 1) + 1];
-            b[k * bs] = wr * cr[k] - wi * ci[k];
-            b[k * bs + 1] = wr * ci[k] + wi * cr[k];
-        } else {
-            b[k * bs] = cr[k];
-            b[k * bs + 1] = ci[k];
-        }
-    }
+    b[0] = e0r + o0r;
+    b[1] = e0i + o0i;
+    put(b + bs, e1r + t1r, e1i + t1i, w, sg, TW);
+    put(b + 2 * bs, e2r + t2r, e2i + t2i, w + 2, sg, TW);
+    put(b + 3 * bs, e3r + t3r, e3i + t3i, w + 4, sg, TW);
+    put(b + 4 * bs, e0r - o0r, e0i - o0i, w + 6, sg, TW);
+    put(b + 5 * bs, e1r - t1r, e1i - t1i, w + 8, sg, TW);
+    put(b + 6 * bs, e2r - t2r, e2i - t2i, w + 10, sg, TW);
+    put(b + 7 * bs, e3r - t3r, e3i - t3i, w + 12, sg, TW);
 }
 
-static inline void pass8(int64_t sp, int64_t m, const double *x, double *y,
-                  const double *tw, double sg)
-{
-    int64_t as = 2 * sp * m, bs = 2 * sp;
-    for (int64_t q = 0; q < sp; q++)      /* j = 0: twiddles are one */
-        bfly8(x + 2 * q, as, y + 2 * q, bs, tw, sg, 0);
-    for (int64_t j = 1; j < m; j++) {
-        const double *w = tw + 14 * j;
-        const double *a = x + 2 * sp * j;
-        double *b = y + 2 * sp * 8 * j;
-        if (sp == 1)
-            bfly8(a, as, b, bs, w, sg, 1);
-        else
-            for (int64_t q = 0; q < sp; q++)
-                bfly8(a + 2 * q, as, b + 2 * q, bs, w, sg, 1);
+/* One Stockham stage of radix R: x holds sp interleaved sub-problems of
+ * length R * m (element j of sub-problem q at q + sp * j); writes y, which
+ * must not overlap x.  lastR is the stage with m == 1 (no twiddles), which
+ * may run in place.  The direction is a constant in each instance (forward
+ * _f: sg = 1, backward _b: sg = -1), so the compiler specialises it. */
+#define FFT_PASS(R, D, SG)                                                     \
+    static void pass##R##D(int64_t sp, int64_t m, const double *restrict x,   \
+                           double *restrict y, const double *restrict tw)     \
+    {                                                                          \
+        const int64_t as = 2 * sp * m, bs = 2 * sp;                            \
+        for (int64_t q = 0; q < sp; q++) /* j = 0: twiddles are one */         \
+            bfly##R(x + 2 * q, as, y + 2 * q, bs, tw, SG, 0);                  \
+        for (int64_t j = 1; j < m; j++) {                                      \
+            const double *w = tw + 2 * (R - 1) * j;                            \
+            const double *a = x + 2 * sp * j;                                  \
+            double *b = y + 2 * sp * R * j;                                    \
+            if (sp == 1)                                                       \
+                bfly##R(a, as, b, bs, w, SG, 1);                               \
+            else                                                               \
+                for (int64_t q = 0; q < sp; q++)                               \
+                    bfly##R(a + 2 * q, as, b + 2 * q, bs, w, SG, 1);           \
+        }                                                                      \
+    }                                                                          \
+    static void last##R##D(int64_t sp, const double *x, double *y)             \
+    {                                                                          \
+        for (int64_t q = 0; q < sp; q++)                                       \
+            bfly##R(x + 2 * q, 2 * sp, y + 2 * q, 2 * sp, NULL, SG, 0);        \
     }
-}
-
-static inline void pass3(int64_t sp, int64_t m, const double *x, double *y,
-                  const double *tw, double sg)
-{
-    const double s3 = -0.86602540378443864676372317075294 * sg;
-    for (int64_t j = 0; j < m; j++) {
-        const double *w = tw + 4 * j;
-        double w1r = w[0], w1i = sg * w[1], w2r = w[2], w2i = sg * w[3];
-        const double *a0 = x + 2 * sp * j, *a1 = x + 2 * sp * (j + m),
-                     *a2 = x + 2 * sp * (j + 2 * m);
-        double *b0 = y + 2 * sp * 3 * j, *b1 = b0 + 2 * sp, *b2 = b1 + 2 * sp;
-        for (int64_t q = 0; q < sp; q++) {
-            double r0 = a0[2 * q], i0 = a0[2 * q + 1];
-            double r1 = a1[2 * q], i1 = a1[2 * q + 1];
-            double r2 = a2[2 * q], i2 = a2[2 * q + 1];
-            double sr = r1 + r2, si = i1 + i2;
-            double mr = r0 - 0.5 * sr, mi = i0 - 0.5 * si;
-            double dr = s3 * (r1 - r2), di = s3 * (i1 - i2);
-            /* b1 = m + i s3 (a1 - a2), s3 = -sqrt(3)/2 forward */
-            double c1r = mr - di, c1i = mi + dr;
-            double c2r = mr + di, c2i = mi - dr;
-            b0[2 * q] = r0 + sr;
-            b0[2 * q + 1] = i0 + si;
-            b1[2 * q] = w1r * c1r - w1i * c1i;
-            b1[2 * q + 1] = w1r * c1i + w1i * c1r;
-            b2[2 * q] = w2r * c2r - w2i * c2i;
-            b2[2 * q + 1] = w2r * c2i + w2i * c2r;
-        }
-    }
-}
-
-static inline void pass5(int64_t sp, int64_t m, const double *x, double *y,
-                  const double *tw, double sg)
-{
-    const double c1 = 0.30901699437494742410229341718282,   /* cos 2pi/5 */
-                 c2 = -0.80901699437494742410229341718282,  /* cos 4pi/5 */
-                 s1 = -0.95105651629515357211643933337938 * sg,  /* -sin 2pi/5 */
-                 s2 = -0.58778525229247312916870595463907 * sg;  /* -sin 4pi/5 */
-    for (int64_t j = 0; j < m; j++) {
-        const double *w = tw + 8 * j;
-        const double *a0 = x + 2 * sp * j, *a1 = x + 2 * sp * (j + m),
-                     *a2 = x + 2 * sp * (j + 2 * m), *a3 = x + 2 * sp * (j + 3 * m),
-                     *a4 = x + 2 * sp * (j + 4 * m);
-        double *b0 = y + 2 * sp * 5 * j;
-        for (int64_t q = 0; q < sp; q++) {
-            double r0 = a0[2 * q], i0 = a0[2 * q + 1];
-            double r1 = a1[2 * q], i1 = a1[2 * q + 1];
-            double r2 = a2[2 * q], i2 = a2[2 * q + 1];
-            double r3 = a3[2 * q], i3 = a3[2 * q + 1];
-            double r4 = a4[2 * q], i4 = a4[2 * q + 1];
-            double p1r = r1 + r4, p1i = i1 + i4, m1r = r1 - r4, m1i = i1 - i4;
-            double p2r = r2 + r3, p2i = i2 + i3, m2r = r2 - r3, m2i = i2 - i3;
-            double ar = r0 + c1 * p1r + c2 * p2r, ai = i0 + c1 * p1i + c2 * p2i;
-            double br = r0 + c2 * p1r + c1 * p2r, bi = i0 + c2 * p1i + c1 * p2i;
-            /* sin terms times i: i*(s m) = (-s m_i, s m_r) */
-            double er = -(s1 * m1i + s2 * m2i), ei = s1 * m1r + s2 * m2r;
-            double fr = -(s2 * m1i - s1 * m2i), fi = s2 * m1r - s1 * m2r;
-            double cr[5], ci[5];
-            cr[1] = ar + er; ci[1] = ai + ei;
-            cr[4] = ar - er; ci[4] = ai - ei;
-            cr[2] = br + fr; ci[2] = bi + fi;
-            cr[3] = br - fr; ci[3] = bi - fi;
-            b0[2 * q] = r0 + p1r + p2r;
-            b0[2 * q + 1] = i0 + p1i + p2i;
-            for (int k = 1; k < 5; k++) {
-                double wr = w[2 * (k - 1)], wi = sg * w[2 * (k - 1) + 1];
-                double *b = b0 + 2 * sp * k;
-                b[2 * q] = wr * cr[k] - wi * ci[k];
-                b[2 * q + 1] = wr * ci[k] + wi * cr[k];
-            }
-        }
-    }
-}
+#define FFT_PASSES(R) FFT_PASS(R, _f, 1.0) FFT_PASS(R, _b, -1.0)
+FFT_PASSES(2)
+FFT_PASSES(3)
+FFT_PASSES(4)
+FFT_PASSES(5)
+FFT_PASSES(8)
 
 static void passg(int rad, int64_t sp, int64_t m, const double *x, double *y,
                   const double *tw, const double *roots, double sg)
@@ -458,51 +488,32 @@ static void passg(int rad, int64_t sp, int64_t m, const double *x, double *y,
     }
 }
 
-/* The passes with the direction as a constant (forward f: sg = 1,
- * backward b: sg = -1), so the compiler specialises their arithmetic. */
-#define FFT_DIRECTIONS(pass)                                                 \
-    static void pass##_f(int64_t sp, int64_t m, const double *x, double *y, \
-                         const double *tw)                                  \
-    {                                                                       \
-        pass(sp, m, x, y, tw, 1.0);                                         \
-    }                                                                       \
-    static void pass##_b(int64_t sp, int64_t m, const double *x, double *y, \
-                         const double *tw)                                  \
-    {                                                                       \
-        pass(sp, m, x, y, tw, -1.0);                                        \
-    }
-FFT_DIRECTIONS(pass2)
-FFT_DIRECTIONS(pass3)
-FFT_DIRECTIONS(pass4)
-FFT_DIRECTIONS(pass5)
-FFT_DIRECTIONS(pass8)
-
 /* One Stockham stage s of the direct plan p over B interleaved lines:
  * spl = product of the earlier radices, so sp = spl * B sub-problems.
- * The last stage (m == 1) may run in place for the radices 2..5 and 8. */
+ * src == dst only for the last stage (m == 1) of the radices 2..5 and 8. */
 static void stage(const cplan *p, int s, int64_t spl, int64_t B,
                   const double *src, double *dst, double sg)
 {
     int rad = p->fact[s];
     int64_t m = p->n / (spl * rad), sp = spl * B;
-    if (sg > 0) {
+    const double *tw = p->tw[s];
+    if (m == 1) {
         switch (rad) {
-        case 2: pass2_f(sp, m, src, dst, p->tw[s]); break;
-        case 3: pass3_f(sp, m, src, dst, p->tw[s]); break;
-        case 4: pass4_f(sp, m, src, dst, p->tw[s]); break;
-        case 5: pass5_f(sp, m, src, dst, p->tw[s]); break;
-        case 8: pass8_f(sp, m, src, dst, p->tw[s]); break;
-        default: passg(rad, sp, m, src, dst, p->tw[s], p->roots[s], 1.0); break;
+        case 2: (sg > 0 ? last2_f : last2_b)(sp, src, dst); return;
+        case 3: (sg > 0 ? last3_f : last3_b)(sp, src, dst); return;
+        case 4: (sg > 0 ? last4_f : last4_b)(sp, src, dst); return;
+        case 5: (sg > 0 ? last5_f : last5_b)(sp, src, dst); return;
+        case 8: (sg > 0 ? last8_f : last8_b)(sp, src, dst); return;
+        default: break;
         }
-    } else {
-        switch (rad) {
-        case 2: pass2_b(sp, m, src, dst, p->tw[s]); break;
-        case 3: pass3_b(sp, m, src, dst, p->tw[s]); break;
-        case 4: pass4_b(sp, m, src, dst, p->tw[s]); break;
-        case 5: pass5_b(sp, m, src, dst, p->tw[s]); break;
-        case 8: pass8_b(sp, m, src, dst, p->tw[s]); break;
-        default: passg(rad, sp, m, src, dst, p->tw[s], p->roots[s], -1.0); break;
-        }
+    }
+    switch (rad) {
+    case 2: (sg > 0 ? pass2_f : pass2_b)(sp, m, src, dst, tw); break;
+    case 3: (sg > 0 ? pass3_f : pass3_b)(sp, m, src, dst, tw); break;
+    case 4: (sg > 0 ? pass4_f : pass4_b)(sp, m, src, dst, tw); break;
+    case 5: (sg > 0 ? pass5_f : pass5_b)(sp, m, src, dst, tw); break;
+    case 8: (sg > 0 ? pass8_f : pass8_b)(sp, m, src, dst, tw); break;
+    default: passg(rad, sp, m, src, dst, tw, p->roots[s], sg); break;
     }
 }
 
@@ -543,6 +554,65 @@ static void cdirect(const cplan *p, int64_t B, const double *in, double *out,
         stage(p, nf - 1, spl, B, out, out, sg);
 }
 
+/* d = s, k complex values (a loop the compiler vectorises; memcpy of a
+ * few hundred bytes is slower). */
+static inline void ccopy(double *restrict d, const double *restrict s, int64_t k)
+{
+    for (int64_t i = 0; i < 2 * k; i++)
+        d[i] = s[i];
+}
+
+/* Four-step transform of the split plan p (n = n1 n2) from in to out (in
+ * may equal out); work holds cwork(p) doubles.  With j = j1 + n1 j2 and
+ * k = k2 + n2 k1:  X_k = sum_j1 W_n1^(j1 k1) w^(j1 k2) Y(j1, k2), where
+ * Y(j1, .) is the n2-point DFT of the column x(j1 + n1 .).  Step 1: the
+ * columns, a block of lines at a time (gathered, transformed in cache,
+ * written to the intermediate array t at the same places).  Step 2: for a
+ * block of k2, the rows t(. + n1 k2) times the twiddles w^(j1 k2),
+ * transposed, n1-point DFTs, written to out(k2 + n2 .). */
+static void csplit(const cplan *p, const double *in, double *out,
+                   double *work, double sg)
+{
+    const int64_t n1 = p->n1, n2 = p->n2, big = n1 > n2 ? n1 : n2;
+    double *t = work, *a = work + 2 * p->n, *tmp = a + 2 * FFT_SPLIT_LINES * big;
+    for (int64_t c0 = 0; c0 < n1; c0 += FFT_SPLIT_LINES) {
+        int64_t nb = n1 - c0 < FFT_SPLIT_LINES ? n1 - c0 : FFT_SPLIT_LINES;
+        for (int64_t j2 = 0; j2 < n2; j2++)
+            ccopy(a + 2 * nb * j2, in + 2 * (c0 + n1 * j2), nb);
+        cdirect(p->p2, nb, a, a, tmp, sg);
+        for (int64_t k2 = 0; k2 < n2; k2++)
+            ccopy(t + 2 * (c0 + n1 * k2), a + 2 * nb * k2, nb);
+    }
+    for (int64_t r0 = 0; r0 < n2; r0 += FFT_SPLIT_LINES) {
+        int64_t nb = n2 - r0 < FFT_SPLIT_LINES ? n2 - r0 : FFT_SPLIT_LINES;
+        for (int64_t b = 0; b < nb; b++) {
+            const double *row = t + 2 * n1 * (r0 + b);
+            const double *w = p->tw2 + 2 * n1 * (r0 + b);
+            double *d = a + 2 * b;
+            for (int64_t j1 = 0; j1 < n1; j1++) {
+                double wr = w[2 * j1], wi = sg * w[2 * j1 + 1];
+                double xr = row[2 * j1], xi = row[2 * j1 + 1];
+                d[2 * nb * j1] = wr * xr - wi * xi;
+                d[2 * nb * j1 + 1] = wr * xi + wi * xr;
+            }
+        }
+        cdirect(p->p1, nb, a, a, tmp, sg);
+        for (int64_t k1 = 0; k1 < n1; k1++)
+            ccopy(out + 2 * (r0 + n2 * k1), a + 2 * nb * k1, nb);
+    }
+}
+
+/* One line of the plan p without Bluestein (p->m == 0) from in to out
+ * (in may equal out); tmp holds cwork(p) doubles.  sg = -sign. */
+static void cline(const cplan *p, const double *in, double *out, double *tmp,
+                  double sg)
+{
+    if (p->n1)
+        csplit(p, in, out, tmp, sg);
+    else
+        cdirect(p, 1, in, out, tmp, sg);
+}
+
 /* In-place transform of the n complex values x; work holds cwork(p). */
 static void cexec(const cplan *p, double *x, double *work, int sign)
 {
@@ -551,7 +621,7 @@ static void cexec(const cplan *p, double *x, double *work, int sign)
     if (n <= 1)
         return;
     if (p->m == 0) {
-        cdirect(p, 1, x, x, work, sg);
+        cline(p, x, x, work, sg);
         return;
     }
     /* Bluestein: X_k = c_k sum_j (x_j c_j) conj(c_{k-j}), c = chirp
@@ -629,8 +699,15 @@ int ps_fft_plan_create(int64_t n, int kind, ps_fft_plan **plan)
     /* line buffer (2 n doubles, or 2 (n/2+1) for even real) + transform */
     p->work = 2 * (size_t)n + 2 + cwork(p->c);
     p->block = 1;
-    if (p->c->m == 0) {
-        /* blocked paths: two buffers of block * cn complex values */
+    if (p->c->m == 0 && block_lines(cn) > 1) {
+        /* blocked paths: two buffers of block * cn complex values, with a
+         * direct plan */
+        if (p->c->n1 == 0)
+            p->cb = p->c;
+        else if ((err = cplan_new_direct(cn, &p->cb)) != PS_OK) {
+            ps_fft_plan_destroy(p);
+            return err;
+        }
         p->block = block_lines(cn);
         size_t bw = 4 * (size_t)(p->block * cn);
         if (bw > p->work)
@@ -644,6 +721,8 @@ void ps_fft_plan_destroy(ps_fft_plan *plan)
 {
     if (!plan)
         return;
+    if (plan->cb != plan->c)
+        cplan_free(plan->cb);
     cplan_free(plan->c);
     free(plan->rtw);
     free(plan);
@@ -707,7 +786,7 @@ static void c2c_blocked(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                     A[2 * (b + nb * j) + 1] = s[1];
                 }
         }
-        cdirect(plan->c, nb, A, A, T, sg);
+        cdirect(plan->cb, nb, A, A, T, sg);
         if (even && s_inner == 1) {
             for (int64_t j = 0; j < n; j++) {
                 double *d = base + 2 * j * s_axis;
@@ -828,7 +907,7 @@ int ps_fft_c2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                     v[2 * j + 1] = base[2 * j * s_axis + 1];
                 }
             if (plan->c->m == 0 && n > 1)
-                cdirect(plan->c, 1, v, v, work, sg);  /* work: 2n doubles */
+                cline(plan->c, v, v, contig ? work : cw, sg);
             else
                 cexec(plan->c, v, cw, sign);
             if (contig) {
@@ -865,7 +944,7 @@ int ps_fft_c2c_out(const ps_fft_plan *plan, int64_t outer, int64_t inner,
             for (int64_t i = 0; i < inner; i++) {
                 int64_t at = 2 * (o * s_outer + i * s_inner);
                 double *v = out + at;
-                cdirect(plan->c, 1, in + at, v, work, sg);
+                cline(plan->c, in + at, v, work, sg);
                 if (scale != 1.0)
                     for (int64_t j = 0; j < 2 * n; j++)
                         v[j] *= scale;
@@ -972,7 +1051,7 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                         A[2 * (b + nb * j) + 1] = s[is_axis];
                     }
             }
-            cdirect(plan->c, nb, A, A, T, 1.0);
+            cdirect(plan->cb, nb, A, A, T, 1.0);
             line_offsets(l0, nb, inner, os_outer, os_inner, off);
             for (int64_t b = 0; b < nb; b++)
                 r2c_post(h, A + 2 * b, nb, out + 2 * off[b], os_axis, plan->rtw,
@@ -1000,7 +1079,7 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
             if (plan->c->m == 0 && is_axis == 1) {
                 /* the packed line is the input itself: no gather */
                 double *z = (os_axis == 1) ? dst : line;
-                cdirect(plan->c, 1, src, z, cw, 1.0);
+                cline(plan->c, src, z, cw, 1.0);
                 r2c_post(h, z, 1, dst, os_axis, plan->rtw, scale);
                 continue;
             }
@@ -1038,7 +1117,7 @@ int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
             line_offsets(l0, nb, inner, is_outer, is_inner, off);
             for (int64_t b = 0; b < nb; b++)
                 c2r_pre(h, in + 2 * off[b], is_axis, A + 2 * b, nb, plan->rtw);
-            cdirect(plan->c, nb, A, A, T, -1.0);
+            cdirect(plan->cb, nb, A, A, T, -1.0);
             int even = line_offsets(l0, nb, inner, os_outer, os_inner, off);
             if (even && os_inner == 1) {
                 double *d = out + off[0];
@@ -1085,7 +1164,7 @@ int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
             c2r_pre(h, src, is_axis, line, 1, plan->rtw);
             if (plan->c->m == 0 && os_axis == 1) {
                 /* the packed output line is dst itself */
-                cdirect(plan->c, 1, line, dst, cw, -1.0);
+                cline(plan->c, line, dst, cw, -1.0);
                 if (scale != 1.0)
                     for (int64_t j = 0; j < n; j++)
                         dst[j] *= scale;

@@ -270,6 +270,8 @@ int main(void)
     test_blocked_c2c(&st, 77, 1, 5);
     test_blocked_c2c(&st, 8192, 1, 3);
     test_blocked_c2c(&st, 59, 2, 3);
+    /* longer than a block: one line at a time, gathered into the scratch */
+    test_blocked_c2c(&st, 8200, 1, 2);
     test_real_strided(&st, 16, 3, 21);
     test_real_strided(&st, 120, 2, 7);
     test_real_strided(&st, 8192, 1, 3);
