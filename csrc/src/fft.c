@@ -23,10 +23,6 @@
 #define FFT_MAX_DIRECT_PRIME 53
 #define FFT_MAX_FACTORS 64
 #define FFT_RADIX8_MIN ((int64_t)1 << 50) /* see cplan_make_direct */
-/* Lengths from FFT_SPLIT_MIN on are split in two (n = n1 n2, see
- * csplit), the sub-transforms done FFT_SPLIT_LINES lines at a time. */
-#define FFT_SPLIT_MIN ((int64_t)1 << 50)
-#define FFT_SPLIT_LINES 16
 
 static const double PS_TWO_PI = 6.283185307179586476925286766559;
 
@@ -40,20 +36,13 @@ typedef struct cplan {
     int64_t m;                   /* convolution length (0: direct)         */
     double *chirp;               /* n complex: exp(-i pi j^2 / n)          */
     double *bk;                  /* m complex: DFT of the conjugate chirp / m */
-    struct cplan *inner;         /* length-m plan                          */
-    /* split (four-step): n = n1 n2 (n1 == 0: not split) */
-    int64_t n1, n2;
-    struct cplan *p1, *p2;       /* direct plans of lengths n1 and n2      */
-    double *tw2;                 /* n complex: at j1 + n1 k2, w^(j1 k2),
-                                    w = exp(-2 pi i / n)                   */
+    struct cplan *inner;         /* length-m direct plan                   */
 } cplan;
 
 struct ps_fft_plan {
     int64_t n;
     int kind;            /* PS_FFT_COMPLEX or PS_FFT_REAL                   */
     cplan *c;            /* complex plan: length n, or n/2 for even real     */
-    cplan *cb;           /* direct plan of c's length for the blocked paths
-                            (c itself unless c is split; NULL: no blocks)    */
     double *rtw;         /* real, even n: n/2 + 1 twiddles exp(-2 pi i k/n)  */
     size_t work;         /* doubles of scratch the transforms need           */
     int64_t block;       /* lines per block in the strided (blocked) paths   */
@@ -72,9 +61,6 @@ static void cplan_free(cplan *p)
     free(p->chirp);
     free(p->bk);
     cplan_free(p->inner);
-    cplan_free(p->p1);
-    cplan_free(p->p2);
-    free(p->tw2);
     free(p);
 }
 
@@ -210,67 +196,14 @@ static int cplan_make_bluestein(cplan *p)
     return PS_OK;
 }
 
-static int cplan_new_direct(int64_t n, cplan **out)
-{
-    cplan *p = calloc(1, sizeof *p);
-    if (!p)
-        return PS_ENOMEM;
-    p->n = n;
-    int err = cplan_make_direct(p);
-    if (err) {
-        cplan_free(p);
-        return err;
-    }
-    *out = p;
-    return PS_OK;
-}
-
-/* n = n1 n2 with n1 the largest divisor <= sqrt(n); 0 when n1 < 8 (n
- * prime or nearly so: not worth splitting). */
-static int64_t split_factor(int64_t n)
-{
-    int64_t best = 1;
-    for (int64_t d = 2; d * d <= n; d++)
-        if (n % d == 0)
-            best = d;
-    return best >= 8 ? best : 0;
-}
-
-static int cplan_make_split(cplan *p, int64_t n1)
-{
-    int64_t n = p->n, n2 = n / n1;
-    p->n1 = n1;
-    p->n2 = n2;
-    int err = cplan_new_direct(n1, &p->p1);
-    if (!err)
-        err = cplan_new_direct(n2, &p->p2);
-    if (err)
-        return err;
-    p->tw2 = malloc(sizeof(double) * 2 * (size_t)n);
-    if (!p->tw2)
-        return PS_ENOMEM;
-    for (int64_t k2 = 0; k2 < n2; k2++)
-        for (int64_t j1 = 0; j1 < n1; j1++) {
-            double *w = p->tw2 + 2 * (j1 + n1 * k2);
-            unit_root(j1 * k2, n, &w[0], &w[1]);
-        }
-    return PS_OK;
-}
-
 static int cplan_make(int64_t n, cplan **out)
 {
     cplan *p = calloc(1, sizeof *p);
     if (!p)
         return PS_ENOMEM;
     p->n = n;
-    int64_t n1 = 0;
-    int err;
-    if (!largest_prime_factor_ok(n))
-        err = cplan_make_bluestein(p);
-    else if (n >= FFT_SPLIT_MIN && (n1 = split_factor(n)) > 0)
-        err = cplan_make_split(p, n1);
-    else
-        err = cplan_make_direct(p);
+    int err = largest_prime_factor_ok(n) ? cplan_make_direct(p)
+                                         : cplan_make_bluestein(p);
     if (err) {
         cplan_free(p);
         return err;
@@ -282,10 +215,6 @@ static int cplan_make(int64_t n, cplan **out)
 /* doubles of scratch cexec needs */
 static size_t cwork(const cplan *p)
 {
-    if (p->n1) {  /* the intermediate array, a block and its scratch */
-        int64_t big = p->n1 > p->n2 ? p->n1 : p->n2;
-        return 2 * (size_t)p->n + 4 * (size_t)(FFT_SPLIT_LINES * big);
-    }
     if (p->m == 0)
         return 2 * (size_t)p->n;
     return 2 * (size_t)p->m + cwork(p->inner);
@@ -554,51 +483,266 @@ static void cdirect(const cplan *p, int64_t B, const double *in, double *out,
         stage(p, nf - 1, spl, B, out, out, sg);
 }
 
-/* d = s, k complex values (a loop the compiler vectorises; memcpy of a
- * few hundred bytes is slower). */
-static inline void ccopy(double *restrict d, const double *restrict s, int64_t k)
+/* ------------------------------------------------- one line, in units
+ *
+ * A single line runs its middle stages on units of four doubles (re_q,
+ * re_q+1, im_q, im_q+1): after the first stage every sub-problem count sp
+ * is even and sub-problems q, q+1 share their twiddles, so the butterflies
+ * work on pairs of like parts, which the compiler turns into SSE2
+ * arithmetic with no shuffles (one complex value per register, as in
+ * bflyR, needs shuffles for every twiddle product).  The first stage (sp =
+ * 1, an even radix) packs outputs k, k+1 of each butterfly into a unit;
+ * the last one (m = 1) unpacks to (re, im) pairs.  Element e of a stage's
+ * array is in unit e / 2 (lane e % 2), so a stage is cdirect's layout with
+ * units for complex values and sp / 2 sub-problems.  qbflyR does the sp
+ * unit butterflies of one j: inputs at a + t as (t < R), outputs at bk
+ * (separate pointers: stores through one pointer at unknown offsets defeat
+ * the vectoriser). */
+typedef double *restrict outp;
+
+/* unit y = w c (TW) or c */
+static inline void qput(double *y, const double *c, double wr, double wi, int TW)
 {
-    for (int64_t i = 0; i < 2 * k; i++)
-        d[i] = s[i];
+    y[0] = TW ? wr * c[0] - wi * c[2] : c[0];
+    y[1] = TW ? wr * c[1] - wi * c[3] : c[1];
+    y[2] = TW ? wr * c[2] + wi * c[0] : c[2];
+    y[3] = TW ? wr * c[3] + wi * c[1] : c[3];
 }
 
-/* Four-step transform of the split plan p (n = n1 n2) from in to out (in
- * may equal out); work holds cwork(p) doubles.  With j = j1 + n1 j2 and
- * k = k2 + n2 k1:  X_k = sum_j1 W_n1^(j1 k1) w^(j1 k2) Y(j1, k2), where
- * Y(j1, .) is the n2-point DFT of the column x(j1 + n1 .).  Step 1: the
- * columns, a block of lines at a time (gathered, transformed in cache,
- * written to the intermediate array t at the same places).  Step 2: for a
- * block of k2, the rows t(. + n1 k2) times the twiddles w^(j1 k2),
- * transposed, n1-point DFTs, written to out(k2 + n2 .). */
-static void csplit(const cplan *p, const double *in, double *out,
-                   double *work, double sg)
+static inline void qbfly2(int64_t sp, const double *restrict a, int64_t as,
+                          outp b0, outp b1, const double *w, double sg, int TW)
 {
-    const int64_t n1 = p->n1, n2 = p->n2, big = n1 > n2 ? n1 : n2;
-    double *t = work, *a = work + 2 * p->n, *tmp = a + 2 * FFT_SPLIT_LINES * big;
-    for (int64_t c0 = 0; c0 < n1; c0 += FFT_SPLIT_LINES) {
-        int64_t nb = n1 - c0 < FFT_SPLIT_LINES ? n1 - c0 : FFT_SPLIT_LINES;
-        for (int64_t j2 = 0; j2 < n2; j2++)
-            ccopy(a + 2 * nb * j2, in + 2 * (c0 + n1 * j2), nb);
-        cdirect(p->p2, nb, a, a, tmp, sg);
-        for (int64_t k2 = 0; k2 < n2; k2++)
-            ccopy(t + 2 * (c0 + n1 * k2), a + 2 * nb * k2, nb);
-    }
-    for (int64_t r0 = 0; r0 < n2; r0 += FFT_SPLIT_LINES) {
-        int64_t nb = n2 - r0 < FFT_SPLIT_LINES ? n2 - r0 : FFT_SPLIT_LINES;
-        for (int64_t b = 0; b < nb; b++) {
-            const double *row = t + 2 * n1 * (r0 + b);
-            const double *w = p->tw2 + 2 * n1 * (r0 + b);
-            double *d = a + 2 * b;
-            for (int64_t j1 = 0; j1 < n1; j1++) {
-                double wr = w[2 * j1], wi = sg * w[2 * j1 + 1];
-                double xr = row[2 * j1], xi = row[2 * j1 + 1];
-                d[2 * nb * j1] = wr * xr - wi * xi;
-                d[2 * nb * j1 + 1] = wr * xi + wi * xr;
-            }
+    double wr = TW ? w[0] : 1.0, wi = TW ? sg * w[1] : 0.0;
+    for (int64_t q = 0; q < 4 * sp; q += 4) {
+        const double *x0 = a + q, *x1 = x0 + as;
+        double c0[4], c1[4];
+        for (int l = 0; l < 4; l++) {
+            c0[l] = x0[l] + x1[l];
+            c1[l] = x0[l] - x1[l];
         }
-        cdirect(p->p1, nb, a, a, tmp, sg);
-        for (int64_t k1 = 0; k1 < n1; k1++)
-            ccopy(out + 2 * (r0 + n2 * k1), a + 2 * nb * k1, nb);
+        qput(b0 + q, c0, 1.0, 0.0, 0);
+        qput(b1 + q, c1, wr, wi, TW);
+    }
+}
+
+static inline void qbfly3(int64_t sp, const double *restrict a, int64_t as,
+                          outp b0, outp b1, outp b2, const double *w, double sg,
+                          int TW)
+{
+    const double s3 = -0.86602540378443864676372317075294 * sg;
+    double w1r = TW ? w[0] : 1.0, w1i = TW ? sg * w[1] : 0.0;
+    double w2r = TW ? w[2] : 1.0, w2i = TW ? sg * w[3] : 0.0;
+    for (int64_t q = 0; q < 4 * sp; q += 4) {
+        const double *x0 = a + q, *x1 = x0 + as, *x2 = x0 + 2 * as;
+        double c0[4], c1[4], c2[4];
+        for (int l = 0; l < 2; l++) {
+            double r0 = x0[l], i0 = x0[2 + l], r1 = x1[l], i1 = x1[2 + l];
+            double r2 = x2[l], i2 = x2[2 + l];
+            double sr = r1 + r2, si = i1 + i2;
+            double mr = r0 - 0.5 * sr, mi = i0 - 0.5 * si;
+            double dr = s3 * (r1 - r2), di = s3 * (i1 - i2);
+            /* c1 = m + i s3 (a1 - a2), s3 = -sqrt(3)/2 forward */
+            c0[l] = r0 + sr; c0[2 + l] = i0 + si;
+            c1[l] = mr - di; c1[2 + l] = mi + dr;
+            c2[l] = mr + di; c2[2 + l] = mi - dr;
+        }
+        qput(b0 + q, c0, 1.0, 0.0, 0);
+        qput(b1 + q, c1, w1r, w1i, TW);
+        qput(b2 + q, c2, w2r, w2i, TW);
+    }
+}
+
+static inline void qbfly4(int64_t sp, const double *restrict a, int64_t as,
+                          outp b0, outp b1, outp b2, outp b3, const double *w,
+                          double sg, int TW)
+{
+    double w1r = TW ? w[0] : 1.0, w1i = TW ? sg * w[1] : 0.0;
+    double w2r = TW ? w[2] : 1.0, w2i = TW ? sg * w[3] : 0.0;
+    double w3r = TW ? w[4] : 1.0, w3i = TW ? sg * w[5] : 0.0;
+    for (int64_t q = 0; q < 4 * sp; q += 4) {
+        const double *x0 = a + q, *x1 = x0 + as, *x2 = x0 + 2 * as, *x3 = x0 + 3 * as;
+        double c0[4], c1[4], c2[4], c3[4];
+        for (int l = 0; l < 2; l++) {
+            double r0 = x0[l], i0 = x0[2 + l], r1 = x1[l], i1 = x1[2 + l];
+            double r2 = x2[l], i2 = x2[2 + l], r3 = x3[l], i3 = x3[2 + l];
+            double sr02 = r0 + r2, si02 = i0 + i2, dr02 = r0 - r2, di02 = i0 - i2;
+            double sr13 = r1 + r3, si13 = i1 + i3, dr13 = r1 - r3, di13 = i1 - i3;
+            /* forward: c1 = d02 - i d13, c3 = d02 + i d13 (sg = 1) */
+            c0[l] = sr02 + sr13; c0[2 + l] = si02 + si13;
+            c1[l] = dr02 + sg * di13; c1[2 + l] = di02 - sg * dr13;
+            c2[l] = sr02 - sr13; c2[2 + l] = si02 - si13;
+            c3[l] = dr02 - sg * di13; c3[2 + l] = di02 + sg * dr13;
+        }
+        qput(b0 + q, c0, 1.0, 0.0, 0);
+        qput(b1 + q, c1, w1r, w1i, TW);
+        qput(b2 + q, c2, w2r, w2i, TW);
+        qput(b3 + q, c3, w3r, w3i, TW);
+    }
+}
+
+static inline void qbfly5(int64_t sp, const double *restrict a, int64_t as,
+                          outp b0, outp b1, outp b2, outp b3, outp b4,
+                          const double *w, double sg, int TW)
+{
+    const double c1 = 0.30901699437494742410229341718282,   /* cos 2pi/5 */
+                 c2 = -0.80901699437494742410229341718282,  /* cos 4pi/5 */
+                 s1 = -0.95105651629515357211643933337938 * sg,  /* -sin 2pi/5 */
+                 s2 = -0.58778525229247312916870595463907 * sg;  /* -sin 4pi/5 */
+    double w1r = TW ? w[0] : 1.0, w1i = TW ? sg * w[1] : 0.0;
+    double w2r = TW ? w[2] : 1.0, w2i = TW ? sg * w[3] : 0.0;
+    double w3r = TW ? w[4] : 1.0, w3i = TW ? sg * w[5] : 0.0;
+    double w4r = TW ? w[6] : 1.0, w4i = TW ? sg * w[7] : 0.0;
+    for (int64_t q = 0; q < 4 * sp; q += 4) {
+        const double *x0 = a + q, *x1 = x0 + as, *x2 = x0 + 2 * as,
+                     *x3 = x0 + 3 * as, *x4 = x0 + 4 * as;
+        double y0[4], y1[4], y2[4], y3[4], y4[4];
+        for (int l = 0; l < 2; l++) {
+            double r0 = x0[l], i0 = x0[2 + l], r1 = x1[l], i1 = x1[2 + l];
+            double r2 = x2[l], i2 = x2[2 + l], r3 = x3[l], i3 = x3[2 + l];
+            double r4 = x4[l], i4 = x4[2 + l];
+            double p1r = r1 + r4, p1i = i1 + i4, m1r = r1 - r4, m1i = i1 - i4;
+            double p2r = r2 + r3, p2i = i2 + i3, m2r = r2 - r3, m2i = i2 - i3;
+            double ar = r0 + c1 * p1r + c2 * p2r, ai = i0 + c1 * p1i + c2 * p2i;
+            double br = r0 + c2 * p1r + c1 * p2r, bi = i0 + c2 * p1i + c1 * p2i;
+            /* sin terms times i: i*(s m) = (-s m_i, s m_r) */
+            double er = -(s1 * m1i + s2 * m2i), ei = s1 * m1r + s2 * m2r;
+            double fr = -(s2 * m1i - s1 * m2i), fi = s2 * m1r - s1 * m2r;
+            y0[l] = r0 + p1r + p2r; y0[2 + l] = i0 + p1i + p2i;
+            y1[l] = ar + er; y1[2 + l] = ai + ei;
+            y2[l] = br + fr; y2[2 + l] = bi + fi;
+            y3[l] = br - fr; y3[2 + l] = bi - fi;
+            y4[l] = ar - er; y4[2 + l] = ai - ei;
+        }
+        qput(b0 + q, y0, 1.0, 0.0, 0);
+        qput(b1 + q, y1, w1r, w1i, TW);
+        qput(b2 + q, y2, w2r, w2i, TW);
+        qput(b3 + q, y3, w3r, w3i, TW);
+        qput(b4 + q, y4, w4r, w4i, TW);
+    }
+}
+
+#define FFT_OUT2(y, bs) y, y + (bs)
+#define FFT_OUT3(y, bs) FFT_OUT2(y, bs), y + 2 * (bs)
+#define FFT_OUT4(y, bs) FFT_OUT3(y, bs), y + 3 * (bs)
+#define FFT_OUT5(y, bs) FFT_OUT4(y, bs), y + 4 * (bs)
+
+/* A Stockham stage of radix R on units (as pass##R). */
+#define FFT_QPASS(R, D, SG)                                                    \
+    static void qpass##R##D(int64_t sp, int64_t m, const double *restrict x,  \
+                            double *restrict y, const double *restrict tw)    \
+    {                                                                          \
+        const int64_t as = 4 * sp * m, bs = 4 * sp;                            \
+        qbfly##R(sp, x, as, FFT_OUT##R(y, bs), tw, SG, 0);                     \
+        for (int64_t j = 1; j < m; j++)                                        \
+            qbfly##R(sp, x + bs * j, as, FFT_OUT##R(y + bs * R * j, bs),       \
+                     tw + 2 * (R - 1) * j, SG, 1);                             \
+    }
+#define FFT_QPASSES(R) FFT_QPASS(R, _f, 1.0) FFT_QPASS(R, _b, -1.0)
+FFT_QPASSES(2)
+FFT_QPASSES(3)
+FFT_QPASSES(4)
+FFT_QPASSES(5)
+
+/* First stage (sp = 1, radix R even) from (re, im) pairs to units, and
+ * last stage (m = 1) from units to pairs; the last may run in place. */
+#define FFT_UFIRST(R, D, SG)                                                   \
+    static void ufirst##R##D(int64_t m, const double *restrict x,             \
+                             double *restrict y, const double *restrict tw)   \
+    {                                                                          \
+        for (int64_t j = 0; j < m; j++) {                                      \
+            double c[2 * R];                                                   \
+            bfly##R(x + 2 * j, 2 * m, c, 2, tw + 2 * (R - 1) * j, SG, 1);      \
+            double *b = y + 2 * R * j;                                         \
+            for (int k = 0; k < R; k += 2) {                                   \
+                b[2 * k] = c[2 * k];                                           \
+                b[2 * k + 1] = c[2 * k + 2];                                   \
+                b[2 * k + 2] = c[2 * k + 1];                                   \
+                b[2 * k + 3] = c[2 * k + 3];                                   \
+            }                                                                  \
+        }                                                                      \
+    }
+#define FFT_ULAST(R, D, SG)                                                    \
+    static void ulast##R##D(int64_t spu, const double *x, double *y)           \
+    {                                                                          \
+        for (int64_t q = 0; q < 4 * spu; q += 4) {                             \
+            double u[4 * R], v[4 * R];                                         \
+            for (int t = 0; t < R; t++)                                        \
+                for (int l = 0; l < 4; l++)                                    \
+                    u[4 * t + l] = x[q + 4 * spu * t + l];                     \
+            qbfly##R(1, u, 4, FFT_OUT##R(v, 4), NULL, SG, 0);                  \
+            for (int k = 0; k < R; k++) {                                      \
+                double *b = y + q + 4 * spu * k;                               \
+                b[0] = v[4 * k];                                               \
+                b[1] = v[4 * k + 2];                                           \
+                b[2] = v[4 * k + 1];                                           \
+                b[3] = v[4 * k + 3];                                           \
+            }                                                                  \
+        }                                                                      \
+    }
+FFT_UFIRST(2, _f, 1.0)
+FFT_UFIRST(2, _b, -1.0)
+FFT_UFIRST(4, _f, 1.0)
+FFT_UFIRST(4, _b, -1.0)
+FFT_ULAST(2, _f, 1.0)
+FFT_ULAST(2, _b, -1.0)
+FFT_ULAST(3, _f, 1.0)
+FFT_ULAST(3, _b, -1.0)
+FFT_ULAST(4, _f, 1.0)
+FFT_ULAST(4, _b, -1.0)
+FFT_ULAST(5, _f, 1.0)
+FFT_ULAST(5, _b, -1.0)
+
+/* Whether cunits can do the direct plan p: two stages or more, the first
+ * of radix 2 or 4, all of radix 2 .. 5. */
+static int units_ok(const cplan *p)
+{
+    if (p->nfact < 2 || (p->fact[0] != 2 && p->fact[0] != 4))
+        return 0;
+    for (int s = 1; s < p->nfact; s++)
+        if (p->fact[s] > 5)
+            return 0;
+    return 1;
+}
+
+/* One line of the direct plan p (units_ok) from in to out, in units; tmp
+ * is scratch of 2 n doubles.  in may equal out. */
+static void cunits(const cplan *p, const double *in, double *out, double *tmp,
+                   double sg)
+{
+    const int nf = p->nfact, first = p->fact[0], last = p->fact[nf - 1];
+    const int64_t n = p->n;
+    /* stage s writes out when nf - 1 - s is even, else tmp; with in == out
+     * the first stage may not write out, and then the last runs in place */
+    int inplace = (in == out && (nf - 1) % 2 == 0);
+    double *dst = ((nf - 1 - inplace) % 2 == 0) ? out : tmp;
+    int64_t m = n / first;
+    if (first == 4)
+        (sg > 0 ? ufirst4_f : ufirst4_b)(m, in, dst, p->tw[0]);
+    else
+        (sg > 0 ? ufirst2_f : ufirst2_b)(m, in, dst, p->tw[0]);
+    int64_t spl = first;
+    const double *src = dst;
+    for (int s = 1; s < nf - 1; s++) {
+        const int rad = p->fact[s];
+        const int64_t sp = spl / 2;
+        const double *tw = p->tw[s];
+        m = n / (spl * rad);
+        dst = (dst == out) ? tmp : out;
+        switch (rad) {
+        case 2: (sg > 0 ? qpass2_f : qpass2_b)(sp, m, src, dst, tw); break;
+        case 3: (sg > 0 ? qpass3_f : qpass3_b)(sp, m, src, dst, tw); break;
+        case 4: (sg > 0 ? qpass4_f : qpass4_b)(sp, m, src, dst, tw); break;
+        default: (sg > 0 ? qpass5_f : qpass5_b)(sp, m, src, dst, tw); break;
+        }
+        spl *= rad;
+        src = dst;
+    }
+    const int64_t spu = spl / 2;
+    switch (last) {
+    case 2: (sg > 0 ? ulast2_f : ulast2_b)(spu, src, out); break;
+    case 3: (sg > 0 ? ulast3_f : ulast3_b)(spu, src, out); break;
+    case 4: (sg > 0 ? ulast4_f : ulast4_b)(spu, src, out); break;
+    default: (sg > 0 ? ulast5_f : ulast5_b)(spu, src, out); break;
     }
 }
 
@@ -607,8 +751,8 @@ static void csplit(const cplan *p, const double *in, double *out,
 static void cline(const cplan *p, const double *in, double *out, double *tmp,
                   double sg)
 {
-    if (p->n1)
-        csplit(p, in, out, tmp, sg);
+    if (units_ok(p))
+        cunits(p, in, out, tmp, sg);
     else
         cdirect(p, 1, in, out, tmp, sg);
 }
@@ -699,15 +843,8 @@ int ps_fft_plan_create(int64_t n, int kind, ps_fft_plan **plan)
     /* line buffer (2 n doubles, or 2 (n/2+1) for even real) + transform */
     p->work = 2 * (size_t)n + 2 + cwork(p->c);
     p->block = 1;
-    if (p->c->m == 0 && block_lines(cn) > 1) {
-        /* blocked paths: two buffers of block * cn complex values, with a
-         * direct plan */
-        if (p->c->n1 == 0)
-            p->cb = p->c;
-        else if ((err = cplan_new_direct(cn, &p->cb)) != PS_OK) {
-            ps_fft_plan_destroy(p);
-            return err;
-        }
+    if (p->c->m == 0) {
+        /* blocked paths: two buffers of block * cn complex values */
         p->block = block_lines(cn);
         size_t bw = 4 * (size_t)(p->block * cn);
         if (bw > p->work)
@@ -721,8 +858,6 @@ void ps_fft_plan_destroy(ps_fft_plan *plan)
 {
     if (!plan)
         return;
-    if (plan->cb != plan->c)
-        cplan_free(plan->cb);
     cplan_free(plan->c);
     free(plan->rtw);
     free(plan);
@@ -786,7 +921,7 @@ static void c2c_blocked(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                     A[2 * (b + nb * j) + 1] = s[1];
                 }
         }
-        cdirect(plan->cb, nb, A, A, T, sg);
+        cdirect(plan->c, nb, A, A, T, sg);
         if (even && s_inner == 1) {
             for (int64_t j = 0; j < n; j++) {
                 double *d = base + 2 * j * s_axis;
@@ -1051,7 +1186,7 @@ int ps_fft_r2c(const ps_fft_plan *plan, int64_t outer, int64_t inner,
                         A[2 * (b + nb * j) + 1] = s[is_axis];
                     }
             }
-            cdirect(plan->cb, nb, A, A, T, 1.0);
+            cdirect(plan->c, nb, A, A, T, 1.0);
             line_offsets(l0, nb, inner, os_outer, os_inner, off);
             for (int64_t b = 0; b < nb; b++)
                 r2c_post(h, A + 2 * b, nb, out + 2 * off[b], os_axis, plan->rtw,
@@ -1117,7 +1252,7 @@ int ps_fft_c2r(const ps_fft_plan *plan, int64_t outer, int64_t inner,
             line_offsets(l0, nb, inner, is_outer, is_inner, off);
             for (int64_t b = 0; b < nb; b++)
                 c2r_pre(h, in + 2 * off[b], is_axis, A + 2 * b, nb, plan->rtw);
-            cdirect(plan->cb, nb, A, A, T, -1.0);
+            cdirect(plan->c, nb, A, A, T, -1.0);
             int even = line_offsets(l0, nb, inner, os_outer, os_inner, off);
             if (even && os_inner == 1) {
                 double *d = out + off[0];
