@@ -1,9 +1,10 @@
 /* fft.c -- exact discrete Fourier transforms of any length.
  *
  * Lengths whose prime factors are all <= FFT_MAX_DIRECT_PRIME run a
- * self-sorting (Stockham) mixed-radix Cooley-Tukey transform with radix-8
- * (long transforms), 4, 2, 3, 5 butterflies and a generic odd-radix butterfly; all twiddles are
- * computed once in the plan.  Other lengths use Bluestein's chirp-z
+ * self-sorting (Stockham) mixed-radix Cooley-Tukey transform with radix-4,
+ * 2, 3, 5 butterflies and a generic odd-radix butterfly; all twiddles are
+ * computed once in the plan.  A single line runs its middle stages on
+ * pairs of complex values (cunits).  Other lengths use Bluestein's chirp-z
  * algorithm: the length-n DFT becomes a circular convolution of length
  * m >= 2n - 1, m 5-smooth, done with an inner mixed-radix plan.  Nothing is
  * zero-padded in a way that changes the period: the result is the exact
@@ -22,7 +23,6 @@
 
 #define FFT_MAX_DIRECT_PRIME 53
 #define FFT_MAX_FACTORS 64
-#define FFT_RADIX8_MIN ((int64_t)1 << 50) /* see cplan_make_direct */
 
 static const double PS_TWO_PI = 6.283185307179586476925286766559;
 
@@ -110,10 +110,8 @@ static int cplan_make_direct(cplan *p)
 {
     int64_t n = p->n, r = n;
     p->nfact = 0;
-    /* radix 8 saves passes over memory on long transforms; on short ones
-     * (in cache) radix 4 needs fewer instructions */
-    if (n >= FFT_RADIX8_MIN)
-        while (r % 8 == 0) { p->fact[p->nfact++] = 8; r /= 8; }
+    /* radix 4 first: radix 8 (its 16 power-of-two strides thrash L1, and
+     * its 16 values do not fit in SSE2 registers) was slower everywhere */
     while (r % 4 == 0) { p->fact[p->nfact++] = 4; r /= 4; }
     if (r % 2 == 0) { p->fact[p->nfact++] = 2; r /= 2; }
     for (int64_t q = 3; q * q <= r; q += 2)
@@ -134,7 +132,7 @@ static int cplan_make_direct(cplan *p)
                 double *w = p->tw[s] + 2 * (j * (rad - 1) + (k - 1));
                 unit_root(j * k, ncur, &w[0], &w[1]);
             }
-        if (rad != 2 && rad != 3 && rad != 4 && rad != 5 && rad != 8) {
+        if (rad != 2 && rad != 3 && rad != 4 && rad != 5) {
             p->roots[s] = malloc(sizeof(double) * 2 * (size_t)rad);
             if (!p->roots[s])
                 return PS_ENOMEM;
@@ -146,23 +144,38 @@ static int cplan_make_direct(cplan *p)
     return PS_OK;
 }
 
-static int64_t next_smooth(int64_t n)
+/* The 5-smooth convolution length m >= n that is quickest to transform:
+ * the least m (sum of its passes' costs), a radix-4 pass costing 1, a
+ * radix-2 one 0.8, radix 3 1 and radix 5 1.6 (measured per element;
+ * radix 5 vectorises worst).  The next power of two bounds the search. */
+static int64_t bluestein_length(int64_t n)
 {
-    for (int64_t m = n;; m++) {
+    int64_t best = 0;
+    double best_cost = 0.0;
+    for (int64_t m = n; best == 0 || m <= 2 * best; m++) {
         int64_t r = m;
-        while (r % 2 == 0) r /= 2;
-        while (r % 3 == 0) r /= 3;
-        while (r % 5 == 0) r /= 5;
-        if (r == 1)
-            return m;
+        int e[3] = {0, 0, 0};
+        while (r % 2 == 0) { r /= 2; e[0]++; }
+        while (r % 3 == 0) { r /= 3; e[1]++; }
+        while (r % 5 == 0) { r /= 5; e[2]++; }
+        if (r != 1)
+            continue;
+        double cost = (double)m * (e[0] / 2 + 0.8 * (e[0] % 2) + e[1] + 1.6 * e[2]);
+        if (best == 0 || cost < best_cost) {
+            best = m;
+            best_cost = cost;
+        }
+        if ((m & (m - 1)) == 0)
+            break; /* a power of two: no larger m is cheaper */
     }
+    return best;
 }
 
 static void cexec(const cplan *p, double *x, double *work, int sign);
 
 static int cplan_make_bluestein(cplan *p)
 {
-    int64_t n = p->n, m = next_smooth(2 * n - 1);
+    int64_t n = p->n, m = bluestein_length(2 * n - 1);
     p->m = m;
     int err = cplan_make(m, &p->inner);
     if (err)
@@ -307,48 +320,6 @@ static inline void bfly5(const double *a, int64_t as, double *b, int64_t bs,
     put(b + 4 * bs, ar - er, ai - ei, w + 6, sg, TW);
 }
 
-static inline void bfly8(const double *a, int64_t as, double *b, int64_t bs,
-                         const double *w, double sg, int TW)
-{
-    const double h = 0.70710678118654752440084436210485;
-    double ar[8], ai[8];
-    for (int t = 0; t < 8; t++) {
-        ar[t] = a[t * as];
-        ai[t] = a[t * as + 1];
-    }
-    /* 4-point DFTs of the even (0 2 4 6) and odd (1 3 5 7) inputs;
-     * mi(z) = -i sg z = (sg zi, -sg zr) */
-    double s04r = ar[0] + ar[4], s04i = ai[0] + ai[4];
-    double d04r = ar[0] - ar[4], d04i = ai[0] - ai[4];
-    double s26r = ar[2] + ar[6], s26i = ai[2] + ai[6];
-    double d26r = ar[2] - ar[6], d26i = ai[2] - ai[6];
-    double e0r = s04r + s26r, e0i = s04i + s26i;
-    double e2r = s04r - s26r, e2i = s04i - s26i;
-    double e1r = d04r + sg * d26i, e1i = d04i - sg * d26r;
-    double e3r = d04r - sg * d26i, e3i = d04i + sg * d26r;
-    double s15r = ar[1] + ar[5], s15i = ai[1] + ai[5];
-    double d15r = ar[1] - ar[5], d15i = ai[1] - ai[5];
-    double s37r = ar[3] + ar[7], s37i = ai[3] + ai[7];
-    double d37r = ar[3] - ar[7], d37i = ai[3] - ai[7];
-    double o0r = s15r + s37r, o0i = s15i + s37i;
-    double o2r = s15r - s37r, o2i = s15i - s37i;
-    double o1r = d15r + sg * d37i, o1i = d15i - sg * d37r;
-    double o3r = d15r - sg * d37i, o3i = d15i + sg * d37r;
-    /* W8 o1 = h (o1 + mi(o1)), W8^2 o2 = mi(o2), W8^3 o3 = h (mi(o3) - o3) */
-    double t1r = h * (o1r + sg * o1i), t1i = h * (o1i - sg * o1r);
-    double t2r = sg * o2i, t2i = -sg * o2r;
-    double t3r = h * (sg * o3i - o3r), t3i = h * (-sg * o3r - o3i);
-    b[0] = e0r + o0r;
-    b[1] = e0i + o0i;
-    put(b + bs, e1r + t1r, e1i + t1i, w, sg, TW);
-    put(b + 2 * bs, e2r + t2r, e2i + t2i, w + 2, sg, TW);
-    put(b + 3 * bs, e3r + t3r, e3i + t3i, w + 4, sg, TW);
-    put(b + 4 * bs, e0r - o0r, e0i - o0i, w + 6, sg, TW);
-    put(b + 5 * bs, e1r - t1r, e1i - t1i, w + 8, sg, TW);
-    put(b + 6 * bs, e2r - t2r, e2i - t2i, w + 10, sg, TW);
-    put(b + 7 * bs, e3r - t3r, e3i - t3i, w + 12, sg, TW);
-}
-
 /* One Stockham stage of radix R: x holds sp interleaved sub-problems of
  * length R * m (element j of sub-problem q at q + sp * j); writes y, which
  * must not overlap x.  lastR is the stage with m == 1 (no twiddles), which
@@ -382,7 +353,6 @@ FFT_PASSES(2)
 FFT_PASSES(3)
 FFT_PASSES(4)
 FFT_PASSES(5)
-FFT_PASSES(8)
 
 static void passg(int rad, int64_t sp, int64_t m, const double *x, double *y,
                   const double *tw, const double *roots, double sg)
@@ -419,7 +389,7 @@ static void passg(int rad, int64_t sp, int64_t m, const double *x, double *y,
 
 /* One Stockham stage s of the direct plan p over B interleaved lines:
  * spl = product of the earlier radices, so sp = spl * B sub-problems.
- * src == dst only for the last stage (m == 1) of the radices 2..5 and 8. */
+ * src == dst only for the last stage (m == 1) of the radices 2..5. */
 static void stage(const cplan *p, int s, int64_t spl, int64_t B,
                   const double *src, double *dst, double sg)
 {
@@ -432,7 +402,6 @@ static void stage(const cplan *p, int s, int64_t spl, int64_t B,
         case 3: (sg > 0 ? last3_f : last3_b)(sp, src, dst); return;
         case 4: (sg > 0 ? last4_f : last4_b)(sp, src, dst); return;
         case 5: (sg > 0 ? last5_f : last5_b)(sp, src, dst); return;
-        case 8: (sg > 0 ? last8_f : last8_b)(sp, src, dst); return;
         default: break;
         }
     }
@@ -441,7 +410,6 @@ static void stage(const cplan *p, int s, int64_t spl, int64_t B,
     case 3: (sg > 0 ? pass3_f : pass3_b)(sp, m, src, dst, tw); break;
     case 4: (sg > 0 ? pass4_f : pass4_b)(sp, m, src, dst, tw); break;
     case 5: (sg > 0 ? pass5_f : pass5_b)(sp, m, src, dst, tw); break;
-    case 8: (sg > 0 ? pass8_f : pass8_b)(sp, m, src, dst, tw); break;
     default: passg(rad, sp, m, src, dst, tw, p->roots[s], sg); break;
     }
 }
@@ -462,7 +430,7 @@ static void cdirect(const cplan *p, int64_t B, const double *in, double *out,
     }
     if (in == out && nf % 2) {
         int r = p->fact[nf - 1];
-        if (r <= 5 || r == 8) {         /* last stage (m == 1) in place */
+        if (r <= 5) {                   /* last stage (m == 1) in place */
             last_inplace = 1;
             npp = nf - 1;
         } else {

@@ -257,14 +257,14 @@ int main(void)
                                       1000, 1024, 2 * 127, 3 * 101, 4099};
     for (size_t i = 0; i < sizeof lengths / sizeof lengths[0]; i++)
         test_length(&st, lengths[i]);
-    /* radix-8 lengths (n >= 8192): 8^4 2, 8^4 3, 8^3 4 5 */
+    /* long lengths: 4^6 2, 4^6 3, 4^5 2 5 */
     static const int64_t long_lengths[] = {8192, 12288, 10240};
     for (size_t i = 0; i < sizeof long_lengths / sizeof long_lengths[0]; i++)
         test_length(&st, long_lengths[i]);
     test_strided(&st, 12);
     test_strided(&st, 61);
-    /* blocked strided paths: direct lengths (incl. radix 8 and generic
-     * radices), a Bluestein length (per-line fallback), partial blocks */
+    /* blocked strided paths: direct lengths (incl. generic radices), a
+     * Bluestein length (per-line fallback), partial blocks */
     test_blocked_c2c(&st, 16, 3, 21);
     test_blocked_c2c(&st, 60, 2, 7);
     test_blocked_c2c(&st, 77, 1, 5);
