@@ -268,7 +268,8 @@ static int FN(filter_chebyshev)(const ps_operator *K, int64_t d,
                                 int64_t chunk)
 {
     const int64_t nd = K->n * d;
-    REAL *t0 = work, *t1 = work + nd;
+    /* degree 0 needs no work (it may be NULL: no offset is added then) */
+    REAL *t0 = work, *t1 = degree > 0 ? work + nd : NULL;
     const int T = ps_internal_parallel_threads(K->n); /* once per call */
     if (degree == 0) {
         PS_PARALLEL_FOR(T)

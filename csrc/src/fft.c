@@ -242,11 +242,11 @@ static size_t cwork(const cplan *p)
  * written, so a == b is allowed.  The arithmetic is written on (re, im)
  * pairs so that gcc's SLP vectoriser keeps one complex value per SSE2
  * register. */
-static inline void put(double *b, double cr, double ci, const double *w,
+static inline void put(double *b, double cr, double ci, const double *w, int k,
                        double sg, int TW)
 {
-    if (TW) {
-        double wr = w[0], wi = sg * w[1];
+    if (TW) { /* w is NULL when not TW: no offset is formed from it then */
+        double wr = w[2 * k], wi = sg * w[2 * k + 1];
         b[0] = wr * cr - wi * ci;
         b[1] = wr * ci + wi * cr;
     } else {
@@ -261,7 +261,7 @@ static inline void bfly2(const double *a, int64_t as, double *b, int64_t bs,
     double r0 = a[0], i0 = a[1], r1 = a[as], i1 = a[as + 1];
     b[0] = r0 + r1;
     b[1] = i0 + i1;
-    put(b + bs, r0 - r1, i0 - i1, w, sg, TW);
+    put(b + bs, r0 - r1, i0 - i1, w, 0, sg, TW);
 }
 
 static inline void bfly4(const double *a, int64_t as, double *b, int64_t bs,
@@ -274,9 +274,9 @@ static inline void bfly4(const double *a, int64_t as, double *b, int64_t bs,
     /* forward: c1 = d02 - i d13, c3 = d02 + i d13 (sg = 1) */
     b[0] = sr02 + sr13;
     b[1] = si02 + si13;
-    put(b + bs, dr02 + sg * di13, di02 - sg * dr13, w, sg, TW);
-    put(b + 2 * bs, sr02 - sr13, si02 - si13, w + 2, sg, TW);
-    put(b + 3 * bs, dr02 - sg * di13, di02 + sg * dr13, w + 4, sg, TW);
+    put(b + bs, dr02 + sg * di13, di02 - sg * dr13, w, 0, sg, TW);
+    put(b + 2 * bs, sr02 - sr13, si02 - si13, w, 1, sg, TW);
+    put(b + 3 * bs, dr02 - sg * di13, di02 + sg * dr13, w, 2, sg, TW);
 }
 
 static inline void bfly3(const double *a, int64_t as, double *b, int64_t bs,
@@ -291,8 +291,8 @@ static inline void bfly3(const double *a, int64_t as, double *b, int64_t bs,
     /* c1 = m + i s3 (a1 - a2), s3 = -sqrt(3)/2 forward */
     b[0] = r0 + sr;
     b[1] = i0 + si;
-    put(b + bs, mr - di, mi + dr, w, sg, TW);
-    put(b + 2 * bs, mr + di, mi - dr, w + 2, sg, TW);
+    put(b + bs, mr - di, mi + dr, w, 0, sg, TW);
+    put(b + 2 * bs, mr + di, mi - dr, w, 1, sg, TW);
 }
 
 static inline void bfly5(const double *a, int64_t as, double *b, int64_t bs,
@@ -314,10 +314,10 @@ static inline void bfly5(const double *a, int64_t as, double *b, int64_t bs,
     double fr = -(s2 * m1i - s1 * m2i), fi = s2 * m1r - s1 * m2r;
     b[0] = r0 + p1r + p2r;
     b[1] = i0 + p1i + p2i;
-    put(b + bs, ar + er, ai + ei, w, sg, TW);
-    put(b + 2 * bs, br + fr, bi + fi, w + 2, sg, TW);
-    put(b + 3 * bs, br - fr, bi - fi, w + 4, sg, TW);
-    put(b + 4 * bs, ar - er, ai - ei, w + 6, sg, TW);
+    put(b + bs, ar + er, ai + ei, w, 0, sg, TW);
+    put(b + 2 * bs, br + fr, bi + fi, w, 1, sg, TW);
+    put(b + 3 * bs, br - fr, bi - fi, w, 2, sg, TW);
+    put(b + 4 * bs, ar - er, ai - ei, w, 3, sg, TW);
 }
 
 /* One Stockham stage of radix R: x holds sp interleaved sub-problems of

@@ -102,10 +102,26 @@ static int split_work(int64_t n, int64_t entries, void *work, size_t work_size,
     if (work == NULL && scratch_bytes(n, 1) > 0)
         return PS_ENULL;
     w->threads = t;
+    w->cursor = w->length = NULL;
+    w->count = NULL;
+    if (work == NULL)
+        return PS_OK; /* n == 0: no scratch (no offset may be added to NULL) */
     w->cursor = (int64_t *)work;
     w->length = w->cursor + (size_t)t * (size_t)n;
     w->count = (int32_t *)(void *)(w->length + n);
     return PS_OK;
+}
+
+/* Thread t's block of n values in a threads x n scratch array; base (NULL
+ * when n == 0: no offset may be added to NULL) for empty blocks. */
+static int64_t *block64(int64_t *base, int t, int64_t n)
+{
+    return n > 0 ? base + (size_t)t * (size_t)n : base;
+}
+
+static int32_t *block32(int32_t *base, int t, int64_t n)
+{
+    return n > 0 ? base + (size_t)t * (size_t)n : base;
 }
 
 /* Faces as the builder reads them: fstart NULL means every face has arity
@@ -608,7 +624,7 @@ static int build(int64_t n, const face_view *v, int64_t entries, const weight_ru
     for (int t = 0; t < T; t++) {
         int64_t f0, f1;
         chunk(nf, t, T, &f0, &f1);
-        int64_t *cur = w.cursor + (size_t)t * (size_t)n;
+        int64_t *cur = block64(w.cursor, t, n);
         if (n > 0)
             memset(cur, 0, (size_t)n * sizeof(int64_t));
         const int64_t b = count_faces(v, n, f0, f1, cur, weights);
@@ -646,7 +662,7 @@ static int build(int64_t n, const face_view *v, int64_t entries, const weight_ru
     for (int t = 0; t < T; t++) {
         int64_t f0, f1;
         chunk(nf, t, T, &f0, &f1);
-        scatter_faces(v, f0, f1, w.cursor + (size_t)t * (size_t)n, col, val, vertices, weights);
+        scatter_faces(v, f0, f1, block64(w.cursor, t, n), col, val, vertices, weights);
     }
 
     /* phases 2 and 3, rows split between the threads: each thread merges
@@ -662,8 +678,8 @@ static int build(int64_t n, const face_view *v, int64_t entries, const weight_ru
     for (int t = 0; t < T; t++) {
         int64_t r0, r1;
         chunk(n, t, T, &r0, &r1);
-        int32_t *mark = (int32_t *)(void *)(w.cursor + (size_t)t * (size_t)n);
-        int32_t *cnt = w.count + (size_t)t * (size_t)n;
+        int32_t *mark = (int32_t *)(void *)block64(w.cursor, t, n);
+        int32_t *cnt = block32(w.count, t, n);
         int marks_ready = 0, e = PS_OK;
         int64_t at = r0 < r1 ? rowptr[r0] : 0, nempty = 0;
         for (int64_t i = r0; i < r1; i++) {

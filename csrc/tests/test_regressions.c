@@ -3,6 +3,7 @@
 #include "pysmooth.h"
 #include "check.h"
 
+#include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -417,6 +418,39 @@ static void unchecked_overlaps_grids(check_state *st)
     CHECK(st, ps_round_to_float(4, r, r) == PS_OK);
 }
 
+/* Offsets added to NULL (undefined behaviour even when the offset is 0),
+ * found by clang's UBSan (gcc's does not flag them), which CI now runs on
+ * the C tests: the builder split a NULL scratch for an empty mesh, the
+ * Chebyshev filter of degree 0 (no work needed) offset a NULL work buffer,
+ * and the FFT's twiddle-free last stage offset a NULL twiddle table (n = 3,
+ * found by fuzz_fft).  The calls must succeed with exact results. */
+static void null_offsets(check_state *st)
+{
+    int64_t rowptr[1] = {-1};
+    double rowscale[1], diag[1];
+    ps_faces none = {0, NULL, NULL, 0};
+    ps_build_output out = {rowptr, NULL, NULL, 0, rowscale, diag, NULL, NULL, -1, -1, -1};
+    CHECK(st, ps_laplacian_from_faces(0, &none, NULL, NULL, 0, &out) == PS_OK);
+    CHECK(st, rowptr[0] == 0 && out.nnz == 0);
+    const int64_t rp[3] = {0, 1, 2};
+    const int32_t col[2] = {1, 0};
+    const double rs[2] = {1.0, 1.0}, dg[2] = {1.0, 1.0};
+    ps_operator K = {2, rp, col, NULL, rs, dg};
+    const double c[1] = {0.5}, x[2] = {2.0, -4.0};
+    double y[2] = {0.0, 0.0};
+    CHECK(st, ps_filter_chebyshev(&K, 1, 0, c, 1.0, x, y, NULL, NULL, NULL, 0) == PS_OK);
+    CHECK(st, y[0] == 1.0 && y[1] == -2.0);
+    ps_fft_plan *plan = NULL;
+    CHECK(st, ps_fft_plan_create(3, PS_FFT_COMPLEX, &plan) == PS_OK);
+    double z[6] = {1.0, 0.0, 1.0, 0.0, 1.0, 0.0};
+    const size_t ws = ps_fft_work_size(plan);
+    double *w = malloc(ws > 0 ? ws : 1);
+    CHECK(st, w != NULL && ps_fft_c2c(plan, 1, 1, 0, 1, 0, z, -1, 1.0, w, ws) == PS_OK);
+    CHECK(st, fabs(z[0] - 3.0) < 1e-15 && fabs(z[2]) + fabs(z[3]) + fabs(z[4]) + fabs(z[5]) < 1e-15);
+    free(w);
+    ps_fft_plan_destroy(plan);
+}
+
 int main(void)
 {
     check_state st = {0, 0};
@@ -427,5 +461,6 @@ int main(void)
     size_overflow(&st);
     unchecked_conditions(&st);
     unchecked_overlaps_grids(&st);
+    null_offsets(&st);
     return check_summary(&st, "C regression tests");
 }
