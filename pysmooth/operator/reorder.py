@@ -11,14 +11,15 @@ from .._core import bytes_ptr, check, lib, ptr, ptr_or_null
 
 
 def poor_locality(rowptr, col, n, samples=4096):
-    """True for large operators where more than 5 % of the entries of
+    """True for large operators where more than 1 % of the entries of
     sampled rows join vertices more than 8 sqrt(n) apart in memory (a
     well ordered surface mesh has a front of about sqrt(n) vertices; a
     grid-ordered one has next to no such entries, a subdivided one
-    where new vertices were appended has many).  Measured: 88 % on the
-    1M-vertex subdivided bunny, 21 % on pymeshlab's bunny (a pass 1.4-1.8x
-    faster after renumbering), 2-4 % on create_sphere (1.1-1.2x, less
-    than the renumbering costs one filter), 0.1 % on a grid torus."""
+    where new vertices were appended has many; breadth-first order has
+    none).  Measured: 88 % on the 1M-vertex subdivided bunny, 21 % on
+    pymeshlab's bunny (a pass 1.4-1.8x faster after renumbering), 1.8-3.5 %
+    on create_sphere (its subdivision levels: a pass 1.7-2.1x faster
+    after renumbering at 655k vertices), 0.08-0.34 % on grid tori."""
     if n < 20000 or rowptr[-1] == 0:
         return False
     rows = np.unique(np.linspace(0, n - 1, samples).astype(np.int64))
@@ -27,7 +28,7 @@ def poor_locality(rowptr, col, n, samples=4096):
         return False
     entry = np.repeat(start - np.cumsum(count) + count, count) + np.arange(count.sum())
     gap = np.abs(col[entry].astype(np.int64) - np.repeat(rows, count))
-    return float(np.mean(gap > 8.0 * np.sqrt(n))) > 0.05
+    return float(np.mean(gap > 8.0 * np.sqrt(n))) > 0.01
 
 
 def bfs_renumber(op, rowptr, col, val, rowscale, diag):
