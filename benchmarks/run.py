@@ -1069,14 +1069,26 @@ def _get(d, *keys):
     return d
 
 
+def _num(d, *keys):
+    """_get as a number: None for a peer "not installed", a failed step's
+    message or a missing entry."""
+    v = _get(d, *keys)
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+
+def _ratio(a, b):
+    return None if a is None or b is None or b == 0 else a / b
+
+
 def print_goals(sections):
     """One table of the figures the performance goals are stated in, read
-    from the sections' results (rows of sections that did not run say so)."""
+    from the sections' results ("n/a" where a section did not run or failed,
+    or a peer is not installed)."""
     rows = []
 
     def row(label, value, goal, met, unit="x"):
         if value is None:
-            rows.append((label, "not run", goal, ""))
+            rows.append((label, "n/a", goal, ""))
             return
         shown = f"{value:.2f}x" if unit == "x" else f"{value:.0f}{unit}"
         rows.append(
@@ -1086,20 +1098,20 @@ def print_goals(sections):
     taubin, vtk, an, sc = (sections.get(k) for k in ("taubin", "vtk", "analysis", "scaling"))
     meshes = {m for m in (_get(taubin, "mesh"), _get(vtk, "mesh"), _get(an, "mesh")) if m}
     judged = meshes <= {GOAL_MESH}  # the goals are stated for that mesh
-    pml = _get(taubin, "peers", "pymeshlab")
-    e2e = None if pml is None else pml["total"] / pml["paired"]["total"]
+    pml = ("peers", "pymeshlab")
+    e2e = _ratio(_num(taubin, *pml, "total"), _num(taubin, *pml, "paired", "total"))
     row("lambda|mu 10 steps from arrays, pymeshlab / pysmooth", e2e, ">= 25x", lambda v: v >= 25)
-    reuse = None if pml is None else pml["per_pass"] / pml["paired"]["per_pass"]
+    reuse = _ratio(_num(taubin, *pml, "per_pass"), _num(taubin, *pml, "paired", "per_pass"))
     row("  the same, both reusing built state (labelled reuse)", reuse, "", None)
     for nt in (1, 2):
-        r = _get(vtk, "runs", f"pysmooth mirror (same polynomial, N=20) {nt}", "ratio")
+        r = _num(vtk, "runs", f"pysmooth mirror (same polynomial, N=20) {nt}", "ratio")
         row(
             f"window N=20 from arrays, VTK / pysmooth, {nt} thread{'s' * (nt > 1)}",
             r,
             ">= 3x",
             lambda v: v >= 3,
         )
-    r = _get(taubin, "meshlab_filter", "new_layer", "ratio")
+    r = _num(taubin, "meshlab_filter", "new_layer", "ratio")
     row("pymeshlab filter (new layer) vs copy layer + Taubin", r, ">= 4x", lambda v: v >= 4)
     for label, goal in (
         ("estimate_kmax(L)", 30),
@@ -1107,13 +1119,18 @@ def print_goals(sections):
         ("denoise(L, V + noise)", 300),
         ("denoise(L, V + noise, split=False)", 300),
     ):
-        v = _get(an, label + " passes")
+        v = _num(an, label + " passes")
         row(f"{label}, lambda|mu passes", v, f"<= {goal}", lambda v, g=goal: v <= g, unit="")
-    b = _get(an, "Laplacian.from_mesh (uniform, graph)")
+    b = _num(an, "Laplacian.from_mesh (uniform, graph)")
     row(
         "operator build (uniform), ms", None if b is None else 1e3 * b, "<= 60", lambda v: v <= 60, unit=" ms"
     )
-    pv = [r["per_vertex_pass_ns"] for r in (_get(sc, "rows") or [])]
+    rows_sc = _get(sc, "rows")
+    pv = [
+        x
+        for x in (_num(r, "per_vertex_pass_ns") for r in (rows_sc if isinstance(rows_sc, list) else []))
+        if x
+    ]
     row(
         "filter time per vertex and pass, max / min over sizes",
         max(pv) / min(pv) if pv else None,
@@ -1122,13 +1139,19 @@ def print_goals(sections):
     )
     row(
         "peak memory of smoothing, x the mesh arrays (uniform)",
-        _get(sc, "memory", "multiple"),
+        _num(sc, "memory", "multiple"),
         "<= 3x",
         lambda v: v <= 3,
     )
-    fft = [r for r in (_get(sections.get("fft"), "fft") or []) if r.get("pyfftw")]
-    worst = max((r["pysmooth"] / r["pyfftw"] for r in fft), default=None)
-    row("FFT, pysmooth / pyfftw (1 thread, plan reused), worst size", worst, "~1x", lambda v: v <= 1.2)
+    fft = _get(sections.get("fft"), "fft")
+    ratios = [_ratio(_num(r, "pysmooth"), _num(r, "pyfftw")) for r in (fft if isinstance(fft, list) else [])]
+    ratios = [x for x in ratios if x is not None]
+    row(
+        "FFT, pysmooth / pyfftw (1 thread, plan reused), worst size",
+        max(ratios) if ratios else None,
+        "~1x",
+        lambda v: v <= 1.2,
+    )
     width = max(len(r[0]) for r in rows)
     on = ", ".join(sorted(meshes)) or "-"
     print(f'\nthe performance goals (benchmarks/README.md, "goals"), from this run on {on}')
