@@ -102,13 +102,10 @@ static int split_work(int64_t n, int64_t entries, void *work, size_t work_size,
     if (work == NULL && scratch_bytes(n, 1) > 0)
         return PS_ENULL;
     w->threads = t;
-    w->cursor = w->length = NULL;
-    w->count = NULL;
-    if (work == NULL)
-        return PS_OK; /* n == 0: no scratch (no offset may be added to NULL) */
+    /* work is NULL only for n == 0, and no offset may be added to NULL */
     w->cursor = (int64_t *)work;
-    w->length = w->cursor + (size_t)t * (size_t)n;
-    w->count = (int32_t *)(void *)(w->length + n);
+    w->length = work != NULL ? w->cursor + (size_t)t * (size_t)n : NULL;
+    w->count = work != NULL ? (int32_t *)(void *)(w->length + n) : NULL;
     return PS_OK;
 }
 
