@@ -120,3 +120,25 @@ def test_long_lines_along_a_strided_axis(n):
         assert relerr(f(x, axis=0), g(x, axis=0)) < 1e-13
     y = x.copy()
     assert relerr(pf.fftn(y, axes=(0, 1)), np.fft.fftn(x, axes=(0, 1))) < 1e-13
+
+
+@pytest.mark.parametrize("n", LENGTHS)
+def test_single_line_shortcut_gives_the_general_paths_bits(n):
+    # a lone contiguous complex128 line skips the argument analysis; the
+    # same line as a row of a 2-D array, as a strided view and with
+    # norm="backward" spelled out takes the general path: the same bits
+    rng = np.random.default_rng(n)
+    x = rng.standard_normal(n) + 1j * rng.standard_normal(n)
+    x0 = x.copy()
+    strided = np.empty(2 * n, dtype=np.complex128)[::2]
+    strided[:] = x
+    for f, g in ((pf.fft, np.fft.fft), (pf.ifft, np.fft.ifft)):
+        y = f(x)
+        assert y.dtype == np.complex128 and y.shape == (n,) and not np.shares_memory(y, x)
+        for other in (f(x[None, :], axis=1)[0], f(strided), f(x, norm="backward"), f(x, axis=0)):
+            np.testing.assert_array_equal(y.view(np.float64), other.view(np.float64))
+        assert relerr(y, g(x)) < 1e-13
+    np.testing.assert_array_equal(x, x0)
+    read_only = x.copy()
+    read_only.flags.writeable = False
+    np.testing.assert_array_equal(pf.fft(read_only), pf.fft(x))

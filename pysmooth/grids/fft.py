@@ -515,7 +515,37 @@ def _check_input(dt, name):
     _CHECKED.add(dt)
 
 
+def _line(a, inverse):
+    """fft or ifft (norm None) of one aligned, contiguous complex128 line of
+    m >= 1 values: the general path's C call without its argument analysis,
+    which costs as much as a short transform itself (same bits)."""
+    m = a.shape[0]
+    p = plan(m)
+    w = p.work()
+    dst = np.empty(m, _C128)
+    sign, scale = (1, 1.0 / m) if inverse else (-1, 1.0)
+    check(
+        lib.ps_fft_c2c_out(p.ptr, 1, 1, m, 1, 1, dptr(a), dptr(dst), sign, scale, dptr(w), w.nbytes),
+        "fft",
+    )
+    return dst
+
+
 def _one(kind, name, a, n, axis, norm, out, inverse):
+    if (
+        kind == "c2c"
+        and type(a) is np.ndarray
+        and a.ndim == 1
+        and a.dtype == _C128
+        and n is None
+        and norm is None
+        and out is None
+        and (axis == -1 or axis == 0)
+        and a.shape[0] > 0
+    ):
+        f = a.flags
+        if f.c_contiguous and f.aligned:
+            return _line(a, inverse)
     a = np.asarray(a)
     ax, n, n_out, scale = _pass_spec(kind, name, a.shape, n, axis, norm, inverse)
     _check_input(a.dtype, name)
