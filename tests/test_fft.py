@@ -142,3 +142,5 @@ def test_single_line_shortcut_gives_the_general_paths_bits(n):
     read_only = x.copy()
     read_only.flags.writeable = False
     np.testing.assert_array_equal(pf.fft(read_only), pf.fft(x))
+    with pytest.raises(TypeError):
+        pf.fft(x, axis=0.0)  # an axis must be an integer, as in numpy

@@ -540,6 +540,7 @@ def _one(kind, name, a, n, axis, norm, out, inverse):
         and n is None
         and norm is None
         and out is None
+        and type(axis) is int
         and (axis == -1 or axis == 0)
         and a.shape[0] > 0
     ):
