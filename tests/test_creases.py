@@ -5,6 +5,7 @@ straight creases staying so, detection under noise (precision and recall
 of the true crease edges), bad input."""
 
 import functools
+import math
 
 import numpy as np
 import pymeshlab
@@ -276,9 +277,20 @@ def noisy_meshes():
     return [(V, F), (Vn, F), (Vr, Fr), (Vr, Ff), cap]
 
 
+@pytest.fixture
+def libm_exp(monkeypatch):
+    """The numpy filter of the detection normals with the C library's exp,
+    which ps_crease_normals calls: numpy's SIMD exp (its AVX-512 one, say)
+    can round differently."""
+    from pysmooth.operator import creases
+
+    exp = np.vectorize(math.exp, otypes=[np.float64])
+    monkeypatch.setattr(creases, "_exp", exp)
+
+
 @pytest.mark.parametrize("detect_on", ["input", "smoothed"])
 @pytest.mark.parametrize("angle", [20.0, 45.0, 89.0])
-def test_c_builder_equals_the_numpy_rule_bitwise(detect_on, angle):
+def test_c_builder_equals_the_numpy_rule_bitwise(detect_on, angle, libm_exp):
     """ps_crease_laplacian (csrc/src/creases.c) against the numpy rule it
     replaced, on clean, noisy, irregular, misoriented and open meshes, with
     and without fixed vertices: the same CSR arrays bit for bit."""
@@ -314,7 +326,7 @@ def test_c_builder_on_polygons_and_degenerate_faces():
 
 
 @pytest.mark.parametrize("iterations", [0, 1, 5])
-def test_c_normal_filter_equals_numpy_bitwise(iterations):
+def test_c_normal_filter_equals_numpy_bitwise(iterations, libm_exp):
     """ps_crease_normals against the numpy/scipy bilateral filter, on a noisy
     cube, a misoriented remeshed cube, an open cap and polygons with a
     repeated vertex and a zero-area face."""

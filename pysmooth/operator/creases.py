@@ -44,6 +44,10 @@ from .weighted import weighted_operator
 DETECT_ON = ("smoothed", "input")
 # the width of the bilateral filter's Gaussian of normal differences
 SIGMA_NORMAL = 0.35
+# the exponential of the numpy filter below; ps_crease_normals calls the C
+# library's exp, which numpy's SIMD exp (AVX-512, say) can miss by an ulp, so
+# the tests that compare the two bit for bit put math.exp in its place
+_exp = np.exp
 
 
 class FaceCorners:
@@ -169,14 +173,14 @@ def _filtered_normals(topo, V, iterations):
     h = topo.mean_edge_length(V)
     gap = np.take(centroid, fi, axis=0) - np.take(centroid, fj, axis=0)
     gap *= gap
-    spatial = area[fj] * np.exp(-(gap[:, 0] + gap[:, 1] + gap[:, 2]) / (2.0 * h * h))
+    spatial = area[fj] * _exp(-(gap[:, 0] + gap[:, 1] + gap[:, 2]) / (2.0 * h * h))
     # |n_i - n_j|^2 / (2 sigma^2) = (1 - n_i . n_j) / sigma^2 for unit normals
     inv_s2 = 1.0 / (SIGMA_NORMAL * SIGMA_NORMAL)
     for _ in range(iterations):
         prod = np.take(normals, fi, axis=0)
         prod *= np.take(normals, fj, axis=0)
         dot = prod[:, 0] + prod[:, 1] + prod[:, 2]
-        pairs.data = spatial * np.exp((dot - 1.0) * inv_s2)
+        pairs.data = spatial * _exp((dot - 1.0) * inv_s2)
         new = pairs @ normals
         length = np.sqrt(new[:, 0] * new[:, 0] + new[:, 1] * new[:, 1] + new[:, 2] * new[:, 2])
         normals = np.divide(new, length[:, None], out=normals, where=length[:, None] > 0)
@@ -253,7 +257,7 @@ def _filtered_normals_c(topo, V, iterations):
 
 def _detect(v, faces, angle, detect_on, presmooth_steps, normal_iterations, builder="numpy"):
     """(MeshEdges, is_feature) after checking the arguments; ``builder``:
-    who filters the detection normals (the same bits either way)."""
+    who filters the detection normals (the same arithmetic; see _exp)."""
     angle, steps, iterations, (fstart, fvert, arity) = _check(
         v, faces, angle, detect_on, presmooth_steps, normal_iterations
     )
@@ -285,7 +289,8 @@ def detection_normals(vertices, faces, *, presmooth_steps=2, normal_iterations=5
     on: (m, 3) unit normals (zero for zero-area faces) of the mesh after
     ``presmooth_steps`` lambda|mu steps, bilaterally filtered
     ``normal_iterations`` times; ``builder`` "c" (``ps_crease_normals``)
-    or "numpy" (scipy products), bit for bit the same."""
+    or "numpy" (scipy products): the same arithmetic, bit for bit the
+    same where numpy's exp rounds as the C library's does."""
     v = valid.vertices(vertices)
     valid.choice(builder, "builder", BUILDERS)
     _, steps, iterations, (fstart, fvert, arity) = _check(
