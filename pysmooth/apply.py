@@ -90,7 +90,24 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
                 f"{getattr(out, 'shape', '')} {getattr(out, 'dtype', '')}".rstrip()
             )
     _check_interval(L, design)
-    product, chebyshev = _KERNELS[dtype]
+    y = _run_stages(L, x, design, progress=progress, chunk=chunk)
+    y = kernel.to_external(y)
+    result = y.reshape(n) if was_1d else y
+    if out is not None:
+        out.reshape(result.shape)[...] = result
+        return out
+    return result
+
+
+def _run_stages(L, x, design, *, progress=None, chunk=None):
+    """The stages of ``design`` on x, a C-contiguous (n, d) float64 or float32
+    signal in the operator's internal vertex order that the caller owns: it
+    is overwritten and returned, filtered (still in internal order).  The
+    loop of ``filter`` without its checks of X, for callers that keep their
+    signals in that order (``filter_internal``)."""
+    kernel = L.kernel
+    n, d = x.shape
+    product, chebyshev = _KERNELS[x.dtype]
     total = max(design.degree, 1)
     if progress is not None and not callable(progress):
         raise TypeError("progress must be a callable progress(done, total) or None")
@@ -105,7 +122,7 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
     hook = ProgressHook(report)
 
     work = np.empty(
-        2 * x.size if any(isinstance(s, ChebyshevDesign) for s in design.stages()) else x.size, dtype=dtype
+        2 * x.size if any(isinstance(s, ChebyshevDesign) for s in design.stages()) else x.size, dtype=x.dtype
     )
     y = x  # every kernel accepts y == x, so the stages run in place on our copy
     for stage in design.stages():
@@ -145,9 +162,12 @@ def filter(L, X, design, *, out=None, progress=None, dtype=np.float64, chunk=Non
             f"the spectrum of this operator (|f(k)| > 1 on [0, kmax = {L.kmax:.4g}]); use a "
             f"stable design (eq. 4.1) or fewer steps"
         )
-    y = kernel.to_external(y)
-    result = y.reshape(n) if was_1d else y
-    if out is not None:
-        out.reshape(result.shape)[...] = result
-        return out
-    return result
+    return y
+
+
+def filter_internal(L, x, design):
+    """``filter`` for a signal already in the operator's internal vertex
+    order (``L.kernel.to_internal``): x, a C-contiguous (n, d) float64 array,
+    is overwritten with the result, which stays in that order."""
+    _check_interval(L, design)
+    return _run_stages(L, x, design)

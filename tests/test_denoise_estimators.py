@@ -486,3 +486,52 @@ def test_internal_pattern_is_the_operators_graph(reorder):
     # white noise adds 6 sigma^2 to the mean square
     X, sigma = noisy(Vp, 0.003, 5)
     assert abs((noise.edge_rms(L, X, sample=10**9) ** 2 - 6 * sigma**2) / rms_faces**2 - 1) < 0.05
+
+
+@pytest.mark.parametrize("weights", ["uniform", "cotangent"])
+@pytest.mark.parametrize("reorder", [True, False])
+def test_neighbours_are_the_patterns_rows(reorder, weights):
+    """``kernel.neighbours(rows)`` gives the entries of ``pattern()[rows]``
+    in their order (fixed rows empty, zero weights left out), and the
+    sampled edge RMS is the one computed from the pattern, bit for bit."""
+    V, F = shape("bunny10k_textured.obj")
+    L = pysmooth.Laplacian.from_mesh(V, F, boundary="fixed", weights=weights, reorder=reorder)
+    kernel = L.kernel
+    A = kernel.pattern()
+    empty = np.flatnonzero(np.diff(A.indptr) == 0)
+    assert empty.size > 0  # the boundary's fixed vertices
+    rows = np.sort(np.random.default_rng(4).choice(L.n, 500, replace=False))
+    rows = np.union1d(rows, empty[:5])  # fixed rows among them
+    R = A[rows].tocoo()
+    i, j = kernel.neighbours(rows)
+    assert np.array_equal(i, rows[R.row]) and np.array_equal(j, R.col)
+    i, j = kernel.neighbours(np.arange(L.n))
+    assert np.array_equal(j, A.indices) and np.array_equal(np.bincount(i, minlength=L.n), np.diff(A.indptr))
+    assert kernel.neighbours(np.zeros(0, dtype=np.int64))[0].size == 0
+    X, _ = noisy(V, 0.003, 6)
+    xi = kernel.to_internal(np.ascontiguousarray(X))
+    sampled = np.sort(np.random.default_rng(0).choice(L.n, 2000, replace=False))
+    R = A[sampled].tocoo()
+    want = np.sqrt(np.mean(((xi[sampled[R.row]] - xi[R.col]) ** 2).sum(axis=1)))
+    assert noise.edge_rms(L, X, sample=2000, seed=0) == want
+    with pytest.raises(ValueError, match="shape"):
+        noise.edge_rms(L, X[:, :2])
+
+
+def test_normal_components_in_their_fixed_order():
+    """The split's per-vertex dot products are summed as (0 + 2) + 1 on any
+    machine (np.einsum's order with AVX-512, so those results kept their
+    bits), over magnitudes 1e-5..1e5."""
+    from pysmooth.analysis.denoising import _normal_components
+
+    rng = np.random.default_rng(5)
+    for n in (1, 7, 1000, 100003):
+        t = rng.standard_normal((n, 3)) * 10.0 ** rng.uniform(-5, 5, (n, 3))
+        u = rng.standard_normal((n, 3))
+        want = (t[:, 0] * u[:, 0] + t[:, 2] * u[:, 2]) + t[:, 1] * u[:, 1]
+        assert np.array_equal(_normal_components(t, u), want)
+        out = np.empty(n)
+        assert _normal_components(t, u, out=out) is out and np.array_equal(out, want)
+        other = (t[:, 0] * u[:, 0] + t[:, 1] * u[:, 1]) + t[:, 2] * u[:, 2]
+        assert n < 1000 or not np.array_equal(other, want)  # the order is seen
+        assert np.allclose(want, np.einsum("ni,ni->n", t, u), rtol=1e-12, atol=1e-12 * np.abs(t).max())

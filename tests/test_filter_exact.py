@@ -130,6 +130,23 @@ def test_unit_dc_gain_keeps_the_centroid(sphere):
     assert abs(unnormalised.response(0.0) - 1.0) > 1e-4  # windowing alone moves f(0)
 
 
+def test_filter_internal_is_filter_in_the_internal_order():
+    """``filter_internal`` on the internal rows gives the bits of ``filter``
+    in that order (a renumbered operator with fixed rows; both forms)."""
+    from pysmooth.apply import filter_internal
+
+    V, F = load_sample("cow.obj")[1:]
+    L = pysmooth.Laplacian.from_mesh(V, F, fixed=np.arange(0, len(V), 29), reorder=True)
+    k = L.kernel
+    assert k.reordered
+    X = V + np.random.default_rng(2).normal(scale=0.01, size=V.shape)
+    for d in (D.window(k_pb=0.1, degree=20, sigma="auto"), D.taubin(lam=0.5, mu=-0.53, steps=4)):
+        xi = k.to_internal(np.ascontiguousarray(X))
+        got = filter_internal(L, xi, d)
+        assert got is xi  # in place, on the caller's array
+        assert np.array_equal(k.to_external(got), pysmooth.filter(L, X, d))
+
+
 def test_float32_option(sphere):
     V, F = sphere
     L = pysmooth.Laplacian.from_mesh(V, F)

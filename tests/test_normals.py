@@ -114,9 +114,12 @@ def test_split_denoise_changes_only_by_rounding(monkeypatch):
     X = V + 0.002 * np.linalg.norm(np.ptp(V, axis=0)) * np.random.default_rng(1).standard_normal(V.shape)
     L = pysmooth.Laplacian.from_mesh(V, F)
     Y, sigma = pysmooth.denoise(L, X, split=True)
-    monkeypatch.setattr(
-        noise, "internal_vertex_normals", lambda L, Y: L.kernel.to_internal(reference(L, Y)[0])
-    )
+
+    def numpy_normals(L, Y, internal=False):
+        k = L.kernel
+        return k.to_internal(reference(L, k.to_external(Y) if internal else Y)[0])
+
+    monkeypatch.setattr(noise, "internal_vertex_normals", numpy_normals)
     Yr, sigma_r = pysmooth.denoise(L, X, split=True)
     assert not np.array_equal(Y, Yr)  # the numpy normals were used
     assert np.abs(Y - Yr).max() < 1e-8 * np.abs(Yr).max()

@@ -41,6 +41,7 @@ from numpy.polynomial import chebyshev as cheb
 
 from .._core import validate as check
 from ..apply import filter as apply_filter
+from ..apply import filter_internal
 from ..design import ChebyshevDesign
 from . import noise as noise_estimators
 from . import risk
@@ -214,11 +215,23 @@ def _weighted_gram(T, m, block=GRAM_BLOCK):
     return G
 
 
-def _split_gains(L, x, Y, mu, edges, kint, tau, sigma, degree, mass, split_bands=None, split_degree=None):
+def _normal_components(t, nrm, out=None):
+    """``sum_i t[:, i] nrm[:, i]`` for (n, 3) arrays, summed as (0 + 2) + 1
+    on any machine (``np.einsum("ni,ni->n")``'s order with AVX-512, whose
+    bits it keeps there), a third faster than einsum."""
+    p = t * nrm
+    out = np.add(p[:, 0], p[:, 2], out=out)
+    out += p[:, 1]
+    return out
+
+
+def _split_gains(L, x, y, mu, edges, kint, tau, sigma, degree, mass, split_bands=None, split_degree=None):
     """Band gains for the normal and the tangential part of the displacement
     (SURE, in the mass norm), over the hats H_j = h_j(K) x and the normals
-    of Y: for each part the box-constrained quadratic SURE of ``sum_j (G_j -
-    1) P H_j`` with divergence ``tr(M h_j)`` (normal part) or twice it.
+    of y (both in the operator's internal vertex order; the result is in
+    vertex order): for each part the box-constrained quadratic SURE of
+    ``sum_j (G_j - 1) P H_j`` with divergence ``tr(M h_j)`` (normal part)
+    or twice it.
 
     With ``h_j = sum_k c_jk T_k`` the Gram matrices need no hat signal: the
     full one is ``c G c^T`` with ``G_kl = <T_k x, T_l x>_M = (mu_{k+l} +
@@ -232,11 +245,12 @@ def _split_gains(L, x, Y, mu, edges, kint, tau, sigma, degree, mass, split_bands
     Hc = hat_coefficients(edges, kint, degree)  # (hats, degree + 1)
     m = mass_of(L, mass)
     kernel = L.kernel
-    nrm_i, m_i = noise_estimators.internal_vertex_normals(L, Y), kernel.to_internal(m)
-    # the normal component of every term, in the internal order
+    nrm, m_i = noise_estimators.internal_vertex_normals(L, y, internal=True), kernel.to_internal(m)
+    del y
+    # the normal component of every term
     Tn = np.empty((degree + 1, x.shape[0]))
-    for j, t in chebyshev_terms(L, x, degree, kmax=kint):
-        np.einsum("ni,ni->n", t, nrm_i, out=Tn[j])
+    for j, t in chebyshev_terms(L, x, degree, kmax=kint, internal=True):
+        _normal_components(t, nrm, out=Tn[j])
     k = np.arange(degree + 1)
     G_full = 0.5 * (mu[k[:, None] + k[None, :]] + mu[np.abs(k[:, None] - k[None, :])])
     Cf = Hc @ G_full @ Hc.T
@@ -252,12 +266,11 @@ def _split_gains(L, x, Y, mu, edges, kint, tau, sigma, degree, mass, split_bands
     Gt = np.concatenate([[1.0], gt])
     # normal displacement sum_j (Gn_j - 1) n . H_j (a scalar per vertex), and
     # the tangential part of sum_j (Gt_j - 1) H_j = f_t(K) x - x
-    Dn = kernel.to_external(np.ascontiguousarray((Gn - 1.0) @ Hc @ Tn))
+    Dn = (Gn - 1.0) @ Hc @ Tn
     del Tn  # (degree + 1) x 8 bytes a vertex: not held through the filter below
-    nrm = kernel.to_external(nrm_i)
-    Dfull = apply_filter(L, x, ChebyshevDesign(Gt @ Hc, kmax=kint)) - x
-    Dt = Dfull - np.einsum("ni,ni->n", Dfull, nrm)[:, None] * nrm
-    out = x + Dn[:, None] * nrm + Dt
+    Dfull = filter_internal(L, x.copy(), ChebyshevDesign(Gt @ Hc, kmax=kint)) - x
+    Dt = Dfull - _normal_components(Dfull, nrm)[:, None] * nrm
+    out = kernel.to_external(x + Dn[:, None] * nrm + Dt)
     sure = (
         float((Gn - 1) @ Cn @ (Gn - 1) + (Gt - 1) @ Ct @ (Gt - 1))
         + 2 * s2 * float(t @ (Gn - 1) + 2 * t @ (Gt - 1))
@@ -451,13 +464,16 @@ def denoise(
     else:
         gains = monotone_gain(Es, w, sigma, d)
         design = gain_design(edges, gains, kint, fdeg)
-        Y = apply_filter(L, x, design)
         sure = risk.sure(mu.sum(axis=1), tau, design.coeffs, sigma, d)
-        if split:
+        if split:  # in the internal vertex order throughout: no permutations between the steps
+            x_int = L.kernel.to_internal(x)
             Y, gn, gt, sure = _split_gains(
-                L, x, Y, mu.sum(axis=1), edges, kint, tau, sigma, fdeg, mass, split_bands, split_degree
-            )
+                L, x_int, filter_internal(L, x_int.copy(), design), mu.sum(axis=1), edges, kint,
+                tau, sigma, fdeg, mass, split_bands, split_degree,
+            )  # fmt: skip
             info.update(gain_normal=gn, gain_tangential=gt)
+        else:
+            Y = apply_filter(L, x, design)
     out = Y.reshape(n) if was_1d else Y
     if return_info:
         info.update(gain=gains, design=design, sure=sure)

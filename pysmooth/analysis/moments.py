@@ -129,13 +129,14 @@ def chebyshev_moments(L, X, degree, *, kmax=None, mass=None, per_column=False):
     return (mu if per_column else mu.sum(axis=1)), kint
 
 
-def chebyshev_terms(L, X, degree, *, kmax):
+def chebyshev_terms(L, X, degree, *, kmax, internal=False):
     """Yield ``(j, T_j(I - 2K/kmax) X)`` for j = 0..degree: one mat-vec a
     term (the moment kernel's recurrence).  The terms are in the operator's
     internal vertex order (``L.kernel.to_external`` maps them back) and
-    their arrays are reused: copy what you keep."""
+    their arrays are reused: copy what you keep.  ``internal=True``: X is
+    in that order already (``L.kernel.to_internal``)."""
     kernel = L.kernel
-    x, _ = check.signal(X, L.n, name="X", reorder=kernel.reorder_hook())
+    x, _ = check.signal(X, L.n, name="X", reorder=None if internal else kernel.reorder_hook())
     a = 2.0 / float(kmax)
     d = x.shape[1]
     v0 = x  # our own copy: the recurrence overwrites it

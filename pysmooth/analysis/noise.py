@@ -224,15 +224,18 @@ def edge_rms(L, X, *, sample=20000, seed=0):
     none.  White noise of level sigma adds ``6 sigma^2`` to the mean square
     (both ends move), which ``denoise`` subtracts to judge the clean edges."""
     kernel = L.kernel
-    A = kernel.pattern()
-    x = kernel.to_internal(np.ascontiguousarray(X, dtype=np.float64))
-    rows = np.arange(A.shape[0])
+    x = np.ascontiguousarray(X, dtype=np.float64)
+    if x.shape != (kernel.n, 3):
+        raise ValueError(f"edge_rms: X must have shape ({kernel.n}, 3), got {x.shape}")
+    rows = np.arange(kernel.n)
     if rows.size > sample:
         rows = np.sort(np.random.default_rng(seed).choice(rows, sample, replace=False))
-    R = A[rows].tocoo()
-    if R.nnz == 0:
+    i, j = kernel.neighbours(rows)  # internal numbers
+    if i.size == 0:
         return 0.0
-    return float(np.sqrt(np.mean(((x[rows[R.row]] - x[R.col]) ** 2).sum(axis=1))))
+    if kernel.reordered:  # their points, read where they are in X
+        i, j = kernel.order[i], kernel.order[j]
+    return float(np.sqrt(np.mean(((x[i] - x[j]) ** 2).sum(axis=1))))
 
 
 def local_noise(L, X, *, return_info=False, **kw):
@@ -257,15 +260,16 @@ def vertex_normals(L, Y):
     return L.kernel.to_external(internal_vertex_normals(L, Y))
 
 
-def internal_vertex_normals(L, Y):
+def internal_vertex_normals(L, Y, *, internal=False):
     """``vertex_normals(L, Y)`` in the operator's internal vertex order
     (``L.kernel.to_external`` maps them back), for callers that work in
-    that order."""
+    that order; ``internal=True``: Y is in that order already."""
     kernel = L.kernel
     y = np.ascontiguousarray(Y, dtype=np.float64)
     if y.shape != (kernel.n, 3):
         raise ValueError(f"vertex_normals: Y must have shape ({kernel.n}, 3), got {y.shape}")
-    y = kernel.to_internal(y)
+    if not internal:
+        y = kernel.to_internal(y)
     out = np.empty((kernel.n, 3))
     check_code(lib.ps_vertex_normals(kernel.op, ptr(y), ptr(out)), "vertex_normals")
     return out

@@ -57,6 +57,11 @@ class OperatorKernel:
         renumbers into vertex order (rows of fixed vertices are empty)."""
         return self._owner.internal_pattern()
 
+    def neighbours(self, rows):
+        """``(row, col)``: the entries of ``pattern()[rows]`` (rows sorted and
+        distinct, internal order) in its order, without building it."""
+        return self._owner.internal_neighbours(rows)
+
 
 class Laplacian:
     """The operator K of a mesh or graph, stored as CSR.
@@ -375,6 +380,21 @@ class Laplacian:
         np.cumsum(np.bincount(rows, minlength=self.n), out=indptr[1:])
         self._pattern = sp.csr_matrix((np.ones(cols.size), cols, indptr), shape=(self.n, self.n))
         return self._pattern
+
+    def internal_neighbours(self, rows):
+        """The off-diagonal non-zeros of the internal rows ``rows`` (sorted
+        and distinct) as ``(row, col)`` arrays, in the order of
+        ``internal_pattern()[rows]``: reads only those rows' entries."""
+        rows = np.asarray(rows, dtype=np.int64)
+        start = self._rowptr[rows]
+        count = self._rowptr[rows + 1] - start
+        # entry indices start[r] .. start[r] + count[r] - 1, row after row
+        first = np.cumsum(count) - count
+        k = np.arange(int(count.sum()), dtype=np.int64) + np.repeat(start - first, count)
+        row, col = np.repeat(rows, count), self._col[k]
+        w = self._val[k] if self._val is not None else np.repeat(self._rowscale[rows], count)
+        keep = (w != 0) & (col != row)
+        return row[keep], col[keep]
 
     def to_scipy(self, *, copy=True):
         """K = diag(s) - W as a scipy.sparse CSR matrix in vertex order.
