@@ -147,6 +147,22 @@ def copy_bandwidth(nbytes, repeats):
     return 2 * src.nbytes / t
 
 
+def first_touch_rate(nbytes, repeats):
+    """Bytes per second of writing nbytes of freshly allocated memory, each
+    time a new mapping: (the first time, the median of the later ones).  It
+    is the page faults every call that allocates pays.  A virtual machine
+    whose host backs its memory on first use (and takes freed pages back)
+    is slow here, the first time most."""
+    rates = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        a = np.empty(nbytes // 8)
+        a.fill(1.0)
+        rates.append(a.nbytes / (time.perf_counter() - t0))
+        del a
+    return rates[0], statistics.median(rates[1:])
+
+
 def pass_bound_bytes(n, nnz, d=3, itemsize=8):
     """The minimal traffic of one mat-vec pass over a uniform-weight CSR:
     row pointers (int64), column indices (int32), the (n, d) signal read
@@ -1199,6 +1215,7 @@ def main(argv=None):
     ctx.main_mesh = "bunny" if args.quick else "bunny1M"
     log("copy bandwidth")
     ctx.bandwidth = copy_bandwidth(1 << 26 if args.quick else 1 << 30, 3 if args.quick else 5)
+    ctx.first_touch = first_touch_rate(1 << 26 if args.quick else 1 << 28, 4)
 
     peers = {}
     for name in ("pymeshlab", "trimesh", "open3d", "vtk", "pygsp", "pyfftw", "scipy"):
@@ -1213,6 +1230,7 @@ def main(argv=None):
             pysmooth=pysmooth.__version__,
             threads=pysmooth.get_num_threads(),
             copy_bandwidth=ctx.bandwidth,
+            first_touch=ctx.first_touch,
         ),
         quick=args.quick,
         repeats=ctx.repeats,
@@ -1228,6 +1246,11 @@ def main(argv=None):
             f"{'' if args.same_process or len(only) == 1 else ', each section in its own process'}"
         )
         print(f"copy bandwidth (numpy copy, read + write counted): {ctx.bandwidth / 1e9:.2f} GB/s")
+        print(
+            f"writing fresh memory (page faults): {ctx.first_touch[0] / 1e9:.2f} GB/s the first time, "
+            f"{ctx.first_touch[1] / 1e9:.2f} GB/s later; every call that allocates pays it, "
+            "pysmooth's and the peers'"
+        )
         print("peers: " + ", ".join(f"{k} {v}" for k, v in peers.items()))
     elif only[0] in ("bound", "scaling"):  # they divide by the bandwidth this process measured
         print(f"\n[{only[0]}: copy bandwidth measured in this process {ctx.bandwidth / 1e9:.2f} GB/s]")
