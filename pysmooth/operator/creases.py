@@ -319,7 +319,8 @@ def features_operator(
     edges, angles and rows in C, O(n) counting sorts) or "numpy" (the same
     rule in numpy, kept as the reference the C builder is tested against:
     the two give the same arrays bit for bit).  The detection normals of
-    ``detect_on="smoothed"`` are computed in numpy/scipy for both."""
+    ``detect_on="smoothed"`` come from the same builder (for "c",
+    ``ps_crease_normals``; see ``_exp`` on their bits)."""
     v = valid.vertices(vertices)
     valid.choice(builder, "builder", BUILDERS)
     if builder == "c":
