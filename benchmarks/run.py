@@ -50,11 +50,16 @@ def log(msg):
 STAT = {"name": "median", "fn": statistics.median}  # --best: the minimum
 
 
-def timed(fn, repeats, setup=None, warmup=1):
+def timed(fn, repeats, setup=None, warmup=1, warm_for=0.0):
     """Median (with --best: minimum) wall time of fn (fn(setup()) when setup
-    is given), after `warmup` untimed calls.  Returns (seconds, last result)."""
+    is given), after `warmup` untimed calls, and more of them until
+    `warm_for` seconds have passed (calls of microseconds: the core's clock
+    and caches settle first).  Returns (seconds, last result)."""
     out = None
+    t_warm = time.perf_counter()
     for _ in range(warmup):
+        out = fn(setup()) if setup else fn()
+    while time.perf_counter() - t_warm < warm_for:
         out = fn(setup()) if setup else fn()
     times = []
     for _ in range(max(1, repeats)):
@@ -771,7 +776,8 @@ def section_fft(ctx):
             pyfftw = None
     res = {"fft": [], "spline": []}
     tab = Table(
-        "FFT (complex, float64): median time; ratio = pysmooth / peer (<1: pysmooth faster); "
+        f"FFT (complex, float64): {STAT['name']} time of single calls after 0.1 s of warm-up calls each; "
+        "ratio = pysmooth / peer (<1: pysmooth faster); "
         "pyfftw 1 thread, FFTW_MEASURE (powers of 2) / FFTW_ESTIMATE (others); 'pyfftw' reuses a built plan, "
         "'/pyfftw+plan' counts the planning once (a single call)",
         [
@@ -791,11 +797,12 @@ def section_fft(ctx):
     for n in sizes:
         log(f"fft: n = {n}")
         x = rng.standard_normal(n) + 1j * rng.standard_normal(n)
-        reps = max(ctx.repeats, min(50, int(4e6 / n)))
+        reps = max(ctx.repeats, min(2000, int(4e6 / n)))  # about 20 ms of calls a size
+        warm = 0.02 if ctx.quick else 0.1  # seconds of warm-up calls for each implementation
         row = {"n": n}
-        row["pysmooth"], _ = timed(lambda: pf.fft(x), reps)
-        row["numpy"], _ = timed(lambda: np.fft.fft(x), reps)
-        row["scipy"] = timed(lambda: scipy_fft.fft(x), reps)[0] if scipy_fft else NOT_INSTALLED
+        row["pysmooth"], _ = timed(lambda: pf.fft(x), reps, warm_for=warm)
+        row["numpy"], _ = timed(lambda: np.fft.fft(x), reps, warm_for=warm)
+        row["scipy"] = timed(lambda: scipy_fft.fft(x), reps, warm_for=warm)[0] if scipy_fft else NOT_INSTALLED
         if pyfftw is None:
             row["pyfftw"], row["pyfftw_plan"] = NOT_INSTALLED, None
         else:
@@ -803,7 +810,7 @@ def section_fft(ctx):
             effort = "FFTW_MEASURE" if n & (n - 1) == 0 else "FFTW_ESTIMATE"
             plan = pyfftw.builders.fft(x.copy(), planner_effort=effort, threads=1)
             row["pyfftw_plan"] = time.perf_counter() - t0
-            row["pyfftw"], _ = timed(lambda: plan(x), reps)
+            row["pyfftw"], _ = timed(lambda: plan(x), reps, warm_for=warm)
         res["fft"].append(row)
 
         def ratio(key):
