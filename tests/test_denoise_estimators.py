@@ -502,11 +502,24 @@ def test_neighbours_are_the_patterns_rows(reorder, weights):
     assert empty.size > 0  # the boundary's fixed vertices
     rows = np.sort(np.random.default_rng(4).choice(L.n, 500, replace=False))
     rows = np.union1d(rows, empty[:5])  # fixed rows among them
+    # every CSR entry in order, less the diagonal and the zero weights
+    csr = L.to_scipy()  # vertex order: back to the internal one
+    order = kernel.order if kernel.reordered else np.arange(L.n)
+    Kc = csr[order][:, order].tocsr()
+    Kc.sort_indices()
+    entry_row = np.repeat(np.arange(L.n), np.diff(L._rowptr))
+    keep = (L.weight_values() != 0) & (L._col != entry_row)
+    want_i, want_j = entry_row[keep], L._col[keep]
+    assert set(zip(want_i.tolist(), want_j.tolist())) == set(zip(*[a.tolist() for a in Kc.nonzero()])) - {
+        (r, r) for r in range(L.n)
+    }
+    i, j = kernel.neighbours(np.arange(L.n))
+    assert np.array_equal(i, want_i) and np.array_equal(j, want_j)
     R = A[rows].tocoo()
     i, j = kernel.neighbours(rows)
     assert np.array_equal(i, rows[R.row]) and np.array_equal(j, R.col)
-    i, j = kernel.neighbours(np.arange(L.n))
-    assert np.array_equal(j, A.indices) and np.array_equal(np.bincount(i, minlength=L.n), np.diff(A.indptr))
+    pick = np.isin(want_i, rows)
+    assert np.array_equal(i, want_i[pick]) and np.array_equal(j, want_j[pick])
     assert kernel.neighbours(np.zeros(0, dtype=np.int64))[0].size == 0
     X, _ = noisy(V, 0.003, 6)
     xi = kernel.to_internal(np.ascontiguousarray(X))
@@ -532,6 +545,8 @@ def test_normal_components_in_their_fixed_order():
         assert np.array_equal(_normal_components(t, u), want)
         out = np.empty(n)
         assert _normal_components(t, u, out=out) is out and np.array_equal(out, want)
+        work = np.full((n, 3), np.nan)
+        assert _normal_components(t, u, work=work) is not work and np.array_equal(work, t * u)
         other = (t[:, 0] * u[:, 0] + t[:, 1] * u[:, 1]) + t[:, 2] * u[:, 2]
         assert n < 1000 or not np.array_equal(other, want)  # the order is seen
         assert np.allclose(want, np.einsum("ni,ni->n", t, u), rtol=1e-12, atol=1e-12 * np.abs(t).max())

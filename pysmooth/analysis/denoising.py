@@ -215,11 +215,12 @@ def _weighted_gram(T, m, block=GRAM_BLOCK):
     return G
 
 
-def _normal_components(t, nrm, out=None):
+def _normal_components(t, nrm, out=None, work=None):
     """``sum_i t[:, i] nrm[:, i]`` for (n, 3) arrays, summed as (0 + 2) + 1
     on any machine (``np.einsum("ni,ni->n")``'s order with AVX-512, whose
-    bits it keeps there), a third faster than einsum."""
-    p = t * nrm
+    bits it keeps there), a third faster than einsum; ``work``: an (n, 3)
+    scratch array for the products."""
+    p = np.multiply(t, nrm, out=work)
     out = np.add(p[:, 0], p[:, 2], out=out)
     out += p[:, 1]
     return out
@@ -249,8 +250,10 @@ def _split_gains(L, x, y, mu, edges, kint, tau, sigma, degree, mass, split_bands
     del y
     # the normal component of every term
     Tn = np.empty((degree + 1, x.shape[0]))
+    products = np.empty_like(nrm)
     for j, t in chebyshev_terms(L, x, degree, kmax=kint, internal=True):
-        _normal_components(t, nrm, out=Tn[j])
+        _normal_components(t, nrm, out=Tn[j], work=products)
+    del products
     k = np.arange(degree + 1)
     G_full = 0.5 * (mu[k[:, None] + k[None, :]] + mu[np.abs(k[:, None] - k[None, :])])
     Cf = Hc @ G_full @ Hc.T

@@ -372,10 +372,7 @@ class Laplacian:
             return self._pattern
         import scipy.sparse as sp
 
-        rows = np.repeat(np.arange(self.n), np.diff(self._rowptr))
-        cols = np.asarray(self._col)
-        nz = (self.weight_values() != 0) & (cols != rows)
-        rows, cols = rows[nz], cols[nz]
+        rows, cols = self.internal_neighbours(np.arange(self.n))
         indptr = np.zeros(self.n + 1, dtype=np.int64)
         np.cumsum(np.bincount(rows, minlength=self.n), out=indptr[1:])
         self._pattern = sp.csr_matrix((np.ones(cols.size), cols, indptr), shape=(self.n, self.n))
