@@ -351,8 +351,8 @@ def test_vertex_of_huge_degree():
     frozen = Frozen(V, F)
     for weights in ("uniform", "cotangent"):
         L = pysmooth.Laplacian.from_mesh(V, F, weights=weights)
-        assert np.diff(L._rowptr)[0] == spokes
-        assert np.all(np.diff(L._rowptr)[1:] == 3)
+        lengths = np.diff(L._rowptr)  # in the internal row order
+        assert lengths.max() == spokes and np.count_nonzero(lengths == 3) == spokes
         x = np.random.default_rng(1).normal(size=(spokes + 1, 3))
         assert np.allclose(L.matvec(x), L.to_scipy() @ x, rtol=0, atol=1e-12)
         y = pysmooth.filter(L, V, D.taubin(lam=0.5, mu=-0.53, steps=2))

@@ -42,6 +42,43 @@ def test_reordering_is_bitwise_invisible(shuffled_bunny, boundary):
         assert np.array_equal(a.mass, b.mass)
 
 
+@pytest.mark.parametrize("weights", ["uniform", "cotangent"])
+def test_rows_sorted_by_length_within_windows(shuffled_bunny, weights):
+    """After the breadth-first order, the rows of each window of 16 are
+    sorted by length, equal ones in breadth-first order: the numbering is
+    that of a plain breadth-first search over the rows as built, then a
+    stable sort by length inside each window."""
+    V, F = shuffled_bunny
+    a = pysmooth.Laplacian.from_mesh(V, F, weights=weights, reorder=False)
+    b = pysmooth.Laplacian.from_mesh(V, F, weights=weights, reorder=True)
+    order, window, n = b.kernel.order, 16, b.n
+    length = np.diff(b._rowptr)
+    assert np.array_equal(length, np.diff(a._rowptr)[order])
+    assert (a.to_scipy() != b.to_scipy()).nnz == 0
+    # the plain search: components one after the other, each from its
+    # lowest vertex, neighbours in the order of the row's entries
+    rowptr, col = a._rowptr.tolist(), a._col.tolist()
+    seen, bfs = [False] * n, []
+    for seed in range(n):
+        if seen[seed]:
+            continue
+        seen[seed] = True
+        bfs.append(seed)
+        head = len(bfs) - 1
+        while head < len(bfs):
+            v = bfs[head]
+            head += 1
+            for j in col[rowptr[v] : rowptr[v + 1]]:
+                if not seen[j]:
+                    seen[j] = True
+                    bfs.append(j)
+    bfs = np.array(bfs)
+    key = np.lexsort((np.arange(n), np.diff(a._rowptr)[bfs], np.arange(n) // window))
+    assert np.array_equal(order, bfs[key])
+    assert np.array_equal(b.kernel.inverse[order], np.arange(n))
+    assert not np.all(np.diff(a._rowptr)[bfs] == length)  # the sort moved rows
+
+
 def test_auto_keeps_a_well_ordered_mesh(shuffled_bunny):
     """A grid-ordered torus (40000 vertices) stays as it is; pymeshlab's
     bunny, whose vertex order joins a fifth of its neighbours across far

@@ -1,5 +1,5 @@
 /* fuzz_reorder.c -- libFuzzer target: ps_bfs_order, ps_operator_bfs_renumber,
- * ps_operator_permute and ps_gather_rows on operators built from fuzzed
+ * ps_operator_permute, ps_operator_sort_windows and ps_gather_rows on operators built from fuzzed
  * edges and on raw CSR graphs that may be broken (rowptr not starting at 0
  * or decreasing, columns out of range), with orders that are permutations
  * or not (a repeat, an entry out of range, an inverse that does not match),
@@ -8,7 +8,8 @@
  * is written (outputs keep their sentinels); on success the order of a
  * plain breadth-first search, a permutation with its inverse, the one-sweep
  * renumbering equal to order + permute, a permuted operator equal to a
- * plain permutation, gathered rows equal to a plain copy, and a filter
+ * plain permutation, rows sorted in windows equal to a permutation by a
+ * plain stable sort (the numbering composed with it), gathered rows equal to a plain copy, and a filter
  * giving bitwise the same result in either numbering. */
 #include "pysmooth.h"
 #include "fuzz_input.h"
@@ -95,6 +96,25 @@ static void plain_permute(const ps_operator *K, const int32_t *order, const int3
         p->rowptr[r + 1] = out;
         p->rowscale[r] = K->rowscale != NULL ? K->rowscale[old] : 0.0;
         p->diag[r] = K->diag[old];
+    }
+}
+
+/* The order of ps_operator_sort_windows, the slow way: in each window of
+ * PS_ORDER_WINDOW rows, row r goes to the window's start plus the number of
+ * rows before it by (length, row). */
+static void plain_window_sort(int64_t n, const int64_t *rp, int32_t *order, int32_t *inverse)
+{
+    for (int64_t r = 0; r < n; r++) {
+        const int64_t w0 = r - r % PS_ORDER_WINDOW;
+        const int64_t w1 = w0 + PS_ORDER_WINDOW < n ? w0 + PS_ORDER_WINDOW : n;
+        const int64_t len = rp[r + 1] - rp[r];
+        int64_t f = w0;
+        for (int64_t q = w0; q < w1; q++) {
+            const int64_t lq = rp[q + 1] - rp[q];
+            f += lq < len || (lq == len && q < r);
+        }
+        inverse[r] = (int32_t)f;
+        order[f] = (int32_t)r;
     }
 }
 
@@ -312,6 +332,35 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     } else if (n > 0) {
         plain_permute(&K, po, pi, &plain);
         FUZZ_ASSERT(same_operator(n, &perm, &plain, use_val));
+    }
+
+    /* ps_operator_sort_windows, composing the numbering po / pi (spoilt
+     * or not) with its sort; with work too small now and then */
+    {
+        static int32_t so[MAXN], si[MAXN], ro[MAXN], ri[MAXN], work[MAXN];
+        static permuted sorted;
+        memcpy(so, po, sizeof so);
+        memcpy(si, pi, sizeof si);
+        sentinel(&sorted);
+        const int short_work = n > 0 && take_u8(&in) < 16;
+        err = ps_operator_sort_windows(&K, so, si, sorted.rowptr, sorted.col,
+                                       use_val ? sorted.val : NULL, sorted.rowscale,
+                                       sorted.diag, work,
+                                       sizeof(int32_t) * (size_t)n - (short_work ? 1 : 0));
+        int want_sorted = want;
+        if (want_sorted == PS_OK && short_work)
+            want_sorted = PS_ECAPACITY;
+        FUZZ_ASSERT(err == want_sorted);
+        if (err != PS_OK) {
+            FUZZ_ASSERT(untouched(&sorted));
+            FUZZ_ASSERT(memcmp(so, po, sizeof so) == 0 && memcmp(si, pi, sizeof si) == 0);
+        } else if (n > 0) {
+            plain_window_sort(n, rowptr, ro, ri);
+            plain_permute(&K, ro, ri, &plain);
+            FUZZ_ASSERT(same_operator(n, &sorted, &plain, use_val));
+            for (int64_t f = 0; f < n; f++)
+                FUZZ_ASSERT(so[f] == po[ro[f]] && si[so[f]] == (int32_t)f);
+        }
     }
 
     /* a filter in either numbering: bitwise the same */

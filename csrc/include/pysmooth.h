@@ -407,6 +407,31 @@ int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
                              double *val, double *rowscale, double *diag);
 
 /*
+ * The rows of K sorted by their number of entries within each window of
+ * PS_ORDER_WINDOW consecutive rows (the last window may be shorter), rows
+ * of equal length kept in their order, written as ps_operator_permute
+ * writes K renumbered by that sort (rowptr n + 1; col and val K's entry
+ * count, val NULL exactly when K->val is; rowscale, diag n).  Every row
+ * stays within its window, so the locality of K's numbering is kept, and
+ * a row loop meets runs of rows of one length, whose loop exits the
+ * processor predicts: where row lengths vary in no pattern (a subdivided
+ * mesh), a filter pass is about a sixth faster.  Entries keep their order,
+ * so filters give bitwise the same results.  order and inverse (n entries
+ * each; row r of K belongs to vertex order[r], inverse its inverse, as
+ * from ps_operator_bfs_renumber) are rewritten in place for the sorted
+ * rows.  work: n int32 entries of scratch.  Errors, all found before
+ * anything is written: as ps_operator_permute, PS_ENULL (work),
+ * PS_ECAPACITY (work_bytes below 4 n), PS_EINVAL (order, inverse or work
+ * overlapping each other or an output).
+ */
+int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inverse,
+                             int64_t *rowptr, int32_t *col, double *val, double *rowscale,
+                             double *diag, void *work, size_t work_bytes);
+
+/* The window of ps_operator_sort_windows. */
+#define PS_ORDER_WINDOW 16
+
+/*
  * y[r] = x[index[r]] for rows of row_bytes bytes, r = 0 .. n-1: moves a
  * signal between the vertex numbering and an operator's internal one.
  * y must not overlap x (x == y included) or index.  Errors: PS_EINVAL (n,

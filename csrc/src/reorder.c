@@ -202,6 +202,30 @@ int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
     return PS_OK;
 }
 
+/* order a permutation of 0 .. n-1 with inverse its inverse: PS_OK, else
+ * PS_EINDEX (an entry of order out of range) or PS_EINVAL.
+ * inverse[order[r]] = r for every r makes order one-to-one, so onto, and
+ * inverse the same. */
+static int check_permutation(int64_t n, const int32_t *order, const int32_t *inverse)
+{
+    int bad_index = 0, bad_perm = 0;
+    const int T = ps_internal_parallel_threads(n);
+    (void)T; /* without OpenMP */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) reduction(| : bad_index, bad_perm) num_threads(T) if (T > 1)
+#endif
+    for (int64_t r = 0; r < n; r++) {
+        const int32_t old = order[r];
+        if (old < 0 || (int64_t)old >= n)
+            bad_index = 1;
+        else if ((int64_t)inverse[old] != r)
+            bad_perm = 1;
+    }
+    if (bad_index)
+        return PS_EINDEX;
+    return bad_perm ? PS_EINVAL : PS_OK;
+}
+
 int ps_operator_permute(const ps_operator *K, const int32_t *order,
                         const int32_t *inverse, int64_t *rowptr, int32_t *col,
                         double *val, double *rowscale, double *diag)
@@ -226,25 +250,10 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
         return err;
     if (nnz > 0 && col == NULL)
         return PS_ENULL;
-    /* order a permutation with inverse its inverse: inverse[order[r]] = r
-     * for every r makes order one-to-one, so onto, and inverse the same */
-    int bad_index = 0, bad_perm = 0;
+    if ((err = check_permutation(n, order, inverse)))
+        return err;
     const int T = ps_internal_parallel_threads(n);
     (void)T; /* without OpenMP */
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) reduction(| : bad_index, bad_perm) num_threads(T) if (T > 1)
-#endif
-    for (int64_t r = 0; r < n; r++) {
-        const int32_t old = order[r];
-        if (old < 0 || (int64_t)old >= n)
-            bad_index = 1;
-        else if ((int64_t)inverse[old] != r)
-            bad_perm = 1;
-    }
-    if (bad_index)
-        return PS_EINDEX;
-    if (bad_perm)
-        return PS_EINVAL;
     if ((err = renumber_apart(K, nnz, order, inverse, 0, rowptr, col, val, rowscale, diag)))
         return err;
     rowptr[0] = 0;
@@ -312,5 +321,135 @@ int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
         else
             memcpy(dst + (size_t)r * row_bytes, src + i * row_bytes, row_bytes);
     }
+    return PS_OK;
+}
+
+/* Rows [w0, w1) of K (at most PS_ORDER_WINDOW): rank[r] = the position of
+ * row r once they are sorted by length, rows of equal length in their
+ * order (an insertion sort: stable). */
+static void rank_window(const int64_t *rowptr, int64_t w0, int64_t w1, int32_t *rank)
+{
+    int32_t idx[PS_ORDER_WINDOW];
+    int64_t len[PS_ORDER_WINDOW];
+    const int m = (int)(w1 - w0);
+    for (int a = 0; a < m; a++) {
+        const int64_t l = rowptr[w0 + a + 1] - rowptr[w0 + a];
+        int b = a;
+        for (; b > 0 && len[b - 1] > l; b--) {
+            idx[b] = idx[b - 1];
+            len[b] = len[b - 1];
+        }
+        idx[b] = (int32_t)a;
+        len[b] = l;
+    }
+    for (int a = 0; a < m; a++)
+        rank[w0 + idx[a]] = (int32_t)(w0 + a);
+}
+
+int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inverse,
+                             int64_t *rowptr, int32_t *col, double *val, double *rowscale,
+                             double *diag, void *work, size_t work_bytes)
+{
+    if (K == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
+        rowscale == NULL || diag == NULL)
+        return PS_ENULL;
+    const int64_t n = K->n;
+    if (n < 0 || n > INT32_MAX)
+        return PS_EINVAL;
+    if (K->rowptr == NULL || K->diag == NULL)
+        return PS_ENULL;
+    if ((K->val != NULL) != (val != NULL))
+        return PS_EINVAL;
+    if (n == 0) {
+        rowptr[0] = 0;
+        return PS_OK;
+    }
+    int64_t nnz;
+    int err = check_graph(n, K->rowptr, K->col, &nnz);
+    if (err)
+        return err;
+    if (nnz > 0 && col == NULL)
+        return PS_ENULL;
+    if ((err = check_permutation(n, order, inverse)))
+        return err;
+    if (work == NULL)
+        return PS_ENULL;
+    const uint64_t ibytes = (uint64_t)n * sizeof(int32_t);
+    if (work_bytes < ibytes)
+        return PS_ECAPACITY;
+    /* the operator's outputs apart from each other, from K's arrays, from
+     * order and inverse (read, then rewritten) and from work; order,
+     * inverse and work apart from each other and from K */
+    if ((err = renumber_apart(K, nnz, order, inverse, 0, rowptr, col, val, rowscale, diag)))
+        return err;
+    {
+        ps_range w[3] = {{order, ibytes}, {inverse, ibytes}, {work, ibytes}};
+        ps_range r[8];
+        const int nr = ps_operator_ranges(K, r);
+        if (nr < 0)
+            return PS_EINVAL;
+        r[nr].p = rowptr;
+        r[nr].bytes = (uint64_t)(n + 1) * sizeof(int64_t);
+        r[nr + 1].p = col;
+        r[nr + 1].bytes = (uint64_t)nnz * sizeof(int32_t);
+        if (!ps_apart(w, 3, r, nr + 2) || !ps_apart(w, 1, w + 1, 2) || !ps_apart(w + 1, 1, w + 2, 1))
+            return PS_EINVAL;
+        ps_range v[3] = {{val, (uint64_t)nnz * sizeof(double)},
+                         {rowscale, (uint64_t)n * sizeof(double)},
+                         {diag, (uint64_t)n * sizeof(double)}};
+        if (!ps_apart(w, 3, v, 3))
+            return PS_EINVAL;
+    }
+    int32_t *rank = (int32_t *)work; /* row r of K becomes row rank[r] */
+    const int64_t nw = (n + PS_ORDER_WINDOW - 1) / PS_ORDER_WINDOW;
+    const int T = ps_internal_parallel_threads(n);
+    (void)T; /* without OpenMP */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
+#endif
+    for (int64_t w = 0; w < nw; w++) {
+        const int64_t w0 = w * PS_ORDER_WINDOW;
+        rank_window(K->rowptr, w0, w0 + PS_ORDER_WINDOW < n ? w0 + PS_ORDER_WINDOW : n, rank);
+    }
+    /* offsets: the lengths at their new rows, then summed */
+    rowptr[0] = 0;
+    for (int64_t r = 0; r < n; r++)
+        rowptr[rank[r] + 1] = K->rowptr[r + 1] - K->rowptr[r];
+    for (int64_t f = 0; f < n; f++)
+        rowptr[f + 1] += rowptr[f];
+    /* rows are independent once their offsets are known; each keeps its
+     * entries in their order, so filters give bitwise the same results */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
+#endif
+    for (int64_t r = 0; r < n; r++) {
+        const int64_t f = rank[r], k0 = K->rowptr[r], k1 = K->rowptr[r + 1];
+        int64_t out = rowptr[f];
+        for (int64_t k = k0; k < k1; k++, out++) {
+            col[out] = rank[K->col[k]];
+            if (val != NULL)
+                val[out] = K->val[k];
+        }
+        rowscale[f] = K->rowscale != NULL ? K->rowscale[r] : 0.0;
+        diag[f] = K->diag[r];
+    }
+    /* the numbering: order within each window, inverse through rank */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
+#endif
+    for (int64_t w = 0; w < nw; w++) {
+        const int64_t w0 = w * PS_ORDER_WINDOW;
+        const int64_t w1 = w0 + PS_ORDER_WINDOW < n ? w0 + PS_ORDER_WINDOW : n;
+        int32_t v[PS_ORDER_WINDOW];
+        for (int64_t r = w0; r < w1; r++)
+            v[rank[r] - w0] = order[r];
+        for (int64_t r = w0; r < w1; r++)
+            order[r] = v[r - w0];
+    }
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
+#endif
+    for (int64_t i = 0; i < n; i++)
+        inverse[i] = rank[inverse[i]];
     return PS_OK;
 }

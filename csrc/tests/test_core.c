@@ -458,6 +458,115 @@ static void test_bfs_renumber(check_state *st)
     CHECK(st, rp2[0] == 0);
 }
 
+/* Rows sorted by length within windows: equal to ps_operator_permute by a
+ * plain stable sort of each window, the numbering composed with it, a
+ * filter bitwise the same; the errors leave every output as it was. */
+static void test_sort_windows(check_state *st)
+{
+    enum { N = 600, CAP = 8 * N }; /* 37 full windows and one of 8 rows */
+    static int64_t rp[N + 1], rp1[N + 1], rp2[N + 1];
+    static int32_t col[CAP], col1[CAP], col2[CAP], ord[N], inv[N], ref[N], refinv[N];
+    static int32_t ord2[N], inv2[N], work[N];
+    static double val[CAP], val1[CAP], val2[CAP], rs[N], dg[N], rs1[N], dg1[N], rs2[N], dg2[N];
+    uint32_t seed = 777u;
+    rp[0] = 0;
+    for (int i = 0; i < N; i++) {
+        seed = seed * 1103515245u + 12345u;
+        const int len = (i % 89 == 0) ? 0 : 1 + (int)(seed >> 16) % 7;
+        for (int k = 0; k < len; k++) {
+            int j, repeat;
+            do {
+                seed = seed * 1103515245u + 12345u;
+                j = (int)((seed >> 8) % N);
+                repeat = j == i;
+                for (int l = 0; l < k; l++)
+                    repeat |= col[rp[i] + l] == j;
+            } while (repeat);
+            col[rp[i] + k] = j;
+            val[rp[i] + k] = 0.25 * (k + 1) + 1e-3 * i;
+        }
+        rp[i + 1] = rp[i] + len;
+        rs[i] = 1.0 / (1 + i % 5);
+        dg[i] = 0.5 + i % 3;
+    }
+    ps_operator K = {N, rp, col, val, rs, dg};
+    CHECK(st, op_check(&K) == PS_OK);
+    /* the reference: in each window, row r goes after the rows shorter than
+     * it and the rows of its length before it */
+    for (int r = 0; r < N; r++) {
+        const int w0 = r - r % PS_ORDER_WINDOW;
+        const int w1 = w0 + PS_ORDER_WINDOW < N ? w0 + PS_ORDER_WINDOW : N;
+        int f = w0;
+        for (int q = w0; q < w1; q++) {
+            const int64_t lq = rp[q + 1] - rp[q], lr = rp[r + 1] - rp[r];
+            f += lq < lr || (lq == lr && q < r);
+        }
+        ref[f] = r;
+        refinv[r] = f;
+    }
+    CHECK(st, ps_operator_permute(&K, ref, refinv, rp1, col1, val1, rs1, dg1) == PS_OK);
+    /* a numbering to compose with: vertex 7 r mod N owns row r */
+    for (int r = 0; r < N; r++) {
+        ord[r] = (int32_t)((7 * r) % N);
+        inv[ord[r]] = r;
+    }
+    memcpy(ord2, ord, sizeof ord);
+    memcpy(inv2, inv, sizeof inv);
+    CHECK(st, ps_operator_sort_windows(&K, ord2, inv2, rp2, col2, val2, rs2, dg2, work,
+                                       sizeof work) == PS_OK);
+    CHECK(st, memcmp(rp1, rp2, sizeof rp1) == 0);
+    CHECK(st, memcmp(col1, col2, (size_t)rp[N] * sizeof(int32_t)) == 0);
+    CHECK(st, memcmp(val1, val2, (size_t)rp[N] * sizeof(double)) == 0);
+    CHECK(st, memcmp(rs1, rs2, sizeof rs1) == 0 && memcmp(dg1, dg2, sizeof dg1) == 0);
+    int composed = 1, sorted = 1;
+    for (int f = 0; f < N; f++) {
+        composed &= ord2[f] == ord[ref[f]] && inv2[ord2[f]] == f;
+        if (f % PS_ORDER_WINDOW)
+            sorted &= rp2[f + 1] - rp2[f] >= rp2[f] - rp2[f - 1];
+    }
+    CHECK(st, composed && sorted);
+    /* a filter in either numbering: bitwise the same */
+    static double x[N], xs[N], y[N], ys[N], w[N];
+    for (int i = 0; i < N; i++)
+        x[i] = sin(0.37 * i) + 1e-3 * i;
+    ps_operator S = {N, rp2, col2, val2, rs2, dg2};
+    const double s[4] = {0.5, -0.53, 0.5, -0.53};
+    CHECK(st, ps_gather_rows(N, sizeof(double), ref, x, xs) == PS_OK);
+    CHECK(st, ps_filter_product(&K, 1, 4, s, x, y, w, NULL, NULL, 0) == PS_OK);
+    CHECK(st, ps_filter_product(&S, 1, 4, s, xs, ys, w, NULL, NULL, 0) == PS_OK);
+    int same = 1;
+    for (int f = 0; f < N; f++)
+        same &= memcmp(&ys[f], &y[ref[f]], sizeof(double)) == 0;
+    CHECK(st, same);
+    /* without values */
+    ps_operator U = {N, rp, col, NULL, rs, dg};
+    CHECK(st, ps_operator_sort_windows(&U, ord, inv, rp2, col2, NULL, rs2, dg2, work,
+                                       sizeof work) == PS_OK);
+    CHECK(st, memcmp(col1, col2, (size_t)rp[N] * sizeof(int32_t)) == 0);
+    /* errors: nothing written */
+    memcpy(ord2, ord, sizeof ord);
+    memset(rp2, 0x5A, sizeof rp2);
+    CHECK(st, ps_operator_sort_windows(&K, ord2, inv2, rp2, col2, val2, rs2, dg2, work,
+                                       sizeof work - 1) == PS_ECAPACITY);
+    CHECK(st, ps_operator_sort_windows(&K, ord2, inv2, rp2, col2, val2, rs2, dg2, NULL,
+                                       sizeof work) == PS_ENULL);
+    CHECK(st, ps_operator_sort_windows(&K, ord2, inv2, rp2, col2, val2, rs2, dg2,
+                                       (void *)inv2, sizeof work) == PS_EINVAL);
+    CHECK(st, ps_operator_sort_windows(&K, ord2, inv2, rp2, col2, NULL, rs2, dg2, work,
+                                       sizeof work) == PS_EINVAL);
+    ord2[7] = N; /* not a permutation */
+    CHECK(st, ps_operator_sort_windows(&K, ord2, inv2, rp2, col2, val2, rs2, dg2, work,
+                                       sizeof work) == PS_EINDEX);
+    ord2[7] = ord2[8];
+    CHECK(st, ps_operator_sort_windows(&K, ord2, inv2, rp2, col2, val2, rs2, dg2, work,
+                                       sizeof work) == PS_EINVAL);
+    CHECK(st, rp2[0] == (int64_t)0x5A5A5A5A5A5A5A5A && rp2[N] == (int64_t)0x5A5A5A5A5A5A5A5A);
+    ps_operator E = {0, rp, NULL, NULL, rs, dg};
+    CHECK(st, ps_operator_sort_windows(&E, ord2, inv2, rp2, NULL, NULL, rs2, dg2, NULL, 0) ==
+                  PS_OK);
+    CHECK(st, rp2[0] == 0);
+}
+
 /* BFS renumbering: a permutation, and filters give bitwise equal results */
 static void test_reorder(check_state *st)
 {
@@ -525,5 +634,6 @@ int main(void)
     test_reorder(&st);
     test_moment_step(&st);
     test_bfs_renumber(&st);
+    test_sort_windows(&st);
     return check_summary(&st, "C core tests");
 }

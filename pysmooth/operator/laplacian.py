@@ -13,7 +13,7 @@ from .._core import check, ffi, lib, ptr, ptr_or_null
 from .._core import validate as valid
 from ..interop import mesh_arrays
 from . import build
-from .reorder import bfs_renumber, gather_rows, poor_locality
+from .reorder import bfs_renumber, gather_rows, poor_locality, sort_windows
 
 
 class OperatorKernel:
@@ -140,6 +140,7 @@ class Laplacian:
         self._rowscale = np.ascontiguousarray(rowscale, dtype=np.float64)
         self._diag = np.ascontiguousarray(diag, dtype=np.float64)
         self.mass = None if mass is None else np.ascontiguousarray(mass, dtype=np.float64)
+        self._owns_arrays = _trusted  # the builders' arrays: renumbering may write over them
         # the C check reads these arrays at the sizes n implies: check them first
         sizes = {
             "rowptr": (self._rowptr, self.n + 1),
@@ -224,9 +225,17 @@ class Laplacian:
             return
         if mode == "auto" and not poor_locality(self._rowptr, self._col, self.n):
             return
-        (self._order, self._inverse, self._rowptr, self._col, self._val, self._rowscale, self._diag) = (
-            bfs_renumber(self.kernel.op, self._rowptr, self._col, self._val, self._rowscale, self._diag)
-        )
+        built = (self._rowptr, self._col, self._val, self._rowscale, self._diag)
+        self._order, self._inverse, *bfs = bfs_renumber(self.kernel.op, *built)
+        # then rows sorted by length within windows (docs/core.md), written
+        # over the arrays as built when they are the builders' own (no
+        # reference outside this operator): the build's peak memory stays
+        self._rowptr, self._col, self._val, self._rowscale, self._diag = bfs
+        self._make_kernel()
+        out = built if self._owns_arrays else None
+        del built
+        sorted_arrays = sort_windows(self.kernel.op, self._order, self._inverse, *bfs, out=out)
+        self._rowptr, self._col, self._val, self._rowscale, self._diag = sorted_arrays
         self._make_kernel()
 
     @property

@@ -1,5 +1,6 @@
 """The operator's memory order: when to renumber its rows breadth-first,
-the renumbering itself, and row gathers between the two numberings.
+the renumbering itself (breadth-first, then rows sorted by length within
+windows of 16), and row gathers between the two numberings.
 
 Renumbering changes only the memory layout: results are bitwise the same,
 since each row keeps its neighbours in the same order (docs/core.md).
@@ -53,6 +54,26 @@ def bfs_renumber(op, rowptr, col, val, rowscale, diag):
     return order, inverse, new_rowptr, new_col, new_val, new_rowscale, new_diag
 
 
+def sort_windows(op, order, inverse, rowptr, col, val, rowscale, diag, out=None):
+    """The operator ``op`` (over the given arrays) with its rows sorted by
+    length within each window of 16 (``ps_operator_sort_windows``): returns
+    ``(rowptr, col, val, rowscale, diag)``, written into ``out`` (arrays of
+    the same shapes, apart from the inputs) when given; ``order`` and
+    ``inverse`` are updated in place."""
+    if out is None:
+        out = tuple(None if a is None else np.empty_like(a) for a in (rowptr, col, val, rowscale, diag))
+    o_rowptr, o_col, o_val, o_rowscale, o_diag = out
+    work = np.empty(len(diag), dtype=np.int32)
+    check(
+        lib.ps_operator_sort_windows(
+            op, ptr(order), ptr(inverse), ptr(o_rowptr), ptr_or_null(o_col), ptr(o_val),
+            ptr(o_rowscale), ptr(o_diag), ptr(work), work.nbytes,
+        ),
+        "reorder",
+    )  # fmt: skip
+    return o_rowptr, o_col, o_val, o_rowscale, o_diag
+
+
 def gather_rows(x, index):
     """``y[r] = x[index[r]]`` in C (ps_gather_rows, threaded), for any
     C-contiguous array whose first axis has ``len(index)`` rows."""
@@ -66,4 +87,4 @@ def gather_rows(x, index):
     return y
 
 
-__all__ = ["bfs_renumber", "gather_rows", "poor_locality"]
+__all__ = ["bfs_renumber", "gather_rows", "poor_locality", "sort_windows"]
