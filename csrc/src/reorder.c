@@ -326,24 +326,21 @@ int ps_gather_rows(int64_t n, size_t row_bytes, const int32_t *index,
 
 /* Rows [w0, w1) of K (at most PS_ORDER_WINDOW): rank[r] = the position of
  * row r once they are sorted by length, rows of equal length in their
- * order (an insertion sort: stable). */
+ * order: w0 plus the number of rows of a smaller key, length * 16 + its
+ * place in the window (counted without branches: a sort's compares would
+ * mispredict as often as the row loops this is for). */
 static void rank_window(const int64_t *rowptr, int64_t w0, int64_t w1, int32_t *rank)
 {
-    int32_t idx[PS_ORDER_WINDOW];
-    int64_t len[PS_ORDER_WINDOW];
+    uint64_t key[PS_ORDER_WINDOW];
     const int m = (int)(w1 - w0);
-    for (int a = 0; a < m; a++) {
-        const int64_t l = rowptr[w0 + a + 1] - rowptr[w0 + a];
-        int b = a;
-        for (; b > 0 && len[b - 1] > l; b--) {
-            idx[b] = idx[b - 1];
-            len[b] = len[b - 1];
-        }
-        idx[b] = (int32_t)a;
-        len[b] = l;
-    }
     for (int a = 0; a < m; a++)
-        rank[w0 + idx[a]] = (int32_t)(w0 + a);
+        key[a] = (uint64_t)(rowptr[w0 + a + 1] - rowptr[w0 + a]) * PS_ORDER_WINDOW + (uint64_t)a;
+    for (int a = 0; a < m; a++) {
+        int before = 0;
+        for (int b = 0; b < m; b++)
+            before += key[b] < key[a];
+        rank[w0 + a] = (int32_t)(w0 + before);
+    }
 }
 
 int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inverse,
@@ -411,41 +408,36 @@ int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inve
         const int64_t w0 = w * PS_ORDER_WINDOW;
         rank_window(K->rowptr, w0, w0 + PS_ORDER_WINDOW < n ? w0 + PS_ORDER_WINDOW : n, rank);
     }
-    /* offsets: the lengths at their new rows, then summed */
-    rowptr[0] = 0;
-    for (int64_t r = 0; r < n; r++)
-        rowptr[rank[r] + 1] = K->rowptr[r + 1] - K->rowptr[r];
-    for (int64_t f = 0; f < n; f++)
-        rowptr[f + 1] += rowptr[f];
-    /* rows are independent once their offsets are known; each keeps its
-     * entries in their order, so filters give bitwise the same results */
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
-#endif
-    for (int64_t r = 0; r < n; r++) {
-        const int64_t f = rank[r], k0 = K->rowptr[r], k1 = K->rowptr[r + 1];
-        int64_t out = rowptr[f];
-        for (int64_t k = k0; k < k1; k++, out++) {
-            col[out] = rank[K->col[k]];
-            if (val != NULL)
-                val[out] = K->val[k];
-        }
-        rowscale[f] = K->rowscale != NULL ? K->rowscale[r] : 0.0;
-        diag[f] = K->diag[r];
-    }
-    /* the numbering: order within each window, inverse through rank */
+    /* each window's rows keep the window's span of entries: its offsets
+     * are its own; rows keep their entries in their order, so filters give
+     * bitwise the same results */
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
 #endif
     for (int64_t w = 0; w < nw; w++) {
         const int64_t w0 = w * PS_ORDER_WINDOW;
         const int64_t w1 = w0 + PS_ORDER_WINDOW < n ? w0 + PS_ORDER_WINDOW : n;
-        int32_t v[PS_ORDER_WINDOW];
-        for (int64_t r = w0; r < w1; r++)
+        int32_t src[PS_ORDER_WINDOW], v[PS_ORDER_WINDOW];
+        for (int64_t r = w0; r < w1; r++) {
+            src[rank[r] - w0] = (int32_t)r;
             v[rank[r] - w0] = order[r];
-        for (int64_t r = w0; r < w1; r++)
-            order[r] = v[r - w0];
+        }
+        int64_t out = K->rowptr[w0];
+        for (int64_t f = w0; f < w1; f++) {
+            const int64_t r = src[f - w0], k0 = K->rowptr[r], k1 = K->rowptr[r + 1];
+            rowptr[f] = out;
+            for (int64_t k = k0; k < k1; k++, out++) {
+                col[out] = rank[K->col[k]];
+                if (val != NULL)
+                    val[out] = K->val[k];
+            }
+            rowscale[f] = K->rowscale != NULL ? K->rowscale[r] : 0.0;
+            diag[f] = K->diag[r];
+            order[f] = v[f - w0]; /* the vertex of row f */
+        }
     }
+    rowptr[n] = K->rowptr[n];
+    /* the numbering's inverse through rank */
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
 #endif
