@@ -572,11 +572,12 @@ int ps_vertex_normals(const ps_operator *K, const double *points, double *normal
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
  * kernels, ps_matvec, ps_chebyshev_moment_step, ps_lanczos_step,
- * ps_vertex_normals, ps_operator_permute and ps_gather_rows run on several
- * threads for more than PS_PARALLEL_ROWS = 65536 rows (smaller ones run
- * serially: a pass then takes well under a millisecond, and on a machine
- * whose cores are busy waiting for a descheduled thread at the end of
- * every pass would cost more than the parallel loop saves).  Results are
+ * ps_vertex_normals, ps_operator_permute, ps_operator_sort_windows and
+ * ps_gather_rows run on several threads for more than PS_PARALLEL_ROWS =
+ * 65536 rows (smaller ones run serially: a pass then takes well under a
+ * millisecond, and on a machine whose cores are busy waiting for a
+ * descheduled thread at the end of every pass would cost more than the
+ * parallel loop saves).  Results are
  * bitwise identical for every thread count: each row is computed by one
  * thread in the serial order, and the sums of the moment and Lanczos steps
  * add their fixed row blocks in block order.
