@@ -226,9 +226,13 @@ static int check_permutation(int64_t n, const int32_t *order, const int32_t *inv
     return bad_perm ? PS_EINVAL : PS_OK;
 }
 
-int ps_operator_permute(const ps_operator *K, const int32_t *order,
-                        const int32_t *inverse, int64_t *rowptr, int32_t *col,
-                        double *val, double *rowscale, double *diag)
+/* The arguments of a renumbering by order / inverse (ps_operator_permute,
+ * ps_operator_sort_windows), checked in the documented order: PS_OK with
+ * *nnz = K's entry count, or an error; for n = 0 rowptr[0] is written and
+ * *nnz is -1 (nothing more to do). */
+static int renumbering_args(const ps_operator *K, const int32_t *order, const int32_t *inverse,
+                            int64_t *rowptr, const int32_t *col, const double *val,
+                            const double *rowscale, const double *diag, int64_t *nnz)
 {
     if (K == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
         rowscale == NULL || diag == NULL)
@@ -242,16 +246,26 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
         return PS_EINVAL;
     if (n == 0) {
         rowptr[0] = 0;
+        *nnz = -1;
         return PS_OK;
     }
-    int64_t nnz;
-    int err = check_graph(n, K->rowptr, K->col, &nnz);
+    int err = check_graph(n, K->rowptr, K->col, nnz);
     if (err)
         return err;
-    if (nnz > 0 && col == NULL)
+    if (*nnz > 0 && col == NULL)
         return PS_ENULL;
-    if ((err = check_permutation(n, order, inverse)))
+    return check_permutation(n, order, inverse);
+}
+
+int ps_operator_permute(const ps_operator *K, const int32_t *order,
+                        const int32_t *inverse, int64_t *rowptr, int32_t *col,
+                        double *val, double *rowscale, double *diag)
+{
+    int64_t nnz;
+    int err = renumbering_args(K, order, inverse, rowptr, col, val, rowscale, diag, &nnz);
+    if (err || nnz < 0)
         return err;
+    const int64_t n = K->n;
     const int T = ps_internal_parallel_threads(n);
     (void)T; /* without OpenMP */
     if ((err = renumber_apart(K, nnz, order, inverse, 0, rowptr, col, val, rowscale, diag)))
@@ -347,28 +361,11 @@ int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inve
                              int64_t *rowptr, int32_t *col, double *val, double *rowscale,
                              double *diag, void *work, size_t work_bytes)
 {
-    if (K == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
-        rowscale == NULL || diag == NULL)
-        return PS_ENULL;
-    const int64_t n = K->n;
-    if (n < 0 || n > INT32_MAX)
-        return PS_EINVAL;
-    if (K->rowptr == NULL || K->diag == NULL)
-        return PS_ENULL;
-    if ((K->val != NULL) != (val != NULL))
-        return PS_EINVAL;
-    if (n == 0) {
-        rowptr[0] = 0;
-        return PS_OK;
-    }
     int64_t nnz;
-    int err = check_graph(n, K->rowptr, K->col, &nnz);
-    if (err)
+    int err = renumbering_args(K, order, inverse, rowptr, col, val, rowscale, diag, &nnz);
+    if (err || nnz < 0)
         return err;
-    if (nnz > 0 && col == NULL)
-        return PS_ENULL;
-    if ((err = check_permutation(n, order, inverse)))
-        return err;
+    const int64_t n = K->n;
     if (work == NULL)
         return PS_ENULL;
     const uint64_t ibytes = (uint64_t)n * sizeof(int32_t);
