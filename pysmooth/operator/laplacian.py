@@ -140,7 +140,6 @@ class Laplacian:
         self._rowscale = np.ascontiguousarray(rowscale, dtype=np.float64)
         self._diag = np.ascontiguousarray(diag, dtype=np.float64)
         self.mass = None if mass is None else np.ascontiguousarray(mass, dtype=np.float64)
-        self._owns_arrays = _trusted  # the builders' arrays: renumbering may write over them
         # the C check reads these arrays at the sizes n implies: check them first
         sizes = {
             "rowptr": (self._rowptr, self.n + 1),
@@ -191,7 +190,9 @@ class Laplacian:
             boundary=a.boundary,
             _trusted=a.trusted,
         )
-        cls._reorder(L, reorder)  # the class's own method, on the new instance
+        # the class's own method, on the new instance; the builders' own
+        # arrays (trusted) may be written over
+        cls._reorder(L, reorder, overwrite=a.trusted)
         return L
 
     def _make_kernel(self):
@@ -215,10 +216,12 @@ class Laplacian:
         self._make_kernel()
 
     # ------------------------------------------------------------ numbering
-    def _reorder(self, mode):
+    def _reorder(self, mode, overwrite=False):
         """Renumber the internal CSR in breadth-first order when that helps
         locality (mode "auto"), always (True) or never (False).  Results are
-        bitwise the same either way: only the memory layout changes."""
+        bitwise the same either way: only the memory layout changes.
+        ``overwrite``: the arrays as built have no reference outside this
+        operator, so the renumbered ones may be written over them."""
         if mode not in ("auto", True, False):
             raise ValueError(f"reorder must be 'auto', True or False; got {mode!r}")
         if mode is False or self.n < 2:
@@ -227,12 +230,11 @@ class Laplacian:
             return
         built = (self._rowptr, self._col, self._val, self._rowscale, self._diag)
         self._order, self._inverse, *bfs = bfs_renumber(self.kernel.op, *built)
-        # then rows sorted by length within windows (docs/core.md), written
-        # over the arrays as built when they are the builders' own (no
-        # reference outside this operator): the build's peak memory stays
+        # then rows sorted by length within windows (docs/core.md), over the
+        # arrays as built when allowed: the build's peak memory stays
         self._rowptr, self._col, self._val, self._rowscale, self._diag = bfs
         self._make_kernel()
-        out = built if self._owns_arrays else None
+        out = built if overwrite else None
         del built
         sorted_arrays = sort_windows(self.kernel.op, self._order, self._inverse, *bfs, out=out)
         self._rowptr, self._col, self._val, self._rowscale, self._diag = sorted_arrays
