@@ -144,3 +144,32 @@ def test_single_line_shortcut_gives_the_general_paths_bits(n):
     np.testing.assert_array_equal(pf.fft(read_only), pf.fft(x))
     with pytest.raises(TypeError):
         pf.fft(x, axis=0.0)  # an axis must be an integer, as in numpy
+
+
+def test_lone_lines_in_threads_each_use_their_own_scratch():
+    # the lone-line path keeps a scratch buffer per thread; threads that
+    # transform different short lengths at once (the C call releases the
+    # GIL) must each get the bits a single thread gets, and a plan whose
+    # scratch exceeds the kept size still works beside them
+    import threading
+
+    lengths = (16, 960, 1024, 4096, 6000, 40000)
+    rng = np.random.default_rng(5)
+    lines = {n: rng.standard_normal(n) + 1j * rng.standard_normal(n) for n in lengths}
+    expected = {n: (pf.fft(x[None, :], axis=1)[0], pf.ifft(x[None, :], axis=1)[0]) for n, x in lines.items()}
+    assert pf.plan(40000).work_size > pf._KEPT_WORK_BYTES >= pf.plan(4096).work_size
+    bad = []
+
+    def work(k):
+        for r in range(60):
+            n = lengths[(k + r) % len(lengths)]
+            f, b = pf.fft(lines[n]), pf.ifft(lines[n])
+            if not (np.array_equal(f, expected[n][0]) and np.array_equal(b, expected[n][1])):
+                bad.append((k, r, n))
+
+    workers = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in workers:
+        t.start()
+    for t in workers:
+        t.join()
+    assert bad == []

@@ -35,6 +35,7 @@ they are read-only, so the functions are thread-safe.
 import functools
 import math
 import operator
+import threading
 import warnings
 
 import numpy as np
@@ -515,38 +516,53 @@ def _check_input(dt, name):
     _CHECKED.add(dt)
 
 
-def _line(a, inverse):
-    """fft or ifft (norm None) of one aligned, contiguous complex128 line of
-    m >= 1 values: the general path's C call without its argument analysis,
-    which costs as much as a short transform itself (same bits)."""
+# A short transform's own scratch and its C pointer, kept for the calling
+# thread (threading.local: plans are shared, scratch may not be): a fresh
+# buffer and pointer cost about a tenth of a 1024-point transform.  Kept
+# only up to _KEPT_WORK_BYTES (the blocked paths' buffers make every plan
+# of up to 16384 points want about 512 KiB).
+_KEPT_WORK_BYTES = 1 << 20
+_kept = threading.local()
+
+
+def _kept_work(p):
+    """``(pointer, bytes)`` of scratch for plan ``p``: this thread's kept
+    buffer when ``p``'s fits in ``_KEPT_WORK_BYTES``, else a fresh one."""
+    need = p.work_size
+    if need > _KEPT_WORK_BYTES:
+        w = p.work()
+        return dptr(w), w.nbytes
+    got = getattr(_kept, "work", None)
+    if got is None or got[1] < need:
+        w = np.empty(max(-(-need // 8), 1))
+        got = _kept.work = (dptr(w), w.nbytes, w)
+    return got[0], got[1]
+
+
+def _line(a, axis, inverse):
+    """fft or ifft (n, norm and out None) of ``a`` when it is one aligned,
+    contiguous complex128 line of at least one value, else None: the
+    general path's C call without its argument analysis, which costs as
+    much as a short transform itself (same bits)."""
+    if type(a) is not np.ndarray or type(axis) is not int or (axis != -1 and axis != 0):
+        return None
+    if a.dtype != _C128 or a.ndim != 1 or a.shape[0] == 0:
+        return None
+    f = a.flags
+    if not (f.c_contiguous and f.aligned):
+        return None
     m = a.shape[0]
     p = plan(m)
-    w = p.work()
+    work, work_bytes = _kept_work(p)
     dst = np.empty(m, _C128)
     sign, scale = (1, 1.0 / m) if inverse else (-1, 1.0)
-    check(
-        lib.ps_fft_c2c_out(p.ptr, 1, 1, m, 1, 1, dptr(a), dptr(dst), sign, scale, dptr(w), w.nbytes),
-        "fft",
-    )
+    err = lib.ps_fft_c2c_out(p.ptr, 1, 1, m, 1, 1, dptr(a), dptr(dst), sign, scale, work, work_bytes)
+    if err:
+        check(err, "fft")
     return dst
 
 
 def _one(kind, name, a, n, axis, norm, out, inverse):
-    if (
-        kind == "c2c"
-        and type(a) is np.ndarray
-        and a.ndim == 1
-        and a.dtype == _C128
-        and n is None
-        and norm is None
-        and out is None
-        and type(axis) is int
-        and (axis == -1 or axis == 0)
-        and a.shape[0] > 0
-    ):
-        f = a.flags
-        if f.c_contiguous and f.aligned:
-            return _line(a, inverse)
     a = np.asarray(a)
     ax, n, n_out, scale = _pass_spec(kind, name, a.shape, n, axis, norm, inverse)
     _check_input(a.dtype, name)
@@ -569,11 +585,19 @@ def fft(a, n=None, axis=-1, norm=None, out=None):
     along ``axis``; default its length).  ``norm``: None/"backward" (no
     factor), "ortho" (1/sqrt(n)) or "forward" (1/n).  ``out``: array for the
     result, returned."""
+    if n is None and norm is None and out is None:
+        res = _line(a, axis, False)
+        if res is not None:
+            return res
     return _one("c2c", "fft", a, n, axis, norm, out, False)
 
 
 def ifft(a, n=None, axis=-1, norm=None, out=None):
     """1-D inverse DFT (as ``numpy.fft.ifft``): 1/n with norm None/"backward"."""
+    if n is None and norm is None and out is None:
+        res = _line(a, axis, True)
+        if res is not None:
+            return res
     return _one("c2c", "ifft", a, n, axis, norm, out, True)
 
 
