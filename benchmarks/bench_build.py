@@ -20,7 +20,10 @@ the same arrays (their sum is close to, not exactly, the end-to-end time):
 - Laplacian(): the operator object over those arrays (Gershgorin bound,
   C handle);
 - locality test: ``poor_locality``, which decides whether to renumber;
-- renumber: ``ps_operator_bfs_renumber`` (fresh outputs), when taken.
+- renumber: ``ps_operator_bfs_renumber`` (fresh outputs), when taken;
+- sort windows: ``ps_operator_sort_windows`` on the breadth-first result,
+  written over arrays of the built operator's sizes (from_mesh writes over
+  the built arrays themselves), when the renumbering is taken.
 
 The peer row is scipy: ``coo_matrix((ones, (i, j))).tocsr()`` with the
 half-edges of the same face array (both directions of every face edge;
@@ -38,7 +41,7 @@ import numpy as np
 import pysmooth
 from pysmooth._core import validate as valid
 from pysmooth.operator import build
-from pysmooth.operator.reorder import bfs_renumber, poor_locality
+from pysmooth.operator.reorder import bfs_renumber, poor_locality, sort_windows
 
 
 def best(fn, repeats):
@@ -133,6 +136,21 @@ def main(argv=None):
         repeats,
     )
     rows.append((f"renumber ({'taken' if taken else 'not taken'} by auto)", t_ren))
+    if taken:
+        order, inverse, *bfs = bfs_renumber(
+            L0.kernel.op, L0._rowptr, L0._col, L0._val, L0._rowscale, L0._diag
+        )
+        Lb = pysmooth.Laplacian(a.n, *bfs, mass=None, _trusted=True)
+        out = tuple(None if x is None else np.empty_like(x) for x in bfs)
+        # order and inverse are composed in place: each call gets fresh copies
+        # (about 1 ms of the figure), the outputs are written over
+        o, v = order.copy(), inverse.copy()
+
+        def sort_once():
+            o[:], v[:] = order, inverse
+            sort_windows(Lb.kernel.op, o, v, *bfs, out=out)
+
+        rows.append(("sort windows (after the renumbering)", best(sort_once, repeats)))
     t_e2e = best(e2e, repeats)
     t_scipy = best(lambda: scipy_adjacency(F, n), repeats)
     print(f"  {'phase':40s} {'wall ms':>8s} {'CPU ms':>8s}")
