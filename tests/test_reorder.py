@@ -6,6 +6,7 @@ import pytest
 from conftest import created, load_sample
 
 import pysmooth
+from pysmooth.operator import reorder
 
 
 @pytest.fixture(scope="module")
@@ -42,41 +43,78 @@ def test_reordering_is_bitwise_invisible(shuffled_bunny, boundary):
         assert np.array_equal(a.mass, b.mass)
 
 
+def _plain_bfs(rowptr, col, part, n):
+    """The parts in increasing value, each a plain breadth-first search over
+    the edges between its own vertices: components one after the other,
+    each from its lowest vertex, neighbours in the order of the row's
+    entries."""
+    rowptr, col, part = rowptr.tolist(), col.tolist(), part.tolist()
+    seen, bfs = [False] * n, []
+    for p in sorted(set(part)):
+        for seed in range(n):
+            if seen[seed] or part[seed] != p:
+                continue
+            seen[seed] = True
+            bfs.append(seed)
+            head = len(bfs) - 1
+            while head < len(bfs):
+                v = bfs[head]
+                head += 1
+                for j in col[rowptr[v] : rowptr[v + 1]]:
+                    if not seen[j] and part[j] == p:
+                        seen[j] = True
+                        bfs.append(j)
+    return np.array(bfs)
+
+
+def _split_reference(V):
+    """ps_split_vertices in numpy: 1024 equal bins along the longest side of
+    the bounding box; part 0 the bins up to the one holding the median."""
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    axis = int(np.argmax(hi - lo))  # the first of equal sides, as in C
+    scale = 1024 / (hi[axis] - lo[axis])
+    b = np.minimum(((V[:, axis] - lo[axis]) * scale).astype(np.int64), 1023)
+    split = int(np.searchsorted(np.cumsum(np.bincount(b, minlength=1024)), (len(V) + 1) // 2))
+    return (b > split).astype(np.uint8)
+
+
+def test_split_vertices_into_halves_along_the_longest_side(shuffled_bunny):
+    V, _ = shuffled_bunny
+    part = reorder.split_vertices(V)
+    assert np.array_equal(part, _split_reference(V))
+    n0 = int((part == 0).sum())
+    assert len(V) // 2 <= n0 <= len(V) // 2 + len(V) // 50  # a bin's share at most
+    axis = int(np.argmax(np.ptp(V, axis=0)))
+    assert V[part == 0, axis].max() <= V[part == 1, axis].min()
+    with pytest.raises(ValueError, match="finite"):
+        reorder.split_vertices(np.array([[0.0, 0, 0], [np.nan, 0, 0]]))
+    assert reorder.split_vertices(np.zeros((5, 3))).tolist() == [0] * 5  # one point: one part
+
+
 @pytest.mark.parametrize("weights", ["uniform", "cotangent"])
 def test_rows_sorted_by_length_within_windows(shuffled_bunny, weights):
-    """After the breadth-first order, the rows of each window of 16 are
-    sorted by length, equal ones in breadth-first order: the numbering is
-    that of a plain breadth-first search over the rows as built, then a
-    stable sort by length inside each window."""
+    """From a mesh the two halves of the vertices (split_vertices) are
+    numbered one after the other, each breadth-first over its own edges,
+    and the rows of each window of 16 are then sorted by length, equal ones
+    in that order; from a matrix (no coordinates) the breadth-first search
+    runs over the whole graph."""
     V, F = shuffled_bunny
     a = pysmooth.Laplacian.from_mesh(V, F, weights=weights, reorder=False)
     b = pysmooth.Laplacian.from_mesh(V, F, weights=weights, reorder=True)
-    order, window, n = b.kernel.order, 16, b.n
-    length = np.diff(b._rowptr)
-    assert np.array_equal(length, np.diff(a._rowptr)[order])
-    assert (a.to_scipy() != b.to_scipy()).nnz == 0
-    # the plain search: components one after the other, each from its
-    # lowest vertex, neighbours in the order of the row's entries
-    rowptr, col = a._rowptr.tolist(), a._col.tolist()
-    seen, bfs = [False] * n, []
-    for seed in range(n):
-        if seen[seed]:
-            continue
-        seen[seed] = True
-        bfs.append(seed)
-        head = len(bfs) - 1
-        while head < len(bfs):
-            v = bfs[head]
-            head += 1
-            for j in col[rowptr[v] : rowptr[v + 1]]:
-                if not seen[j]:
-                    seen[j] = True
-                    bfs.append(j)
-    bfs = np.array(bfs)
-    key = np.lexsort((np.arange(n), np.diff(a._rowptr)[bfs], np.arange(n) // window))
-    assert np.array_equal(order, bfs[key])
-    assert np.array_equal(b.kernel.inverse[order], np.arange(n))
-    assert not np.all(np.diff(a._rowptr)[bfs] == length)  # the sort moved rows
+    W = -a.to_scipy()
+    c0 = pysmooth.Laplacian.from_matrix(W, mass=a.mass, reorder=False)
+    c = pysmooth.Laplacian.from_matrix(W, mass=a.mass, reorder=True)
+    n, window = b.n, 16
+    for built, L, part in ((a, b, reorder.split_vertices(V)), (c0, c, np.zeros(n, np.uint8))):
+        order, length = L.kernel.order, np.diff(L._rowptr)
+        assert np.array_equal(length, np.diff(built._rowptr)[order])
+        assert (built.to_scipy() != L.to_scipy()).nnz == 0
+        bfs = _plain_bfs(built._rowptr, built._col, part, n)
+        key = np.lexsort((np.arange(n), np.diff(built._rowptr)[bfs], np.arange(n) // window))
+        assert np.array_equal(order, bfs[key])
+        assert np.array_equal(L.kernel.inverse[order], np.arange(n))
+        assert not np.all(np.diff(built._rowptr)[bfs] == length)  # the sort moved rows
+    assert not np.array_equal(b.kernel.order, c.kernel.order)
 
 
 def test_auto_keeps_a_well_ordered_mesh(shuffled_bunny):

@@ -1,4 +1,5 @@
 /* fuzz_reorder.c -- libFuzzer target: ps_bfs_order, ps_operator_bfs_renumber,
+ * ps_operator_bfs_renumber_parts, ps_split_vertices,
  * ps_operator_permute, ps_operator_sort_windows and ps_gather_rows on operators built from fuzzed
  * edges and on raw CSR graphs that may be broken (rowptr not starting at 0
  * or decreasing, columns out of range), with orders that are permutations
@@ -7,7 +8,9 @@
  * copy of their input.  Checks: the documented error, found before anything
  * is written (outputs keep their sentinels); on success the order of a
  * plain breadth-first search, a permutation with its inverse, the one-sweep
- * renumbering equal to order + permute, a permuted operator equal to a
+ * renumbering equal to order + permute (in parts: to a plain search within
+ * each part + permute), halves of fuzzed points split at a bin boundary
+ * (non-finite coordinates refused), a permuted operator equal to a
  * plain permutation, rows sorted in windows equal to a permutation by a
  * plain stable sort (the numbering composed with it), gathered rows equal to a plain copy, and a filter
  * giving bitwise the same result in either numbering. */
@@ -44,6 +47,80 @@ static void plain_bfs(int64_t n, const int64_t *rp, const int32_t *c, int32_t *o
                 }
         }
     }
+}
+
+/* The order of ps_operator_bfs_renumber_parts: parts in increasing value,
+ * each a plain breadth-first search over its own edges. */
+static void plain_bfs_parts(int64_t n, const int64_t *rp, const int32_t *c,
+                            const unsigned char *part, int32_t *order)
+{
+    static int seen[MAXN];
+    int64_t tail = 0;
+    for (int64_t i = 0; i < n; i++)
+        seen[i] = 0;
+    for (int p = 0; p < 256; p++)
+        for (int64_t s = 0; s < n; s++) {
+            if (seen[s] || part[s] != p)
+                continue;
+            int64_t head = tail;
+            seen[s] = 1;
+            order[tail++] = (int32_t)s;
+            while (head < tail) {
+                const int32_t v = order[head++];
+                for (int64_t k = rp[v]; k < rp[v + 1]; k++)
+                    if (!seen[c[k]] && part[c[k]] == p) {
+                        seen[c[k]] = 1;
+                        order[tail++] = c[k];
+                    }
+            }
+        }
+}
+
+/* ps_split_vertices on fuzzed points: PS_ENONFINITE (nothing written) for
+ * a coordinate that is not finite, else at least half the points in part
+ * 0, none of part 1 below one of part 0 along the first longest side. */
+static void check_split(fuzz_input *in, int64_t n)
+{
+    static double pts[3 * MAXN];
+    static unsigned char part[MAXN];
+    int finite = 1;
+    for (int64_t k = 0; k < 3 * n; k++) {
+        pts[k] = take_u8(in) < 200 ? (double)take_u8(in) - 100.0 : take_double(in);
+        finite &= isfinite(pts[k]) != 0;
+    }
+    memset(part, 0xA5, sizeof part);
+    const int err = ps_split_vertices(n, pts, part);
+    if (n == 0) {
+        FUZZ_ASSERT(err == PS_OK);
+        return;
+    }
+    FUZZ_ASSERT(err == (finite ? PS_OK : PS_ENONFINITE));
+    if (err != PS_OK) {
+        for (int64_t i = 0; i < n; i++)
+            FUZZ_ASSERT(part[i] == 0xA5);
+        return;
+    }
+    double lo[3], hi[3];
+    for (int c = 0; c < 3; c++) {
+        lo[c] = hi[c] = pts[c];
+        for (int64_t i = 0; i < n; i++) {
+            lo[c] = pts[3 * i + c] < lo[c] ? pts[3 * i + c] : lo[c];
+            hi[c] = pts[3 * i + c] > hi[c] ? pts[3 * i + c] : hi[c];
+        }
+    }
+    int axis = 0;
+    for (int c = 1; c < 3; c++)
+        if (hi[c] - lo[c] > hi[axis] - lo[axis])
+            axis = c;
+    int64_t n0 = 0;
+    for (int64_t i = 0; i < n; i++) {
+        FUZZ_ASSERT(part[i] <= 1);
+        n0 += part[i] == 0;
+        for (int64_t j = 0; j < n; j++)
+            if (part[i] == 0 && part[j] == 1)
+                FUZZ_ASSERT(pts[3 * i + axis] <= pts[3 * j + axis]);
+    }
+    FUZZ_ASSERT(2 * n0 >= n);
 }
 
 /* The error a graph check must report: rowptr first, then the columns. */
@@ -288,6 +365,38 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         FUZZ_ASSERT(ps_operator_bfs_renumber(&K, order2, inverse2, sweep.rowptr, sweep.col,
                                              use_val ? NULL : sweep.val, sweep.rowscale,
                                              sweep.diag) == PS_EINVAL);
+
+    /* in parts (fuzzed part values): a plain search within each part,
+     * then permute */
+    {
+        static unsigned char part[MAXN];
+        static int32_t po2[MAXN], pi2[MAXN], ref2[MAXN];
+        const uint8_t spread = take_u8(&in);
+        for (int64_t i = 0; i < n; i++)
+            part[i] = (unsigned char)(spread < 64 ? 0 : take_u8(&in) % (spread < 128 ? 2 : 5) * 50);
+        sentinel(&perm);
+        memset(po2, 0xA5, sizeof po2);
+        err = ps_operator_bfs_renumber_parts(&K, part, po2, pi2, perm.rowptr, perm.col,
+                                             use_val ? perm.val : NULL, perm.rowscale, perm.diag);
+        FUZZ_ASSERT(err == gerr);
+        if (err != PS_OK) {
+            FUZZ_ASSERT(untouched(&perm));
+        } else if (n > 0) {
+            plain_bfs_parts(n, rowptr, col, part, ref2);
+            FUZZ_ASSERT(memcmp(po2, ref2, sizeof(int32_t) * (size_t)n) == 0);
+            for (int64_t r = 0; r < n; r++)
+                FUZZ_ASSERT(pi2[po2[r]] == (int32_t)r);
+            plain_permute(&K, po2, pi2, &plain);
+            FUZZ_ASSERT(same_operator(n, &perm, &plain, use_val));
+            if (spread < 64) /* one part: the plain renumbering */
+                FUZZ_ASSERT(same_operator(n, &perm, &sweep, use_val));
+        }
+        if (n > 0)
+            FUZZ_ASSERT(ps_operator_bfs_renumber_parts(&K, NULL, po2, pi2, perm.rowptr, perm.col,
+                                                       use_val ? perm.val : NULL, perm.rowscale,
+                                                       perm.diag) == PS_ENULL);
+    }
+    check_split(&in, n);
 
     /* ps_operator_permute with an order that is a permutation or not */
     static int32_t po[MAXN], pi[MAXN];

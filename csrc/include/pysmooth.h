@@ -428,6 +428,35 @@ int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inve
                              int64_t *rowptr, int32_t *col, double *val, double *rowscale,
                              double *diag, void *work, size_t work_bytes);
 
+/*
+ * A vertex order of a mesh in two halves, for numbering each by its own
+ * thread (ps_bfs_order_parts): part[v] = 0 for the vertices in the lower
+ * half along the longest side of their bounding box, 1 for the others.
+ * The split lies between two of 4096 equal bins of that side: part 0 holds
+ * at least half the vertices, and no vertex of part 1 lies below one of
+ * part 0 along the side.  vertices: n x 3 doubles; part: n bytes.
+ * Errors: PS_EINVAL (n out of range, part overlapping vertices), PS_ENULL,
+ * PS_ENONFINITE (a coordinate not finite; part is then not written).
+ */
+int ps_split_vertices(int64_t n, const double *vertices, unsigned char *part);
+
+/*
+ * ps_operator_bfs_renumber in parts: the vertices v with part[v] == 0
+ * numbered first, then those of part 1, and so on in increasing part
+ * value, each part in breadth-first order over the edges between two of
+ * its own vertices (components from their lowest-numbered vertex); K
+ * renumbered so written as by ps_operator_bfs_renumber (outputs as
+ * ps_operator_permute).  Each part is swept by one thread, so on a mesh
+ * split by ps_split_vertices two threads take about half the time of one
+ * sweep; the result does not depend on the thread count.  With one part
+ * value for all vertices it is ps_operator_bfs_renumber's.  part: n bytes.
+ * Errors: as ps_operator_bfs_renumber, PS_ENULL (part), PS_EINVAL (part
+ * overlapping an output).
+ */
+int ps_operator_bfs_renumber_parts(const ps_operator *K, const unsigned char *part,
+                                   int32_t *order, int32_t *inverse, int64_t *rowptr,
+                                   int32_t *col, double *val, double *rowscale, double *diag);
+
 /* The window of ps_operator_sort_windows. */
 #define PS_ORDER_WINDOW 16
 

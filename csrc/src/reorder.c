@@ -5,12 +5,15 @@
  * meshes whose vertices were appended out of order (subdivision, merging)
  * makes a pass several times faster.  Breadth-first (Cuthill-McKee) order:
  * O(n + entries); ps_operator_bfs_renumber finds it and writes the
- * renumbered operator in the same sweep.
+ * renumbered operator in the same sweep.  ps_split_vertices halves a mesh
+ * along its longest side, and ps_operator_bfs_renumber_parts numbers such
+ * parts one after the other, each swept by its own thread.
  */
 #include "pysmooth.h"
 #include "checks.h"
 #include "threads.h"
 
+#include <math.h>
 #include <string.h>
 
 /* The graph of n >= 1 rows (rowptr, col) as the functions below read it:
@@ -128,10 +131,234 @@ int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
 #define PS_PREFETCH(addr) ((void)0)
 #endif
 
-/* How far ahead in the queue ps_operator_bfs_renumber prefetches: the
+/* How far ahead in the queue the breadth-first sweeps prefetch: the
  * row offsets of the vertex 16 places on, the entries of the one 8 on. */
 #define PS_AHEAD_ROWPTR 16
 #define PS_AHEAD_ROW 8
+
+/* ----------------------------------------------------------- in parts */
+
+/* Bins of the coordinate histogram ps_split_vertices splits at. */
+#define PS_SPLIT_BINS 1024
+
+/* The histogram bin of coordinate x (lo: the least, scale: bins per unit). */
+static int split_bin(double x, double lo, double scale)
+{
+    if (scale == 0.0)
+        return 0;
+    const int64_t b = (int64_t)((x - lo) * scale); /* 0 <= x - lo <= the width */
+    return b < PS_SPLIT_BINS ? (int)b : PS_SPLIT_BINS - 1;
+}
+
+int ps_split_vertices(int64_t n, const double *vertices, unsigned char *part)
+{
+    if (n < 0 || n > INT32_MAX)
+        return PS_EINVAL;
+    if (n == 0)
+        return PS_OK;
+    if (vertices == NULL || part == NULL)
+        return PS_ENULL;
+    if (!ps_apart(&(ps_range){part, (uint64_t)n}, 1,
+                  &(ps_range){vertices, 3 * (uint64_t)n * sizeof(double)}, 1))
+        return PS_EINVAL;
+    const int T = ps_internal_parallel_threads(n);
+    (void)T; /* without OpenMP */
+    double lo0 = vertices[0], lo1 = vertices[1], lo2 = vertices[2];
+    double hi0 = lo0, hi1 = lo1, hi2 = lo2;
+    int bad = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1) \
+    reduction(min : lo0, lo1, lo2) reduction(max : hi0, hi1, hi2) reduction(| : bad)
+#endif
+    for (int64_t i = 0; i < n; i++) {
+        const double *v = vertices + 3 * i;
+        bad |= !isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]);
+        lo0 = v[0] < lo0 ? v[0] : lo0;
+        lo1 = v[1] < lo1 ? v[1] : lo1;
+        lo2 = v[2] < lo2 ? v[2] : lo2;
+        hi0 = v[0] > hi0 ? v[0] : hi0;
+        hi1 = v[1] > hi1 ? v[1] : hi1;
+        hi2 = v[2] > hi2 ? v[2] : hi2;
+    }
+    if (bad)
+        return PS_ENONFINITE;
+    const double lo[3] = {lo0, lo1, lo2}, hi[3] = {hi0, hi1, hi2};
+    int axis = 0;
+    for (int c = 1; c < 3; c++)
+        if (hi[c] - lo[c] > hi[axis] - lo[axis])
+            axis = c;
+    const double low = lo[axis], width = hi[axis] - lo[axis];
+    double scale = width > 0.0 ? PS_SPLIT_BINS / width : 0.0;
+    if (!isfinite(scale) || !isfinite(width))
+        scale = 0.0; /* a width that overflows or underflows: one bin */
+    /* part 0: the bins up to the one where half the vertices are reached
+     * (whole counts: the same split for any thread count) */
+    int64_t count[PS_SPLIT_BINS] = {0};
+#ifdef _OPENMP
+#pragma omp parallel num_threads(T) if (T > 1)
+#endif
+    {
+        int64_t mine[PS_SPLIT_BINS] = {0};
+#ifdef _OPENMP
+#pragma omp for schedule(static)
+#endif
+        for (int64_t i = 0; i < n; i++)
+            mine[split_bin(vertices[3 * i + axis], low, scale)]++;
+#ifdef _OPENMP
+#pragma omp critical(ps_split_vertices)
+#endif
+        for (int b = 0; b < PS_SPLIT_BINS; b++)
+            count[b] += mine[b];
+    }
+    int64_t below = 0;
+    int split = 0;
+    while (split < PS_SPLIT_BINS - 1 && (below += count[split]) < (n + 1) / 2)
+        split++;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
+#endif
+    for (int64_t i = 0; i < n; i++)
+        part[i] = (unsigned char)(split_bin(vertices[3 * i + axis], low, scale) > split);
+    return PS_OK;
+}
+
+/* Part p of ps_operator_bfs_renumber_parts: its vertices numbered from
+ * first in breadth-first order over the edges within the part (seeds in
+ * index order), and their rows written from entry efirst on, columns still
+ * in K's numbering (inverse is then not complete).  Edges to other parts
+ * are skipped without reading their vertices' inverse entries, which
+ * another thread may be writing. */
+static void bfs_part_rows(const ps_operator *K, const unsigned char *part, unsigned char p,
+                          int64_t first, int64_t efirst, int32_t *order, int32_t *inverse,
+                          int64_t *rowptr, int32_t *col, double *val, double *rowscale,
+                          double *diag)
+{
+    const int64_t n = K->n;
+    int64_t head = first, tail = first, out = efirst;
+    for (int64_t seed = 0; seed < n; seed++) {
+        if (part[seed] != p || inverse[seed] >= 0)
+            continue;
+        inverse[seed] = (int32_t)tail;
+        order[tail++] = (int32_t)seed;
+        while (head < tail) {
+            if (head + PS_AHEAD_ROWPTR < tail)
+                PS_PREFETCH(K->rowptr + order[head + PS_AHEAD_ROWPTR]);
+            if (head + PS_AHEAD_ROW < tail) {
+                const int32_t u = order[head + PS_AHEAD_ROW];
+                PS_PREFETCH(K->col + K->rowptr[u]);
+                PS_PREFETCH(K->diag + u);
+            }
+            const int32_t v = order[head];
+            const int64_t k0 = K->rowptr[v], k1 = K->rowptr[v + 1];
+            for (int64_t k = k0; k < k1; k++, out++) {
+                const int32_t j = K->col[k]; /* in range: check_graph */
+                if (part[j] == p && inverse[j] < 0) {
+                    inverse[j] = (int32_t)tail;
+                    order[tail++] = j;
+                }
+                col[out] = j;
+                if (val != NULL)
+                    val[out] = K->val[k];
+            }
+            rowptr[head + 1] = out;
+            rowscale[head] = K->rowscale != NULL ? K->rowscale[v] : 0.0;
+            diag[head] = K->diag[v];
+            head++;
+        }
+    }
+}
+
+int ps_operator_bfs_renumber_parts(const ps_operator *K, const unsigned char *part,
+                                   int32_t *order, int32_t *inverse, int64_t *rowptr,
+                                   int32_t *col, double *val, double *rowscale, double *diag)
+{
+    if (K == NULL || part == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
+        rowscale == NULL || diag == NULL)
+        return PS_ENULL;
+    const int64_t n = K->n;
+    if (n < 0 || n > INT32_MAX)
+        return PS_EINVAL;
+    if (K->rowptr == NULL || K->diag == NULL)
+        return PS_ENULL;
+    if ((K->val != NULL) != (val != NULL))
+        return PS_EINVAL;
+    if (n == 0) {
+        rowptr[0] = 0;
+        return PS_OK;
+    }
+    int64_t nnz;
+    int err = check_graph(n, K->rowptr, K->col, &nnz);
+    if (err)
+        return err;
+    if (nnz > 0 && col == NULL)
+        return PS_ENULL;
+    if ((err = renumber_apart(K, nnz, order, inverse, 1, rowptr, col, val, rowscale, diag)))
+        return err;
+    {
+        ps_range w[7] = {{rowptr, (uint64_t)(n + 1) * sizeof(int64_t)},
+                         {col, (uint64_t)nnz * sizeof(int32_t)},
+                         {val, (uint64_t)nnz * sizeof(double)},
+                         {rowscale, (uint64_t)n * sizeof(double)},
+                         {diag, (uint64_t)n * sizeof(double)},
+                         {order, (uint64_t)n * sizeof(int32_t)},
+                         {inverse, (uint64_t)n * sizeof(int32_t)}};
+        ps_range r[1] = {{part, (uint64_t)n}};
+        if (!ps_apart(w, 7, r, 1))
+            return PS_EINVAL;
+    }
+    /* each part's first vertex number and first entry: parts in
+     * increasing value, each after the ones before it */
+    int64_t first[257] = {0}, efirst[257] = {0};
+    for (int64_t i = 0; i < n; i++) {
+        first[part[i] + 1]++;
+        efirst[part[i] + 1] += K->rowptr[i + 1] - K->rowptr[i];
+    }
+    int used[256], nused = 0;
+    for (int p = 0; p < 256; p++) {
+        if (first[p + 1] > 0)
+            used[nused++] = p;
+        first[p + 1] += first[p];
+        efirst[p + 1] += efirst[p];
+    }
+    for (int64_t i = 0; i < n; i++)
+        inverse[i] = -1;
+    int T = nused < 2 ? 1 : ps_internal_parallel_threads(n);
+    if (T > 1) {
+        /* the outputs' first touch by one thread: fresh pages faulted by
+         * two threads at once took the sweeps from 41-44 to 60-95 ms on
+         * the 1M-vertex bunny (a VM; docs/core.md) */
+        memset(order, 0, (size_t)n * sizeof(int32_t));
+        memset(rowptr, 0, (size_t)(n + 1) * sizeof(int64_t));
+        memset(rowscale, 0, (size_t)n * sizeof(double));
+        memset(diag, 0, (size_t)n * sizeof(double));
+        if (nnz > 0) {
+            memset(col, 0, (size_t)nnz * sizeof(int32_t));
+            if (val != NULL)
+                memset(val, 0, (size_t)nnz * sizeof(double));
+        }
+    }
+    rowptr[0] = 0;
+    T = T < nused ? T : nused;
+    (void)T; /* without OpenMP */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic, 1) num_threads(T) if (T > 1)
+#endif
+    for (int u = 0; u < nused; u++) {
+        const unsigned char p = (unsigned char)used[u];
+        bfs_part_rows(K, part, p, first[p], efirst[p], order, inverse, rowptr, col, val,
+                      rowscale, diag);
+    }
+    /* the columns into the new numbering, now complete */
+    const int Tm = ps_internal_parallel_threads(nnz);
+    (void)Tm; /* without OpenMP */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(Tm) if (Tm > 1)
+#endif
+    for (int64_t k = 0; k < nnz; k++)
+        col[k] = inverse[col[k]];
+    return PS_OK;
+}
+
 
 int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
                              int32_t *inverse, int64_t *rowptr, int32_t *col,

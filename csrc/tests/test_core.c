@@ -406,24 +406,21 @@ static void test_progress(check_state *st)
 /* The one-sweep renumbering writes exactly what ps_bfs_order followed by
  * ps_operator_permute writes, on a scrambled graph of several components
  * with empty rows and rows of every length from 0 to 6. */
-static void test_bfs_renumber(check_state *st)
+/* A valid operator of n rows (n even, at most 7 entries a row): two
+ * components, the even and the odd vertices, neighbours scattered,
+ * distinct and not the row itself, and some empty rows. */
+static void random_graph(int n, int64_t *rp, int32_t *col, double *val, double *rs, double *dg)
 {
-    enum { N = 600, CAP = 8 * N };
-    static int64_t rp[N + 1], rp1[N + 1], rp2[N + 1];
-    static int32_t col[CAP], col1[CAP], col2[CAP], ord1[N], inv1[N], ord2[N], inv2[N];
-    static double val[CAP], val1[CAP], val2[CAP], rs[N], dg[N], rs1[N], dg1[N], rs2[N], dg2[N];
     uint32_t seed = 12345u;
     rp[0] = 0;
-    for (int i = 0; i < N; i++) {
+    for (int i = 0; i < n; i++) {
         seed = seed * 1103515245u + 12345u;
-        const int len = (i % 97 == 0) ? 0 : (int)(seed >> 16) % 7; /* some empty rows */
+        const int len = (i % 97 == 0) ? 0 : (int)(seed >> 16) % 7;
         for (int k = 0; k < len; k++) {
-            /* two components: even and odd vertices, neighbours scattered,
-             * distinct and not the row itself (a valid operator) */
             int j, repeat;
             do {
                 seed = seed * 1103515245u + 12345u;
-                j = (int)((seed >> 8) % (N / 2)) * 2 + (i & 1);
+                j = (int)((seed >> 8) % (uint32_t)(n / 2)) * 2 + (i & 1);
                 repeat = j == i;
                 for (int l = 0; l < k; l++)
                     repeat |= col[rp[i] + l] == j;
@@ -435,6 +432,15 @@ static void test_bfs_renumber(check_state *st)
         rs[i] = 1.0 / (1 + i % 5);
         dg[i] = 0.5 + i % 3;
     }
+}
+
+static void test_bfs_renumber(check_state *st)
+{
+    enum { N = 600, CAP = 8 * N };
+    static int64_t rp[N + 1], rp1[N + 1], rp2[N + 1];
+    static int32_t col[CAP], col1[CAP], col2[CAP], ord1[N], inv1[N], ord2[N], inv2[N];
+    static double val[CAP], val1[CAP], val2[CAP], rs[N], dg[N], rs1[N], dg1[N], rs2[N], dg2[N];
+    random_graph(N, rp, col, val, rs, dg);
     ps_operator K = {N, rp, col, val, rs, dg};
     CHECK(st, op_check(&K) == PS_OK);
     CHECK(st, ps_bfs_order(N, rp, col, ord1, inv1) == PS_OK);
@@ -456,6 +462,97 @@ static void test_bfs_renumber(check_state *st)
     ps_operator E = {0, rp, NULL, NULL, rs, dg};
     CHECK(st, ps_operator_bfs_renumber(&E, ord2, inv2, rp2, NULL, NULL, rs2, dg2) == PS_OK);
     CHECK(st, rp2[0] == 0);
+}
+
+/* The vertices of part p in the plain breadth-first order over the edges
+ * within the part, parts in increasing value: the reference numbering of
+ * ps_operator_bfs_renumber_parts. */
+static void reference_bfs_parts(int n, const int64_t *rp, const int32_t *col,
+                                const unsigned char *part, int32_t *ord, int32_t *inv)
+{
+    int tail = 0;
+    for (int i = 0; i < n; i++)
+        inv[i] = -1;
+    for (int p = 0; p < 256; p++)
+        for (int s = 0; s < n; s++) {
+            if (part[s] != p || inv[s] >= 0)
+                continue;
+            int head = tail;
+            inv[s] = tail;
+            ord[tail++] = s;
+            while (head < tail) {
+                const int v = ord[head++];
+                for (int64_t k = rp[v]; k < rp[v + 1]; k++)
+                    if (part[col[k]] == p && inv[col[k]] < 0) {
+                        inv[col[k]] = tail;
+                        ord[tail++] = col[k];
+                    }
+            }
+        }
+}
+
+/* The renumbering in parts: ps_operator_permute by the reference order,
+ * ps_operator_bfs_renumber's result for a single part, the errors; and
+ * the split of a point set into halves. */
+static void test_bfs_renumber_parts(check_state *st)
+{
+    enum { N = 600, CAP = 8 * N };
+    static int64_t rp[N + 1], rp1[N + 1], rp2[N + 1];
+    static int32_t col[CAP], col1[CAP], col2[CAP], ord1[N], inv1[N], ord2[N], inv2[N];
+    static double val[CAP], val1[CAP], val2[CAP], rs[N], dg[N], rs1[N], dg1[N], rs2[N], dg2[N];
+    static unsigned char part[N];
+    random_graph(N, rp, col, val, rs, dg);
+    ps_operator K = {N, rp, col, val, rs, dg};
+    for (int i = 0; i < N; i++) /* three parts, values with gaps */
+        part[i] = (unsigned char)((i * 7919) % 3 == 0 ? 200 : (i % 5 == 0 ? 3 : 0));
+    reference_bfs_parts(N, rp, col, part, ord1, inv1);
+    CHECK(st, ps_operator_permute(&K, ord1, inv1, rp1, col1, val1, rs1, dg1) == PS_OK);
+    CHECK(st, ps_operator_bfs_renumber_parts(&K, part, ord2, inv2, rp2, col2, val2, rs2, dg2) ==
+                  PS_OK);
+    CHECK(st, memcmp(ord1, ord2, sizeof ord1) == 0 && memcmp(inv1, inv2, sizeof inv1) == 0);
+    CHECK(st, memcmp(rp1, rp2, sizeof rp1) == 0);
+    CHECK(st, memcmp(col1, col2, (size_t)rp[N] * sizeof(int32_t)) == 0);
+    CHECK(st, memcmp(val1, val2, (size_t)rp[N] * sizeof(double)) == 0);
+    CHECK(st, memcmp(rs1, rs2, sizeof rs1) == 0 && memcmp(dg1, dg2, sizeof dg1) == 0);
+    /* one part: the plain renumbering */
+    memset(part, 9, sizeof part);
+    CHECK(st, ps_operator_bfs_renumber(&K, ord1, inv1, rp1, col1, val1, rs1, dg1) == PS_OK);
+    CHECK(st, ps_operator_bfs_renumber_parts(&K, part, ord2, inv2, rp2, col2, val2, rs2, dg2) ==
+                  PS_OK);
+    CHECK(st, memcmp(ord1, ord2, sizeof ord1) == 0 && memcmp(rp1, rp2, sizeof rp1) == 0);
+    CHECK(st, memcmp(col1, col2, (size_t)rp[N] * sizeof(int32_t)) == 0);
+    CHECK(st, ps_operator_bfs_renumber_parts(&K, NULL, ord2, inv2, rp2, col2, val2, rs2, dg2) ==
+                  PS_ENULL);
+    CHECK(st, ps_operator_bfs_renumber_parts(&K, (const unsigned char *)(void *)col2, ord2, inv2,
+                                             rp2, col2, val2, rs2, dg2) == PS_EINVAL);
+    col[5] = N; /* out of range */
+    CHECK(st, ps_operator_bfs_renumber_parts(&K, part, ord2, inv2, rp2, col2, val2, rs2, dg2) ==
+                  PS_EINDEX);
+
+    /* the halves of points on a slanted line, longest along y */
+    static double pts[3 * N];
+    for (int i = 0; i < N; i++) {
+        pts[3 * i] = 0.001 * (i % 7);
+        pts[3 * i + 1] = 0.01 * ((i * 37) % N); /* every y once, scattered */
+        pts[3 * i + 2] = -0.5;
+    }
+    CHECK(st, ps_split_vertices(N, pts, part) == PS_OK);
+    int n0 = 0;
+    double top0 = -1.0, bottom1 = 1e9;
+    for (int i = 0; i < N; i++) {
+        n0 += part[i] == 0;
+        if (part[i] == 0 && pts[3 * i + 1] > top0)
+            top0 = pts[3 * i + 1];
+        if (part[i] == 1 && pts[3 * i + 1] < bottom1)
+            bottom1 = pts[3 * i + 1];
+    }
+    CHECK(st, n0 >= N / 2 && n0 <= N / 2 + 2 && top0 < bottom1);
+    memset(part, 7, sizeof part);
+    pts[3 * 9 + 2] = NAN;
+    CHECK(st, ps_split_vertices(N, pts, part) == PS_ENONFINITE && part[0] == 7);
+    CHECK(st, ps_split_vertices(N, NULL, part) == PS_ENULL);
+    CHECK(st, ps_split_vertices(0, NULL, NULL) == PS_OK);
+    CHECK(st, ps_split_vertices(N, pts, (unsigned char *)(void *)pts) == PS_EINVAL);
 }
 
 /* Rows sorted by length within windows: equal to ps_operator_permute by a
@@ -634,6 +731,7 @@ int main(void)
     test_reorder(&st);
     test_moment_step(&st);
     test_bfs_renumber(&st);
+    test_bfs_renumber_parts(&st);
     test_sort_windows(&st);
     return check_summary(&st, "C core tests");
 }

@@ -13,7 +13,7 @@ from .._core import check, ffi, lib, ptr, ptr_or_null
 from .._core import validate as valid
 from ..interop import mesh_arrays
 from . import build
-from .reorder import bfs_renumber, gather_rows, poor_locality, sort_windows
+from .reorder import bfs_renumber, gather_rows, poor_locality, sort_windows, split_vertices
 
 
 class OperatorKernel:
@@ -176,7 +176,7 @@ class Laplacian:
             check(lib.ps_operator_check(self.kernel.op, ptr(marks), marks.size), "invalid operator")
 
     @classmethod
-    def _from_arrays(cls, a, reorder):
+    def _from_arrays(cls, a, reorder, vertices=None):
         L = cls(
             a.n,
             a.rowptr,
@@ -192,7 +192,7 @@ class Laplacian:
         )
         # the class's own method, on the new instance; the builders' own
         # arrays (trusted) may be written over
-        cls._reorder(L, reorder, overwrite=a.trusted)
+        cls._reorder(L, reorder, overwrite=a.trusted, vertices=vertices)
         return L
 
     def _make_kernel(self):
@@ -216,10 +216,13 @@ class Laplacian:
         self._make_kernel()
 
     # ------------------------------------------------------------ numbering
-    def _reorder(self, mode, overwrite=False):
+    def _reorder(self, mode, overwrite=False, vertices=None):
         """Renumber the internal CSR in breadth-first order when that helps
         locality (mode "auto"), always (True) or never (False).  Results are
         bitwise the same either way: only the memory layout changes.
+        ``vertices``: (n, 3) coordinates, when there are any; the two
+        halves of the mesh along its longest side are then numbered one
+        after the other, each by its own thread (docs/core.md).
         ``overwrite``: the arrays as built have no reference outside this
         operator, so the renumbered ones may be written over them."""
         if mode not in ("auto", True, False):
@@ -229,7 +232,10 @@ class Laplacian:
         if mode == "auto" and not poor_locality(self._rowptr, self._col, self.n):
             return
         built = (self._rowptr, self._col, self._val, self._rowscale, self._diag)
-        self._order, self._inverse, *bfs = bfs_renumber(self.kernel.op, *built)
+        part = None
+        if vertices is not None and np.shape(vertices) == (self.n, 3):
+            part = split_vertices(np.ascontiguousarray(vertices, dtype=np.float64))
+        self._order, self._inverse, *bfs = bfs_renumber(self.kernel.op, *built, part=part)
         # then rows sorted by length within windows (docs/core.md), over the
         # arrays as built when allowed: the build's peak memory stays
         self._rowptr, self._col, self._val, self._rowscale, self._diag = bfs
@@ -323,7 +329,7 @@ class Laplacian:
                 vertices, faces, features=features, fixed=fixed, reorder=reorder
             )
         arrays = build.faces_operator(vertices, faces, weights=weights, boundary=boundary, fixed=fixed)
-        return cls._from_arrays(arrays, reorder)
+        return cls._from_arrays(arrays, reorder, vertices)
 
     @classmethod
     def from_edges(
@@ -340,7 +346,7 @@ class Laplacian:
         arrays = build.edges_operator(
             n, edges, weights=weights, vertices=vertices, boundary=boundary, fixed=fixed
         )
-        return cls._from_arrays(arrays, reorder)
+        return cls._from_arrays(arrays, reorder, vertices if weights == "inverse_length" else None)
 
     @classmethod
     def from_matrix(cls, W, *, mass=None, reorder="auto"):
@@ -496,7 +502,7 @@ class Laplacian:
         from .points import points_operator
 
         arrays = points_operator(X, k=k, radius=radius, weights=weights, sigma=sigma, fixed=fixed)
-        return cls._from_arrays(arrays, reorder)
+        return cls._from_arrays(arrays, reorder, X)
 
     @classmethod
     def from_cells(cls, vertices, cells, *, weights="uniform", boundary="graph", fixed=None, reorder="auto"):
@@ -535,7 +541,7 @@ class Laplacian:
         from .cells import cells_operator
 
         arrays = cells_operator(vertices, cells, weights=weights, boundary=boundary, fixed=fixed)
-        L = cls._from_arrays(arrays, reorder)
+        L = cls._from_arrays(arrays, reorder, vertices)
         L.volume = True
         return L
 
@@ -588,4 +594,4 @@ class Laplacian:
             normal_iterations=normal_iterations,
             fixed=fixed,
         )
-        return cls._from_arrays(arrays, reorder)
+        return cls._from_arrays(arrays, reorder, vertices)

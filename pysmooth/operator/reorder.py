@@ -1,6 +1,7 @@
 """The operator's memory order: when to renumber its rows breadth-first,
-the renumbering itself (breadth-first, then rows sorted by length within
-windows of 16), and row gathers between the two numberings.
+the renumbering itself (breadth-first, in two halves of the mesh numbered
+by two threads when there are coordinates, then rows sorted by length
+within windows of 16), and row gathers between the two numberings.
 
 Renumbering changes only the memory layout: results are bitwise the same,
 since each row keeps its neighbours in the same order (docs/core.md).
@@ -32,10 +33,12 @@ def poor_locality(rowptr, col, n, samples=4096):
     return float(np.mean(gap > 8.0 * np.sqrt(n))) > 0.01
 
 
-def bfs_renumber(op, rowptr, col, val, rowscale, diag):
+def bfs_renumber(op, rowptr, col, val, rowscale, diag, part=None):
     """The operator ``op`` (over the given arrays) renumbered in breadth-first
     order: returns ``(order, inverse, rowptr, col, val, rowscale, diag)``,
-    internal row r being vertex ``order[r]``."""
+    internal row r being vertex ``order[r]``.  With ``part`` ((n,) uint8),
+    the parts one after the other, each swept by its own thread
+    (``ps_operator_bfs_renumber_parts``)."""
     n = len(diag)
     order = np.empty(n, dtype=np.int32)
     inverse = np.empty(n, dtype=np.int32)
@@ -44,13 +47,13 @@ def bfs_renumber(op, rowptr, col, val, rowscale, diag):
     new_val = None if val is None else np.empty_like(val)
     new_rowscale = np.empty_like(rowscale)
     new_diag = np.empty_like(diag)
-    check(
-        lib.ps_operator_bfs_renumber(
-            op, ptr(order), ptr(inverse), ptr(new_rowptr), ptr_or_null(new_col),
-            ptr(new_val), ptr(new_rowscale), ptr(new_diag),
-        ),
-        "reorder",
-    )  # fmt: skip
+    outputs = (ptr(order), ptr(inverse), ptr(new_rowptr), ptr_or_null(new_col), ptr(new_val),
+               ptr(new_rowscale), ptr(new_diag))  # fmt: skip
+    if part is None:
+        err = lib.ps_operator_bfs_renumber(op, *outputs)
+    else:
+        err = lib.ps_operator_bfs_renumber_parts(op, ptr(part), *outputs)
+    check(err, "reorder")
     return order, inverse, new_rowptr, new_col, new_val, new_rowscale, new_diag
 
 
@@ -72,6 +75,15 @@ def sort_windows(op, order, inverse, rowptr, col, val, rowscale, diag, out=None)
         "reorder",
     )  # fmt: skip
     return o_rowptr, o_col, o_val, o_rowscale, o_diag
+
+
+def split_vertices(vertices):
+    """(n,) uint8: 0 for the lower half of the vertices along the longest
+    side of their bounding box, 1 for the upper half
+    (``ps_split_vertices``)."""
+    part = np.empty(len(vertices), dtype=np.uint8)
+    check(lib.ps_split_vertices(len(vertices), ptr(vertices), ptr(part)), "reorder")
+    return part
 
 
 def gather_rows(x, index):
