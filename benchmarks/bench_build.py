@@ -20,7 +20,11 @@ the same arrays (their sum is close to, not exactly, the end-to-end time):
 - Laplacian(): the operator object over those arrays (Gershgorin bound,
   C handle);
 - locality test: ``poor_locality``, which decides whether to renumber;
-- renumber: ``ps_operator_bfs_renumber`` (fresh outputs), when taken;
+- split: ``ps_split_vertices``, the halves the renumbering numbers one
+  after the other;
+- renumber: ``ps_operator_bfs_renumber_parts`` (fresh outputs), when taken,
+  and for comparison the single sweep of ``ps_operator_bfs_renumber``
+  that operators without coordinates get (not part of the sum);
 - sort windows: ``ps_operator_sort_windows`` on the breadth-first result,
   written over arrays of the built operator's sizes (from_mesh writes over
   the built arrays themselves), when the renumbering is taken.
@@ -41,7 +45,7 @@ import numpy as np
 import pysmooth
 from pysmooth._core import validate as valid
 from pysmooth.operator import build
-from pysmooth.operator.reorder import bfs_renumber, poor_locality, sort_windows
+from pysmooth.operator.reorder import bfs_renumber, poor_locality, sort_windows, split_vertices
 
 
 def best(fn, repeats):
@@ -131,15 +135,15 @@ def main(argv=None):
     rows.append(("locality test", best(lambda: poor_locality(a.rowptr, a.col, a.n), repeats)))
     L0 = obj()
     taken = poor_locality(a.rowptr, a.col, a.n)
-    t_ren = best(
-        lambda: bfs_renumber(L0.kernel.op, L0._rowptr, L0._col, L0._val, L0._rowscale, L0._diag),
-        repeats,
-    )
-    rows.append((f"renumber ({'taken' if taken else 'not taken'} by auto)", t_ren))
+    built = (L0._rowptr, L0._col, L0._val, L0._rowscale, L0._diag)
+    rows.append(("split into halves (split_vertices)", best(lambda: split_vertices(V), repeats)))
+    part = split_vertices(V)
+    t_ren = best(lambda: bfs_renumber(L0.kernel.op, *built, part=part), repeats)
+    rows.append((f"renumber in halves ({'taken' if taken else 'not taken'} by auto)", t_ren))
+    t_one = best(lambda: bfs_renumber(L0.kernel.op, *built), repeats)
+    rows.append(("  for comparison: one sweep (no coordinates)", t_one))
     if taken:
-        order, inverse, *bfs = bfs_renumber(
-            L0.kernel.op, L0._rowptr, L0._col, L0._val, L0._rowscale, L0._diag
-        )
+        order, inverse, *bfs = bfs_renumber(L0.kernel.op, *built, part=part)
         Lb = pysmooth.Laplacian(a.n, *bfs, mass=None, _trusted=True)
         out = tuple(None if x is None else np.empty_like(x) for x in bfs)
         # order and inverse are composed in place: each call gets fresh copies
