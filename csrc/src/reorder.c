@@ -222,21 +222,54 @@ int ps_split_vertices(int64_t n, const double *vertices, unsigned char *part)
     return PS_OK;
 }
 
-/* Part p of ps_operator_bfs_renumber_parts: its vertices numbered from
- * first in breadth-first order over the edges within the part (seeds in
- * index order), and their rows written from entry efirst on, columns still
- * in K's numbering (inverse is then not complete).  Edges to other parts
- * are skipped without reading their vertices' inverse entries, which
- * another thread may be writing. */
-static void bfs_part_rows(const ps_operator *K, const unsigned char *part, unsigned char p,
-                          int64_t first, int64_t efirst, int32_t *order, int32_t *inverse,
-                          int64_t *rowptr, int32_t *col, double *val, double *rowscale,
-                          double *diag)
+/* The checks ps_operator_bfs_renumber and ps_operator_bfs_renumber_parts
+ * share: PS_OK with *nnz = K's entry count, or an error; for n = 0
+ * rowptr[0] is written and *nnz is -1 (nothing more to do). */
+static int bfs_renumber_args(const ps_operator *K, const int32_t *order, const int32_t *inverse,
+                             int64_t *rowptr, const int32_t *col, const double *val,
+                             const double *rowscale, const double *diag, int64_t *nnz)
+{
+    if (K == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
+        rowscale == NULL || diag == NULL)
+        return PS_ENULL;
+    const int64_t n = K->n;
+    if (n < 0 || n > INT32_MAX)
+        return PS_EINVAL;
+    if (K->rowptr == NULL || K->diag == NULL)
+        return PS_ENULL;
+    if ((K->val != NULL) != (val != NULL))
+        return PS_EINVAL;
+    if (n == 0) {
+        rowptr[0] = 0;
+        *nnz = -1;
+        return PS_OK;
+    }
+    int err = check_graph(n, K->rowptr, K->col, nnz);
+    if (err)
+        return err;
+    if (*nnz > 0 && col == NULL)
+        return PS_ENULL;
+    return renumber_apart(K, *nnz, order, inverse, 1, rowptr, col, val, rowscale, diag);
+}
+
+/* The breadth-first sweep of part p (part NULL: of the whole graph): its
+ * vertices numbered from first on, seeds in index order, over the edges
+ * within the part, and their rows written from entry efirst on.  The queue
+ * is order itself: order[first .. head) have had their rows written,
+ * order[head .. tail) are numbered and waiting.  When vertex order[head]
+ * leaves the queue every neighbour in the part has just been numbered, so
+ * its row can be written at once.  Its columns are then in the new
+ * numbering for the whole graph, in K's numbering for a part (neighbours
+ * in other parts are numbered by other threads: their inverse entries are
+ * not read). */
+static void bfs_sweep(const ps_operator *K, const unsigned char *part, unsigned char p,
+                      int64_t first, int64_t efirst, int32_t *order, int32_t *inverse,
+                      int64_t *rowptr, int32_t *col, double *val, double *rowscale, double *diag)
 {
     const int64_t n = K->n;
     int64_t head = first, tail = first, out = efirst;
     for (int64_t seed = 0; seed < n; seed++) {
-        if (part[seed] != p || inverse[seed] >= 0)
+        if ((part != NULL && part[seed] != p) || inverse[seed] >= 0)
             continue;
         inverse[seed] = (int32_t)tail;
         order[tail++] = (int32_t)seed;
@@ -252,11 +285,11 @@ static void bfs_part_rows(const ps_operator *K, const unsigned char *part, unsig
             const int64_t k0 = K->rowptr[v], k1 = K->rowptr[v + 1];
             for (int64_t k = k0; k < k1; k++, out++) {
                 const int32_t j = K->col[k]; /* in range: check_graph */
-                if (part[j] == p && inverse[j] < 0) {
+                if ((part == NULL || part[j] == p) && inverse[j] < 0) {
                     inverse[j] = (int32_t)tail;
                     order[tail++] = j;
                 }
-                col[out] = j;
+                col[out] = part == NULL ? inverse[j] : j;
                 if (val != NULL)
                     val[out] = K->val[k];
             }
@@ -272,28 +305,13 @@ int ps_operator_bfs_renumber_parts(const ps_operator *K, const unsigned char *pa
                                    int32_t *order, int32_t *inverse, int64_t *rowptr,
                                    int32_t *col, double *val, double *rowscale, double *diag)
 {
-    if (K == NULL || part == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
-        rowscale == NULL || diag == NULL)
+    if (part == NULL)
         return PS_ENULL;
-    const int64_t n = K->n;
-    if (n < 0 || n > INT32_MAX)
-        return PS_EINVAL;
-    if (K->rowptr == NULL || K->diag == NULL)
-        return PS_ENULL;
-    if ((K->val != NULL) != (val != NULL))
-        return PS_EINVAL;
-    if (n == 0) {
-        rowptr[0] = 0;
-        return PS_OK;
-    }
     int64_t nnz;
-    int err = check_graph(n, K->rowptr, K->col, &nnz);
-    if (err)
+    int err = bfs_renumber_args(K, order, inverse, rowptr, col, val, rowscale, diag, &nnz);
+    if (err || nnz < 0)
         return err;
-    if (nnz > 0 && col == NULL)
-        return PS_ENULL;
-    if ((err = renumber_apart(K, nnz, order, inverse, 1, rowptr, col, val, rowscale, diag)))
-        return err;
+    const int64_t n = K->n;
     {
         ps_range w[7] = {{rowptr, (uint64_t)(n + 1) * sizeof(int64_t)},
                          {col, (uint64_t)nnz * sizeof(int32_t)},
@@ -345,8 +363,8 @@ int ps_operator_bfs_renumber_parts(const ps_operator *K, const unsigned char *pa
 #endif
     for (int u = 0; u < nused; u++) {
         const unsigned char p = (unsigned char)used[u];
-        bfs_part_rows(K, part, p, first[p], efirst[p], order, inverse, rowptr, col, val,
-                      rowscale, diag);
+        bfs_sweep(K, part, p, first[p], efirst[p], order, inverse, rowptr, col, val, rowscale,
+                  diag);
     }
     /* the columns into the new numbering, now complete */
     const int Tm = ps_internal_parallel_threads(nnz);
@@ -359,73 +377,19 @@ int ps_operator_bfs_renumber_parts(const ps_operator *K, const unsigned char *pa
     return PS_OK;
 }
 
-
 int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
                              int32_t *inverse, int64_t *rowptr, int32_t *col,
                              double *val, double *rowscale, double *diag)
 {
-    if (K == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
-        rowscale == NULL || diag == NULL)
-        return PS_ENULL;
-    const int64_t n = K->n;
-    if (n < 0 || n > INT32_MAX)
-        return PS_EINVAL;
-    if (K->rowptr == NULL || K->diag == NULL)
-        return PS_ENULL;
-    if ((K->val != NULL) != (val != NULL))
-        return PS_EINVAL;
-    if (n == 0) {
-        rowptr[0] = 0;
-        return PS_OK;
-    }
     int64_t nnz;
-    int err = check_graph(n, K->rowptr, K->col, &nnz);
-    if (err)
-        return err;
-    if (nnz > 0 && col == NULL)
-        return PS_ENULL;
-    if ((err = renumber_apart(K, nnz, order, inverse, 1, rowptr, col, val, rowscale, diag)))
+    int err = bfs_renumber_args(K, order, inverse, rowptr, col, val, rowscale, diag, &nnz);
+    if (err || nnz < 0)
         return err;
     rowptr[0] = 0;
-    for (int64_t i = 0; i < n; i++)
+    for (int64_t i = 0; i < K->n; i++)
         inverse[i] = -1;
-    /* The queue is order itself: order[0 .. head) have had their rows
-     * written, order[head .. tail) are numbered and waiting.  When vertex
-     * order[head] leaves the queue every neighbour has just been numbered,
-     * so its renumbered row can be written at once: one sweep does both
-     * the breadth-first order and the permutation. */
-    int64_t head = 0, tail = 0, out = 0;
-    for (int64_t seed = 0; seed < n; seed++) {
-        if (inverse[seed] >= 0)
-            continue;
-        inverse[seed] = (int32_t)tail;
-        order[tail++] = (int32_t)seed;
-        while (head < tail) {
-            if (head + PS_AHEAD_ROWPTR < tail)
-                PS_PREFETCH(K->rowptr + order[head + PS_AHEAD_ROWPTR]);
-            if (head + PS_AHEAD_ROW < tail) {
-                const int32_t u = order[head + PS_AHEAD_ROW];
-                PS_PREFETCH(K->col + K->rowptr[u]);
-                PS_PREFETCH(K->diag + u);
-            }
-            const int32_t v = order[head];
-            const int64_t k0 = K->rowptr[v], k1 = K->rowptr[v + 1];
-            for (int64_t k = k0; k < k1; k++, out++) {
-                const int32_t j = K->col[k]; /* in range: check_graph */
-                if (inverse[j] < 0) {
-                    inverse[j] = (int32_t)tail;
-                    order[tail++] = j;
-                }
-                col[out] = inverse[j];
-                if (val != NULL)
-                    val[out] = K->val[k];
-            }
-            rowptr[head + 1] = out;
-            rowscale[head] = K->rowscale != NULL ? K->rowscale[v] : 0.0;
-            diag[head] = K->diag[v];
-            head++;
-        }
-    }
+    /* one sweep does both the breadth-first order and the permutation */
+    bfs_sweep(K, NULL, 0, 0, 0, order, inverse, rowptr, col, val, rowscale, diag);
     return PS_OK;
 }
 
