@@ -25,30 +25,6 @@ static int64_t rowptr[MAXN + 1];
 static int32_t col[2 * MAXE + 2];
 static double val[2 * MAXE + 2], rowscale[MAXN], diag[MAXN];
 
-/* The order of a plain breadth-first search (what ps_bfs_order promises). */
-static void plain_bfs(int64_t n, const int64_t *rp, const int32_t *c, int32_t *order)
-{
-    static int seen[MAXN];
-    int64_t tail = 0;
-    for (int64_t i = 0; i < n; i++)
-        seen[i] = 0;
-    for (int64_t s = 0; s < n; s++) {
-        if (seen[s])
-            continue;
-        int64_t head = tail;
-        seen[s] = 1;
-        order[tail++] = (int32_t)s;
-        while (head < tail) {
-            const int32_t v = order[head++];
-            for (int64_t k = rp[v]; k < rp[v + 1]; k++)
-                if (!seen[c[k]]) {
-                    seen[c[k]] = 1;
-                    order[tail++] = c[k];
-                }
-        }
-    }
-}
-
 /* The order of ps_operator_bfs_renumber_parts: parts in increasing value,
  * each a plain breadth-first search over its own edges. */
 static void plain_bfs_parts(int64_t n, const int64_t *rp, const int32_t *c,
@@ -74,6 +50,14 @@ static void plain_bfs_parts(int64_t n, const int64_t *rp, const int32_t *c,
                     }
             }
         }
+}
+
+/* The order of a plain breadth-first search (what ps_bfs_order promises):
+ * the search in parts with a single part. */
+static void plain_bfs(int64_t n, const int64_t *rp, const int32_t *c, int32_t *order)
+{
+    static const unsigned char one_part[MAXN];
+    plain_bfs_parts(n, rp, c, one_part, order);
 }
 
 /* ps_split_vertices on fuzzed points: PS_ENONFINITE (nothing written) for
