@@ -429,12 +429,13 @@ int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inve
                              double *diag, void *work, size_t work_bytes);
 
 /*
- * A vertex order of a mesh in two halves, for numbering each by its own
- * thread (ps_bfs_order_parts): part[v] = 0 for the vertices in the lower
- * half along the longest side of their bounding box, 1 for the others.
- * The split lies between two of 4096 equal bins of that side: part 0 holds
- * at least half the vertices, and no vertex of part 1 lies below one of
- * part 0 along the side.  vertices: n x 3 doubles; part: n bytes.
+ * A mesh's vertices in two halves, for numbering each by its own thread
+ * (ps_operator_bfs_renumber_parts): part[v] = 0 for the vertices in the
+ * lower half along the longest side of their bounding box, 1 for the
+ * others (the first of equally long sides).  The split lies between two
+ * of 1024 equal bins of that side: part 0 holds at least half the
+ * vertices, and no vertex of part 1 lies below one of part 0 along the
+ * side.  vertices: n x 3 doubles; part: n bytes.
  * Errors: PS_EINVAL (n out of range, part overlapping vertices), PS_ENULL,
  * PS_ENONFINITE (a coordinate not finite; part is then not written).
  */
@@ -446,10 +447,11 @@ int ps_split_vertices(int64_t n, const double *vertices, unsigned char *part);
  * value, each part in breadth-first order over the edges between two of
  * its own vertices (components from their lowest-numbered vertex); K
  * renumbered so written as by ps_operator_bfs_renumber (outputs as
- * ps_operator_permute).  Each part is swept by one thread, so on a mesh
- * split by ps_split_vertices two threads take about half the time of one
- * sweep; the result does not depend on the thread count.  With one part
- * value for all vertices it is ps_operator_bfs_renumber's.  part: n bytes.
+ * ps_operator_permute).  Each part is swept by one thread (on the
+ * 10^6-vertex subdivided bunny split by ps_split_vertices, two threads
+ * took about two thirds of the time of one sweep); the result does not
+ * depend on the thread count.  With one part value for all vertices it
+ * is ps_operator_bfs_renumber's.  part: n bytes.
  * Errors: as ps_operator_bfs_renumber, PS_ENULL (part), PS_EINVAL (part
  * overlapping an output).
  */
