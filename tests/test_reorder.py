@@ -88,7 +88,7 @@ def test_split_vertices_into_halves_along_the_longest_side(shuffled_bunny):
     assert V[part == 0, axis].max() <= V[part == 1, axis].min()
     with pytest.raises(ValueError, match="finite"):
         reorder.split_vertices(np.array([[0.0, 0, 0], [np.nan, 0, 0]]))
-    assert reorder.split_vertices(np.zeros((5, 3))).tolist() == [0] * 5  # one point: one part
+    assert reorder.split_vertices(np.zeros((5, 3))).tolist() == [0] * 5  # coincident: one part
 
 
 @pytest.mark.parametrize("weights", ["uniform", "cotangent"])
