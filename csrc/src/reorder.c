@@ -54,11 +54,12 @@ static int check_graph(int64_t n, const int64_t *rowptr, const int32_t *col, int
 }
 
 /* The written arrays of a renumbering (order, inverse, and the operator
- * outputs when rowptr is not NULL) apart from each other and from K's. */
+ * outputs when rowptr is not NULL) apart from each other, from K's and
+ * from part (n bytes read; NULL: none). */
 static int renumber_apart(const ps_operator *K, int64_t nnz, const int32_t *order,
                           const int32_t *inverse, int written_order, const int64_t *rowptr,
                           const int32_t *col, const double *val, const double *rowscale,
-                          const double *diag)
+                          const double *diag, const unsigned char *part)
 {
     const uint64_t n = (uint64_t)K->n;
     ps_range w[7] = {{rowptr, (n + 1) * sizeof(int64_t)},
@@ -68,12 +69,14 @@ static int renumber_apart(const ps_operator *K, int64_t nnz, const int32_t *orde
                      {diag, n * sizeof(double)},
                      {order, n * sizeof(int32_t)},
                      {inverse, n * sizeof(int32_t)}};
-    ps_range r[7];
+    ps_range r[8];
     int nr = ps_operator_ranges(K, r);
     if (nr < 0)
         return PS_EINVAL;
     r[nr].p = K->rowscale; /* copied when given, whatever val is */
     r[nr++].bytes = n * sizeof(double);
+    r[nr].p = part;
+    r[nr++].bytes = n;
     if (!written_order) { /* ps_operator_permute reads them */
         r[nr++] = w[5];
         r[nr++] = w[6];
@@ -223,11 +226,13 @@ int ps_split_vertices(int64_t n, const double *vertices, unsigned char *part)
 }
 
 /* The checks ps_operator_bfs_renumber and ps_operator_bfs_renumber_parts
- * share: PS_OK with *nnz = K's entry count, or an error; for n = 0
- * rowptr[0] is written and *nnz is -1 (nothing more to do). */
-static int bfs_renumber_args(const ps_operator *K, const int32_t *order, const int32_t *inverse,
-                             int64_t *rowptr, const int32_t *col, const double *val,
-                             const double *rowscale, const double *diag, int64_t *nnz)
+ * share (part NULL for the first): PS_OK with *nnz = K's entry count, or
+ * an error; for n = 0 rowptr[0] is written and *nnz is -1 (nothing more to
+ * do). */
+static int bfs_renumber_args(const ps_operator *K, const unsigned char *part,
+                             const int32_t *order, const int32_t *inverse, int64_t *rowptr,
+                             const int32_t *col, const double *val, const double *rowscale,
+                             const double *diag, int64_t *nnz)
 {
     if (K == NULL || order == NULL || inverse == NULL || rowptr == NULL ||
         rowscale == NULL || diag == NULL)
@@ -249,7 +254,7 @@ static int bfs_renumber_args(const ps_operator *K, const int32_t *order, const i
         return err;
     if (*nnz > 0 && col == NULL)
         return PS_ENULL;
-    return renumber_apart(K, *nnz, order, inverse, 1, rowptr, col, val, rowscale, diag);
+    return renumber_apart(K, *nnz, order, inverse, 1, rowptr, col, val, rowscale, diag, part);
 }
 
 /* The breadth-first sweep of part p (part NULL: of the whole graph): its
@@ -308,22 +313,10 @@ int ps_operator_bfs_renumber_parts(const ps_operator *K, const unsigned char *pa
     if (part == NULL)
         return PS_ENULL;
     int64_t nnz;
-    int err = bfs_renumber_args(K, order, inverse, rowptr, col, val, rowscale, diag, &nnz);
+    int err = bfs_renumber_args(K, part, order, inverse, rowptr, col, val, rowscale, diag, &nnz);
     if (err || nnz < 0)
         return err;
     const int64_t n = K->n;
-    {
-        ps_range w[7] = {{rowptr, (uint64_t)(n + 1) * sizeof(int64_t)},
-                         {col, (uint64_t)nnz * sizeof(int32_t)},
-                         {val, (uint64_t)nnz * sizeof(double)},
-                         {rowscale, (uint64_t)n * sizeof(double)},
-                         {diag, (uint64_t)n * sizeof(double)},
-                         {order, (uint64_t)n * sizeof(int32_t)},
-                         {inverse, (uint64_t)n * sizeof(int32_t)}};
-        ps_range r[1] = {{part, (uint64_t)n}};
-        if (!ps_apart(w, 7, r, 1))
-            return PS_EINVAL;
-    }
     /* each part's first vertex number and first entry: parts in
      * increasing value, each after the ones before it */
     int64_t first[257] = {0}, efirst[257] = {0};
@@ -382,7 +375,7 @@ int ps_operator_bfs_renumber(const ps_operator *K, int32_t *order,
                              double *val, double *rowscale, double *diag)
 {
     int64_t nnz;
-    int err = bfs_renumber_args(K, order, inverse, rowptr, col, val, rowscale, diag, &nnz);
+    int err = bfs_renumber_args(K, NULL, order, inverse, rowptr, col, val, rowscale, diag, &nnz);
     if (err || nnz < 0)
         return err;
     rowptr[0] = 0;
@@ -448,6 +441,24 @@ static int renumbering_args(const ps_operator *K, const int32_t *order, const in
     return check_permutation(n, order, inverse);
 }
 
+/* Row `from` of K written as row r of a renumbered operator from entry
+ * out on, its columns mapped through map (entries kept in their order:
+ * sums run in the same order, so a filter gives bitwise the same result
+ * in either numbering); returns the entry after it. */
+static inline int64_t copy_row(const ps_operator *K, int64_t from, const int32_t *map, int64_t r,
+                               int64_t out, int32_t *col, double *val, double *rowscale,
+                               double *diag)
+{
+    for (int64_t k = K->rowptr[from]; k < K->rowptr[from + 1]; k++, out++) {
+        col[out] = map[K->col[k]];
+        if (val != NULL)
+            val[out] = K->val[k];
+    }
+    rowscale[r] = K->rowscale != NULL ? K->rowscale[from] : 0.0;
+    diag[r] = K->diag[from];
+    return out;
+}
+
 int ps_operator_permute(const ps_operator *K, const int32_t *order,
                         const int32_t *inverse, int64_t *rowptr, int32_t *col,
                         double *val, double *rowscale, double *diag)
@@ -459,7 +470,8 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
     const int64_t n = K->n;
     const int T = ps_internal_parallel_threads(n);
     (void)T; /* without OpenMP */
-    if ((err = renumber_apart(K, nnz, order, inverse, 0, rowptr, col, val, rowscale, diag)))
+    if ((err = renumber_apart(K, nnz, order, inverse, 0, rowptr, col, val, rowscale, diag,
+                              NULL)))
         return err;
     rowptr[0] = 0;
     for (int64_t r = 0; r < n; r++) {
@@ -470,20 +482,8 @@ int ps_operator_permute(const ps_operator *K, const int32_t *order,
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
 #endif
-    for (int64_t r = 0; r < n; r++) {
-        const int32_t old = order[r];
-        const int64_t k0 = K->rowptr[old], k1 = K->rowptr[old + 1];
-        int64_t out = rowptr[r];
-        /* same entries in the same order: sums run in the same order, so a
-         * filter gives bitwise the same result in either numbering */
-        for (int64_t k = k0; k < k1; k++, out++) {
-            col[out] = inverse[K->col[k]];
-            if (val != NULL)
-                val[out] = K->val[k];
-        }
-        rowscale[r] = K->rowscale != NULL ? K->rowscale[old] : 0.0;
-        diag[r] = K->diag[old];
-    }
+    for (int64_t r = 0; r < n; r++)
+        copy_row(K, order[r], inverse, r, rowptr[r], col, val, rowscale, diag);
     return PS_OK;
 }
 
@@ -565,7 +565,8 @@ int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inve
     /* the operator's outputs apart from each other, from K's arrays, from
      * order and inverse (read, then rewritten) and from work; order,
      * inverse and work apart from each other and from K */
-    if ((err = renumber_apart(K, nnz, order, inverse, 0, rowptr, col, val, rowscale, diag)))
+    if ((err = renumber_apart(K, nnz, order, inverse, 0, rowptr, col, val, rowscale, diag,
+                              NULL)))
         return err;
     {
         ps_range w[3] = {{order, ibytes}, {inverse, ibytes}, {work, ibytes}};
@@ -612,15 +613,8 @@ int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inve
         }
         int64_t out = K->rowptr[w0];
         for (int64_t f = w0; f < w1; f++) {
-            const int64_t r = src[f - w0], k0 = K->rowptr[r], k1 = K->rowptr[r + 1];
             rowptr[f] = out;
-            for (int64_t k = k0; k < k1; k++, out++) {
-                col[out] = rank[K->col[k]];
-                if (val != NULL)
-                    val[out] = K->val[k];
-            }
-            rowscale[f] = K->rowscale != NULL ? K->rowscale[r] : 0.0;
-            diag[f] = K->diag[r];
+            out = copy_row(K, src[f - w0], rank, f, out, col, val, rowscale, diag);
             order[f] = v[f - w0]; /* the vertex of row f */
         }
     }
