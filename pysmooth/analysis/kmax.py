@@ -8,9 +8,11 @@ import numpy as np
 from .._core import check as check_code
 from .._core import lib, ptr
 from .._core import validate as check
+from .._core.blas import one_blas_thread
 from .common import as_laplacian, mass_of
 
 
+@one_blas_thread()
 def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=False, reorthogonalize=False):
     """A Lanczos estimate of the largest eigenvalue of K with a safety
     margin, meant as an upper bound (capped by the Gershgorin bound L.kmax).

@@ -5,6 +5,7 @@ noise at), or the smallest k_pb that keeps a given share of the energy."""
 import numpy as np
 
 from .._core import validate as check
+from .._core.blas import one_blas_thread
 from .denoising import estimate_noise, noise_shape
 from .moments import (
     band_energies,
@@ -17,6 +18,7 @@ from .moments import (
 from .power_spectrum import spectrum
 
 
+@one_blas_thread()
 def cumulative_energy(L, X, k, *, degree=200, kmax=None, mass=None):
     """Jackson-damped estimate of the energy of X with eigenvalues in
     ``[0, k]`` for each k of an array, from ``degree`` mat-vecs."""
@@ -27,6 +29,7 @@ def cumulative_energy(L, X, k, *, degree=200, kmax=None, mass=None):
     return (C * g) @ mu, mu[0]
 
 
+@one_blas_thread()
 def choose_passband(
     L, X, *, eps=None, noise=None, snr=2.0, bands=None, degree=None, kmax=None, mass=None, grid=2048
 ):

@@ -37,6 +37,7 @@ but a band's estimate is no longer the energy of an orthogonal projection
 import numpy as np
 
 from .._core import validate as check
+from .._core.blas import one_blas_thread
 from ..design import window as window_design
 from .common import as_laplacian, mass_of
 from .moments import (
@@ -116,6 +117,7 @@ def bank_coefficients(edges, *, kmax, degree, window="complementary"):
     return _bank_coefficients(np.asarray(edges, float), float(kmax), int(degree), window)
 
 
+@one_blas_thread()
 def spectrum(
     L,
     X,
@@ -198,6 +200,7 @@ def _bank(L, X, edges, kint, N, mass, window):
     return np.einsum("bij,bij->bj", Y * m[None], Y)
 
 
+@one_blas_thread()
 def spectral_density(L, X, *, k=None, degree=200, kmax=None, mass=None, per_column=False):
     """A smooth spectral density of X (energy per unit of k) from the
     Jackson-damped moment expansion: returns ``(k, rho)`` on a grid of 512
