@@ -1,16 +1,28 @@
-"""The analysis functions keep numpy's and scipy's BLAS on one thread while
-they run (pysmooth/_core/blas.py), and give the caller's setting back."""
+"""The analysis functions that mix kernels with dense numpy algebra keep
+numpy's and scipy's BLAS on one thread while they run, in the main thread
+(pysmooth/_core/blas.py), give the caller's setting back, and get the same
+bits either way."""
 
 import threading
 
 import numpy as np
+import pymeshlab
 import pytest
 
 import pysmooth
 from pysmooth._core.blas import one_blas_thread
+from pysmooth.analysis import kmax, passband, power_spectrum
 
 threadpoolctl = pytest.importorskip("threadpoolctl")  # the extra "blas" (in "test")
 ThreadpoolController = threadpoolctl.ThreadpoolController
+
+LIMITED = {
+    "estimate_kmax": kmax.estimate_kmax,
+    "spectrum": power_spectrum.spectrum,
+    "spectral_density": power_spectrum.spectral_density,
+    "cumulative_energy": passband.cumulative_energy,
+    "choose_passband": passband.choose_passband,
+}
 
 
 @pytest.fixture
@@ -22,11 +34,18 @@ def blas_on_two_threads():
     if not controller.select(user_api="blas").lib_controllers:
         pytest.skip("threadpoolctl finds no BLAS library to control")
     with controller.limit(limits=2, user_api="blas"):
-        yield
+        yield controller
 
 
 def blas_threads():
     return sorted({i["num_threads"] for i in ThreadpoolController().select(user_api="blas").info()})
+
+
+def sphere(subdiv):
+    ms = pymeshlab.MeshSet()
+    ms.create_sphere(subdiv=subdiv)
+    m = ms.current_mesh()
+    return m.vertex_matrix().copy(), m.face_matrix().copy()
 
 
 def test_one_thread_inside_nested_blocks_and_the_setting_restored(blas_on_two_threads):
@@ -39,35 +58,26 @@ def test_one_thread_inside_nested_blocks_and_the_setting_restored(blas_on_two_th
     assert blas_threads() == [2]
 
 
-def test_blocks_in_several_threads_restore_the_setting_once_all_leave(blas_on_two_threads):
-    """Four threads inside at once, leaving in any order: the setting is
-    restored once, when the last leaves (not left at one thread).  Whether a
-    setting made from a thread other than the main one takes effect is
-    OpenBLAS's business (recent builds ignore it once the main thread has
-    set one), so only the restoring is asserted."""
-    inside, go = [], threading.Barrier(4)
+def test_blocks_in_other_threads_leave_blas_alone(blas_on_two_threads):
+    inside = []
 
     def work():
         with one_blas_thread():
-            go.wait()  # all four inside at once
             inside.append(blas_threads())
-            go.wait()
 
-    threads = [threading.Thread(target=work) for _ in range(4)]
+    threads = [threading.Thread(target=work) for _ in range(3)]
     for t in threads:
         t.start()
     for t in threads:
         t.join()
-    assert len(inside) == 4
+    assert inside == [[2]] * 3
     assert blas_threads() == [2]
-    with one_blas_thread():  # and the next block, from the main thread, still limits
+    with one_blas_thread():  # the main thread's block still limits
         assert blas_threads() == [1]
     assert blas_threads() == [2]
 
 
-def test_analysis_runs_its_dense_algebra_on_one_blas_thread(blas_on_two_threads, monkeypatch):
-    """estimate_kmax's tridiagonal eigenproblem and denoise's dense steps
-    see one BLAS thread; afterwards the caller's two are back."""
+def test_kmax_eigenproblem_on_one_blas_thread_and_the_setting_back(blas_on_two_threads, monkeypatch):
     seen = []
     eigh = np.linalg.eigh
 
@@ -76,22 +86,36 @@ def test_analysis_runs_its_dense_algebra_on_one_blas_thread(blas_on_two_threads,
         return eigh(a, *args, **kw)
 
     monkeypatch.setattr(np.linalg, "eigh", spy)
-    V, F = _icosphere()
-    L = pysmooth.Laplacian.from_mesh(V, F)
-    pysmooth.estimate_kmax(L)
-    assert seen and all(s == [1] for s in seen)
-    assert blas_threads() == [2]
-    seen.clear()
-    rng = np.random.default_rng(0)
-    pysmooth.denoise(L, V + rng.normal(scale=1e-3, size=V.shape))
-    assert seen and all(s == [1] for s in seen)
+    V, F = sphere(3)
+    pysmooth.estimate_kmax(pysmooth.Laplacian.from_mesh(V, F))
+    assert seen == [[1]]
     assert blas_threads() == [2]
 
 
-def _icosphere():
-    import pymeshlab
+@pytest.mark.parametrize("weights", ["uniform", "cotangent"])
+def test_limited_functions_give_the_same_bits_on_one_and_two_blas_threads(blas_on_two_threads, weights):
+    """Why the limit may be applied: without it (the undecorated functions),
+    one BLAS thread and two give the same bits."""
+    V, F = sphere(4)
+    X = V + np.random.default_rng(0).normal(scale=1e-2, size=V.shape)
+    L = pysmooth.Laplacian.from_mesh(X, F, weights=weights)
+    calls = {
+        "estimate_kmax": lambda f: f(L),
+        "spectrum": lambda f: f(L, X, bands=32)[1],
+        "spectral_density": lambda f: f(L, X)[1],
+        "cumulative_energy": lambda f: f(L, X, np.linspace(0.0, 1.0, 40)),
+        "choose_passband": lambda f: (f(L, X), f(L, X, eps=0.01)),
+    }
+    for name, call in calls.items():
+        raw = LIMITED[name].__wrapped__
+        with blas_on_two_threads.limit(limits=1, user_api="blas"):
+            one = call(raw)
+        two = call(raw)
+        assert np.array_equal(flat(one), flat(two)), name
 
-    ms = pymeshlab.MeshSet()
-    ms.create_sphere(subdiv=3)
-    m = ms.current_mesh()
-    return m.vertex_matrix().copy(), m.face_matrix().copy()
+
+def flat(result):
+    """Every number of a result (arrays, floats and tuples of them) in one array."""
+    if isinstance(result, tuple):
+        return np.concatenate([flat(r) for r in result])
+    return np.ravel(np.asarray(result, dtype=float))

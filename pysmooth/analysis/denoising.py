@@ -40,7 +40,6 @@ import numpy as np
 from numpy.polynomial import chebyshev as cheb
 
 from .._core import validate as check
-from .._core.blas import one_blas_thread
 from ..apply import filter as apply_filter
 from ..apply import filter_internal
 from ..design import ChebyshevDesign
@@ -302,7 +301,6 @@ def _denoise_in_noise_axes(L, x, was_1d, *, noise, return_info, **kw):
     return out, sq
 
 
-@one_blas_thread()
 def denoise(
     L,
     X,
