@@ -71,17 +71,22 @@ def timed(fn, repeats, setup=None, warmup=1, warm_for=0.0):
     return STAT["fn"](times), out
 
 
-def timed_pair(fa, fb, repeats, setup, warmup=1):
+def timed_pair(fa, fb, repeats, setup, warmup=1, settle=0.0):
     """Like timed for two calls, alternated (a, b, a, b, ...) on fresh
     setup() arguments (setup: one function, or one for each side), so that
     a change in the machine's load between them does not land on one side
-    only.  Returns ((t_a, out_a), (t_b, out_b))."""
+    only.  ``settle``: seconds of idle before each timed call, so that
+    threads one call leaves spinning (OpenBLAS's, after a threaded BLAS
+    call: docs/core.md, "BLAS threads") do not slow the other.  Returns
+    ((t_a, out_a), (t_b, out_b))."""
     setups = setup if isinstance(setup, tuple) else (setup, setup)
     times, outs = ([], []), [None, None]
     for i in range(warmup + max(1, repeats)):
         for k, fn in enumerate((fa, fb)):
             outs[k] = None  # the previous result is freed here, untimed
             arg = setups[k]()
+            if settle:
+                time.sleep(settle)
             t0 = time.perf_counter()
             out = fn(arg)
             t = time.perf_counter() - t0
@@ -737,7 +742,7 @@ def section_analysis(ctx):
         try:
             (t_pass, _), (t, _) = timed_pair(
                 lambda _: pysmooth.filter(L, V, taubin), lambda _: call(), R, lambda: None,
-                warmup=0 if n > 100_000 else 1,
+                warmup=0 if n > 100_000 else 1, settle=0.25,
             )  # fmt: skip
             t_pass /= passes
             res[label] = t
@@ -751,7 +756,7 @@ def section_analysis(ctx):
     tab.show()
     print(
         "  passes: the call's time over one lambda|mu pass of the same operator on V, "
-        f"timed alternately with it ({', '.join(fmt_t(t) for t in res['pass'])})"
+        f"timed alternately with it, 0.25 s idle before each ({', '.join(fmt_t(t) for t in res['pass'])})"
     )
     return res
 
