@@ -25,20 +25,26 @@ LIMITED = {
 }
 
 
+def openblas_libraries():
+    """The libraries the limit acts on: OpenBLAS threaded by pthreads."""
+    libs = ThreadpoolController().select(internal_api="openblas").lib_controllers
+    return [lib for lib in libs if lib.threading_layer == "pthreads"]
+
+
 @pytest.fixture
 def blas_on_two_threads():
-    """BLAS set to 2 threads for the test (1-core machines too)."""
+    """Those libraries set to 2 threads for the test (1-core machines too)."""
     import scipy.linalg  # noqa: F401  (its BLAS is loaded and seen too)
 
+    if not openblas_libraries():
+        pytest.skip("no OpenBLAS (pthreads) library loaded")
     controller = ThreadpoolController()
-    if not controller.select(user_api="blas").lib_controllers:
-        pytest.skip("threadpoolctl finds no BLAS library to control")
     with controller.limit(limits=2, user_api="blas"):
         yield controller
 
 
 def blas_threads():
-    return sorted({i["num_threads"] for i in ThreadpoolController().select(user_api="blas").info()})
+    return sorted({lib.get_num_threads() for lib in openblas_libraries()})
 
 
 def sphere(subdiv):

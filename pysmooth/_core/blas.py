@@ -10,9 +10,10 @@ of a 31 x 31 matrix, against 4.4-4.5 ms otherwise (docs/core.md, "BLAS
 threads").
 
 ``one_blas_thread()`` (a context manager; ``@one_blas_thread()`` as a
-decorator) sets the BLAS libraries numpy and scipy load to one thread
-(through threadpoolctl, the extra ``blas``) while the outermost such block
-runs, then restores their setting.  It acts in the main thread only: a
+decorator) sets the OpenBLAS libraries numpy and scipy load (those threaded
+by pthreads, as in their wheels) to one thread, through threadpoolctl (the
+extra ``blas``), while the outermost such block runs, then restores their
+setting.  It acts in the main thread only: a
 setting made from another thread is not reliably honoured by OpenBLAS
 (recent builds ignore it once the main thread has made one), so there the
 block does nothing, as it does without threadpoolctl.  While it holds, BLAS
@@ -31,8 +32,8 @@ _state: dict = {"libraries": None, "depth": 0, "saved": []}
 
 
 def _blas_libraries():
-    """threadpoolctl's controllers of the loaded BLAS libraries, found once
-    (after scipy.linalg is loaded: scipy brings its own OpenBLAS); none
+    """threadpoolctl's controllers of the loaded OpenBLAS libraries, found
+    once (after scipy.linalg is loaded: scipy brings its own OpenBLAS); none
     without threadpoolctl."""
     if _state["libraries"] is None:
         import scipy.linalg  # noqa: F401  (loads scipy's BLAS before the scan)
@@ -42,7 +43,10 @@ def _blas_libraries():
         except ImportError:
             _state["libraries"] = []
         else:
-            _state["libraries"] = ThreadpoolController().select(user_api="blas").lib_controllers
+            # OpenBLAS on its own pthreads only: an OpenMP build would set
+            # the OpenMP thread count, which the kernels may share
+            libs = ThreadpoolController().select(internal_api="openblas").lib_controllers
+            _state["libraries"] = [lib for lib in libs if lib.threading_layer == "pthreads"]
     return _state["libraries"]
 
 
