@@ -13,11 +13,11 @@ threads").
 decorator) sets the OpenBLAS libraries numpy and scipy load (those threaded
 by pthreads, as in their wheels) to one thread, through threadpoolctl (the
 extra ``blas``), while the outermost such block runs, then restores their
-setting.  It acts in the main thread only: a
-setting made from another thread is not reliably honoured by OpenBLAS
-(recent builds ignore it once the main thread has made one), so there the
-block does nothing, as it does without threadpoolctl.  While it holds, BLAS
-calls made by other threads run on one thread too.
+setting.  It acts in the main thread only: OpenBLAS does not reliably
+honour a setting made from another thread (recent builds ignore it once the
+main thread has made one), so there the block does nothing, as it does
+without threadpoolctl.  While it holds, BLAS calls made by other threads run
+on one thread too.
 
 Only functions whose results do not depend on BLAS's thread count use it
 (checked by ``tests/test_blas_threads.py``), so the block changes their
