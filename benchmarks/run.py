@@ -71,13 +71,14 @@ def timed(fn, repeats, setup=None, warmup=1, warm_for=0.0):
     return STAT["fn"](times), out
 
 
-def timed_pair(fa, fb, repeats, setup, warmup=1, settle=0.0):
+def timed_pair(fa, fb, repeats, setup, warmup=1, settle=0.0, pairs=None):
     """Like timed for two calls, alternated (a, b, a, b, ...) on fresh
     setup() arguments (setup: one function, or one for each side), so that
     a change in the machine's load between them does not land on one side
     only.  ``settle``: seconds of idle before each timed call, so that
     threads one call leaves spinning (OpenBLAS's, after a threaded BLAS
-    call: docs/core.md, "BLAS threads") do not slow the other.  Returns
+    call: docs/core.md, "BLAS threads") do not slow the other.  ``pairs``:
+    a list that gets the timed (t_a, t_b) of each round.  Returns
     ((t_a, out_a), (t_b, out_b))."""
     setups = setup if isinstance(setup, tuple) else (setup, setup)
     times, outs = ([], []), [None, None]
@@ -93,6 +94,8 @@ def timed_pair(fa, fb, repeats, setup, warmup=1, settle=0.0):
             if i >= warmup:
                 times[k].append(t)
             outs[k], arg, out = out, None, None
+    if pairs is not None:
+        pairs.extend(zip(*times))
     return (STAT["fn"](times[0]), outs[0]), (STAT["fn"](times[1]), outs[1])
 
 
@@ -727,11 +730,14 @@ def section_analysis(ctx):
     L = pysmooth.Laplacian.from_mesh(V, F)
     noisy = V + np.random.default_rng(0).normal(scale=1e-3 * bbox_diagonal(V), size=V.shape)
     # the unit of the analysis rows: one lambda|mu pass on the same operator
-    # and the same (n, 3) signal, timed around each call (load changes land
-    # on both)
+    # and the same (n, 3) signal, timed just before each call; the passes
+    # are the median over the rounds of the call's time over the pass's in
+    # the same round (the machine's speed changes between spells of a few
+    # seconds, and lands on both)
     taubin = pysmooth.design.taubin(lam=LAM, mu=MU, steps=STEPS)
     passes = 2 * STEPS
     res["pass"] = []
+    rounds = max(3, R)
     for label, call in (
         ("spectrum(L, V) (defaults)", lambda: spectrum(L, V)),
         ("estimate_kmax(L)", lambda: estimate_kmax(L)),
@@ -740,23 +746,25 @@ def section_analysis(ctx):
     ):
         log(f"analysis: {label}")
         try:
-            (t_pass, _), (t, _) = timed_pair(
-                lambda _: pysmooth.filter(L, V, taubin), lambda _: call(), R, lambda: None,
-                warmup=0 if n > 100_000 else 1, settle=0.25,
+            pairs = []
+            (_, _), (t, _) = timed_pair(
+                lambda _: pysmooth.filter(L, V, taubin), lambda _: call(), rounds, lambda: None,
+                warmup=0 if n > 100_000 else 1, settle=0.25, pairs=pairs,
             )  # fmt: skip
-            t_pass /= passes
+            in_passes = statistics.median(tc / (tp / passes) for tp, tc in pairs)
             res[label] = t
-            res[label + " passes"] = t / t_pass
-            res["pass"].append(t_pass)
-            tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns", f"{t / t_pass:.0f}")
+            res[label + " passes"] = in_passes
+            res["pass"].append(statistics.median(tp / passes for tp, _ in pairs))
+            tab.add(label, fmt_t(t), f"{t / n * 1e9:.0f} ns", f"{in_passes:.0f}")
         except Exception as exc:
             res[label] = f"failed: {exc}"
             tab.add(label, "failed", "", "")
             log(f"  failed: {exc!r}")
     tab.show()
     print(
-        "  passes: the call's time over one lambda|mu pass of the same operator on V, "
-        f"timed alternately with it, 0.25 s idle before each ({', '.join(fmt_t(t) for t in res['pass'])})"
+        "  passes: the call's time over one lambda|mu pass of the same operator on V timed just before it "
+        f"(0.25 s idle before each), median over {rounds} rounds (the pass, median: "
+        f"{', '.join(fmt_t(t) for t in res['pass'])})"
     )
     return res
 
