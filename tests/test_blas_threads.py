@@ -11,7 +11,7 @@ import pytest
 
 import pysmooth
 from pysmooth._core.blas import one_blas_thread
-from pysmooth.analysis import kmax, passband, power_spectrum
+from pysmooth.analysis import denoising, kmax, passband, power_spectrum
 
 threadpoolctl = pytest.importorskip("threadpoolctl")  # the extra "blas" (in "test")
 ThreadpoolController = threadpoolctl.ThreadpoolController
@@ -22,6 +22,7 @@ LIMITED = {
     "spectral_density": power_spectrum.spectral_density,
     "cumulative_energy": passband.cumulative_energy,
     "choose_passband": passband.choose_passband,
+    "denoise": denoising.denoise,
 }
 
 
@@ -101,16 +102,20 @@ def test_kmax_eigenproblem_on_one_blas_thread_and_the_setting_back(blas_on_two_t
 @pytest.mark.parametrize("weights", ["uniform", "cotangent"])
 def test_limited_functions_give_the_same_bits_on_one_and_two_blas_threads(blas_on_two_threads, weights):
     """Why the limit may be applied: without it (the undecorated functions),
-    one BLAS thread and two give the same bits."""
+    one BLAS thread and two give the same bits.  (Before the Chebyshev fits
+    went through a DCT and denoise's Gram matrices and products through
+    ps_weighted_gram and einsum, spectrum's bank and denoise failed this on
+    this mesh.)"""
     V, F = sphere(4)
     X = V + np.random.default_rng(0).normal(scale=1e-2, size=V.shape)
     L = pysmooth.Laplacian.from_mesh(X, F, weights=weights)
     calls = {
         "estimate_kmax": lambda f: f(L),
-        "spectrum": lambda f: f(L, X, bands=32)[1],
+        "spectrum": lambda f: (f(L, X, bands=32)[1], f(L, X, method="bank")[1]),
         "spectral_density": lambda f: f(L, X)[1],
         "cumulative_energy": lambda f: f(L, X, np.linspace(0.0, 1.0, 40)),
         "choose_passband": lambda f: (f(L, X), f(L, X, eps=0.01)),
+        "denoise": lambda f: (*f(L, X), *f(L, X, split=False), *f(L, X, per_column="axes")),
     }
     for name, call in calls.items():
         raw = LIMITED[name].__wrapped__

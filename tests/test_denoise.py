@@ -164,15 +164,17 @@ def test_cli(tmp_path):
     assert open(png, "rb").read()[:4] == b"\x89PNG"
 
 
-def test_split_gram_by_blocks_matches_one_product():
-    """The split's normal Gram matrix, summed over blocks of vertices, is
-    ``(T * m) @ T.T``: blocks that do not divide n, one block, and n < block."""
+def test_split_gram_matches_one_product():
+    """The split's normal Gram matrix (the C kernel ps_weighted_gram, over
+    fixed blocks of vertices) is ``(T * m) @ T.T``, symmetric: sizes within
+    one block, past one and past several."""
     from pysmooth.analysis.denoising import _weighted_gram
 
     rng = np.random.default_rng(3)
-    T = rng.standard_normal((7, 1000))
-    m = rng.uniform(0.5, 2.0, 1000)
-    want = (T * m) @ T.T
-    for block in (1, 64, 333, 1000, 4096):
-        got = _weighted_gram(T, m, block=block)
+    for k, n in ((7, 1000), (5, 2048), (9, 5001), (1, 3)):
+        T = rng.standard_normal((k, n))
+        m = rng.uniform(0.5, 2.0, n)
+        want = (T * m) @ T.T
+        got = _weighted_gram(T, m)
         assert np.allclose(got, want, rtol=1e-13, atol=1e-12)
+        assert np.array_equal(got, got.T)

@@ -325,6 +325,46 @@ static void check_normals(fuzz_input *in, const ps_operator *K, int64_t n)
     }
 }
 
+/* ps_weighted_gram against a plain loop in the same order (block sums of
+ * PS_MOMENT_BLOCK columns: one block here), rows with a fuzzed stride and
+ * weights or none, and its errors, with nothing written. */
+static void check_gram(fuzz_input *in, int64_t n)
+{
+    enum { MAXK = 9 };
+    static double rows[MAXK * (MAXN + 3)], w[MAXN], gram[MAXK * MAXK], ref[MAXK * MAXK];
+    static double work[MAXK * (MAXK + 1) / 2 + 4];
+    const int64_t k = 1 + take_below(in, MAXK), stride = n + take_below(in, 4);
+    for (int64_t j = 0; j < k * stride; j++)
+        rows[j] = (double)(int8_t)take_u8(in) / 8.0;
+    for (int64_t i = 0; i < n; i++)
+        w[i] = (double)take_u8(in) / 32.0;
+    const double *wt = take_u8(in) & 1 ? w : NULL;
+    for (int64_t p = 0; p < k; p++)
+        for (int64_t q = p; q < k; q++) {
+            double sum = 0.0;
+            for (int64_t i = 0; i < n; i++)
+                sum += ((wt != NULL ? wt[i] : 1.0) * rows[p * stride + i]) * rows[q * stride + i];
+            ref[p * k + q] = ref[q * k + p] = sum;
+        }
+    const size_t ws = ps_weighted_gram_work_size(n, k);
+    FUZZ_ASSERT(ws <= sizeof work && ps_weighted_gram_work_size(n, 0) == 0);
+    for (int64_t c = 0; c < k * k; c++)
+        gram[c] = -1.0;
+    FUZZ_ASSERT(ps_weighted_gram(n, k, rows, stride, wt, gram, work, ws - 1) == PS_ECAPACITY);
+    FUZZ_ASSERT(ps_weighted_gram(n, k, rows, n - 1, wt, gram, work, ws) == PS_EINVAL);
+    FUZZ_ASSERT(ps_weighted_gram(n, 0, rows, stride, wt, gram, work, ws) == PS_EINVAL);
+    FUZZ_ASSERT(ps_weighted_gram(n, k, NULL, stride, wt, gram, work, ws) == PS_ENULL);
+    FUZZ_ASSERT(ps_weighted_gram(n, k, rows, stride, wt, gram, NULL, ws) == PS_ENULL);
+    FUZZ_ASSERT(ps_weighted_gram(n, k, rows, stride, wt, rows + take_below(in, n), work, ws) ==
+                PS_EINVAL); /* gram over the rows */
+    FUZZ_ASSERT(ps_weighted_gram(n, k, rows, stride, wt, gram, gram + take_below(in, k * k), ws) ==
+                PS_EINVAL);
+    for (int64_t c = 0; c < k * k; c++)
+        FUZZ_ASSERT(gram[c] == -1.0);
+    FUZZ_ASSERT(ps_weighted_gram(n, k, rows, stride, wt, gram, work, ws) == PS_OK);
+    FUZZ_ASSERT(memcmp(gram, ref, sizeof(double) * (size_t)(k * k)) == 0);
+}
+
 /* The functions without data: thread counts, error strings, the version. */
 static void check_misc(fuzz_input *in)
 {
@@ -511,6 +551,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     check_moments(&in, &K, n, d, alpha);
     check_lanczos(&in, &K, n);
     check_normals(&in, &K, n);
+    check_gram(&in, n);
     check_misc(&in);
     return 0;
 }

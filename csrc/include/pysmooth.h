@@ -580,6 +580,25 @@ int ps_lanczos_step(const ps_operator *K, const double *mass, const double *coef
                     size_t work_bytes);
 
 /*
+ * A weighted Gram matrix: gram[p k + q] = sum_i w_i x_p[i] x_q[i] for the
+ * k rows x_p = rows + p stride (n values each, stride >= n) and weights w
+ * (n values; NULL: all 1), a full symmetric k x k result.  Each sum runs
+ * over blocks of PS_MOMENT_BLOCK columns i in order, adding
+ * (w_i x_p[i]) x_q[i], then over the blocks in order: bitwise the same for
+ * every thread count (a BLAS product's bits depend on its thread count).
+ * work is a scratch of work_bytes >= ps_weighted_gram_work_size(n, k)
+ * bytes (k (k + 1) / 2 doubles per block; 0 for n = 0, when work may be
+ * NULL).  gram and work (written) must not overlap each other, the rows
+ * (the (k - 1) stride + n values from rows) or the weights: PS_EINVAL.
+ * Values are not checked (a non-finite one propagates).  On error nothing
+ * is written.  Errors: PS_ENULL (rows, gram, work), PS_EINVAL (n < 0,
+ * k < 1, stride < n, sizes that cannot be held), PS_ECAPACITY (work).
+ */
+size_t ps_weighted_gram_work_size(int64_t n, int64_t k);
+int ps_weighted_gram(int64_t n, int64_t k, const double *rows, int64_t stride,
+                     const double *weights, double *gram, void *work, size_t work_bytes);
+
+/*
  * PCA vertex normals: normals[3 i .. 3 i + 2] is the unit eigenvector of
  * the least eigenvalue of the covariance of the points of row i and of its
  * neighbours (points: n x 3 row-major, in K's row order), centred on their
@@ -603,6 +622,7 @@ int ps_vertex_normals(const ps_operator *K, const double *points, double *normal
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
  * kernels, ps_matvec, ps_chebyshev_moment_step, ps_lanczos_step,
+ * ps_weighted_gram (its blocks of columns),
  * ps_vertex_normals, ps_operator_permute, ps_operator_sort_windows and
  * ps_gather_rows run on several threads for more than PS_PARALLEL_ROWS =
  * 65536 rows (smaller ones run serially: a pass then takes well under a

@@ -318,9 +318,10 @@ static void moment_block(const void *args, int64_t r0, int64_t r1, double *part)
 /* The kernels block_sums runs.  It calls them directly (not through a
  * pointer, which kept them from being inlined into the parallel loop:
  * 5 % of a moment step). */
-typedef enum { PS_BLOCKS_MOMENT, PS_BLOCKS_LANCZOS } ps_block_kind;
+typedef enum { PS_BLOCKS_MOMENT, PS_BLOCKS_LANCZOS, PS_BLOCKS_GRAM } ps_block_kind;
 
 static void lanczos_block(const void *args, int64_t r0, int64_t r1, double *part);
+static void gram_block(const void *args, int64_t r0, int64_t r1, double *part);
 
 /* Runs the kernel of that kind over the blocks of PS_MOMENT_BLOCK rows of
  * an n-row operator (in parallel), each block's width sums into its own
@@ -337,8 +338,10 @@ static void block_sums(int64_t n, int64_t width, ps_block_kind kind, const void 
         const int64_t r1 = n - r0 < PS_MOMENT_BLOCK ? n : r0 + PS_MOMENT_BLOCK;
         if (kind == PS_BLOCKS_MOMENT)
             moment_block(args, r0, r1, work + b * width);
-        else
+        else if (kind == PS_BLOCKS_LANCZOS)
             lanczos_block(args, r0, r1, work + b * width);
+        else
+            gram_block(args, r0, r1, work + b * width);
     }
     for (int64_t c = 0; c < width; c++)
         dots[c] = 0.0;
@@ -544,6 +547,107 @@ int ps_lanczos_step(const ps_operator *K, const double *mass, const double *coef
     if (!ps_apart(w, 4, rd, nk + 4))
         return PS_EINVAL;
     block_sums(K->n, 2, PS_BLOCKS_LANCZOS, &a, (double *)work_buf, dots);
+    return PS_OK;
+}
+
+typedef struct gram_args {
+    int64_t k, stride;
+    const double *rows, *w;
+} gram_args;
+
+/* Columns [r0, r1) of the Gram sums, the pairs p <= q in order into part:
+ * four q at a time, so that four independent sums share each load of
+ * w_i x_p[i] (one sum alone waits for its additions); each sum still runs
+ * over i in order. */
+static void gram_block(const void *args, int64_t r0, int64_t r1, double *part)
+{
+    const gram_args *a = args;
+    const int64_t k = a->k, stride = a->stride;
+    const double *const w = a->w;
+    int64_t s = 0;
+    for (int64_t p = 0; p < k; p++) {
+        const double *const xp = a->rows + p * stride;
+        int64_t q = p;
+        for (; q + 4 <= k; q += 4) {
+            const double *const x0 = a->rows + q * stride, *const x1 = x0 + stride;
+            const double *const x2 = x1 + stride, *const x3 = x2 + stride;
+            double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+            for (int64_t i = r0; i < r1; i++) {
+                const double wx = (w != NULL ? w[i] : 1.0) * xp[i];
+                s0 += wx * x0[i];
+                s1 += wx * x1[i];
+                s2 += wx * x2[i];
+                s3 += wx * x3[i];
+            }
+            part[s] = s0;
+            part[s + 1] = s1;
+            part[s + 2] = s2;
+            part[s + 3] = s3;
+            s += 4;
+        }
+        for (; q < k; q++) {
+            const double *const xq = a->rows + q * stride;
+            double sum = 0.0;
+            for (int64_t i = r0; i < r1; i++)
+                sum += ((w != NULL ? w[i] : 1.0) * xp[i]) * xq[i];
+            part[s++] = sum;
+        }
+    }
+}
+
+size_t ps_weighted_gram_work_size(int64_t n, int64_t k)
+{
+    if (n < 0 || k < 1)
+        return 0;
+    const uint64_t blocks = ((uint64_t)n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
+    if ((uint64_t)k > (uint64_t)INT32_MAX)
+        return SIZE_MAX;
+    const uint64_t pairs = (uint64_t)k * ((uint64_t)k + 1) / 2;
+    if (blocks > 0 && pairs > SIZE_MAX / sizeof(double) / blocks)
+        return SIZE_MAX;
+    return (size_t)(blocks * pairs) * sizeof(double);
+}
+
+int ps_weighted_gram(int64_t n, int64_t k, const double *rows, int64_t stride,
+                     const double *weights, double *gram, void *work, size_t work_bytes)
+{
+    if (n < 0 || k < 1 || stride < n || !ps_fits2(k, k, sizeof(double)))
+        return PS_EINVAL;
+    /* the rows span (k - 1) stride + n values */
+    if (!ps_fits2(k - 1, stride, sizeof(double)) || !ps_fits((k - 1) * stride + n, sizeof(double)))
+        return PS_EINVAL;
+    if (gram == NULL || (n > 0 && rows == NULL))
+        return PS_ENULL;
+    const size_t need = ps_weighted_gram_work_size(n, k);
+    if (need == SIZE_MAX)
+        return PS_EINVAL;
+    if (work_bytes < need)
+        return PS_ECAPACITY;
+    if (need > 0 && work == NULL)
+        return PS_ENULL;
+    const uint64_t row_bytes = (uint64_t)((k - 1) * stride + n) * sizeof(double);
+    ps_range w[2] = {{gram, (uint64_t)(k * k) * sizeof(double)}, {work, need}};
+    ps_range r[2] = {{rows, n > 0 ? row_bytes : 0}, {weights, (uint64_t)n * sizeof(double)}};
+    if (!ps_apart(w, 2, r, 2))
+        return PS_EINVAL;
+    if (n == 0) {
+        for (int64_t c = 0; c < k * k; c++)
+            gram[c] = 0.0;
+        return PS_OK;
+    }
+    /* the packed sums of the pairs p <= q go to the first k (k + 1) / 2
+     * entries of gram, then out to their two places, from the last pair
+     * back (each lands at or after its packed place) */
+    const int64_t pairs = k * (k + 1) / 2;
+    const gram_args a = {k, stride, rows, weights};
+    block_sums(n, pairs, PS_BLOCKS_GRAM, &a, (double *)work, gram);
+    int64_t s = pairs;
+    for (int64_t p = k - 1; p >= 0; p--)
+        for (int64_t q = k - 1; q >= p; q--) {
+            const double v = gram[--s];
+            gram[p * k + q] = v;
+            gram[q * k + p] = v;
+        }
     return PS_OK;
 }
 

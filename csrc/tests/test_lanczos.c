@@ -2,7 +2,9 @@
  * combination, K r_next, the two mass-weighted sums), the recurrence its
  * header comment gives (M-orthonormal vectors, alpha and beta the entries of
  * V^T M K V), its argument and aliasing errors, and the same bits for one
- * and two threads on an operator past PS_PARALLEL_ROWS. */
+ * and two threads on an operator past PS_PARALLEL_ROWS; and
+ * ps_weighted_gram, the other block-summed kernel of the analysis, the same
+ * ways. */
 #include "pysmooth.h"
 #include "check.h"
 
@@ -266,6 +268,71 @@ static void test_threads(check_state *st)
     CHECK(st, ps_set_num_threads(before) == PS_OK);
 }
 
+/* ps_weighted_gram past PS_PARALLEL_ROWS: the block sums in their order
+ * (a plain loop per block, then the blocks in order) bit for bit, on one
+ * and on two threads; no weights = weights of 1; errors, nothing written. */
+static void test_gram(check_state *st)
+{
+    const int before = ps_get_num_threads();
+    const int64_t n = PS_PARALLEL_ROWS + 2 * PS_MOMENT_BLOCK + 5, k = 6, stride = n + 3;
+    double *rows = malloc(sizeof(double) * (size_t)(k * stride));
+    double *w = malloc(sizeof(double) * (size_t)n);
+    const size_t ws = ps_weighted_gram_work_size(n, k);
+    void *work = malloc(ws);
+    double g1[36], g2[36], g3[36], ref[36], ones[36];
+    const int ok = rows && w && work;
+    const int64_t blocks = (n + PS_MOMENT_BLOCK - 1) / PS_MOMENT_BLOCK;
+    CHECK(st, ok && ws == sizeof(double) * (size_t)(blocks * 21));
+    if (ok) {
+        for (int64_t j = 0; j < k * stride; j++)
+            rows[j] = sin(0.013 * (double)j) + 0.001 * (double)(j % 7);
+        for (int64_t i = 0; i < n; i++)
+            w[i] = 1.0 + 0.5 * cos(0.7 * (double)i);
+        for (int64_t p = 0; p < k; p++)
+            for (int64_t q = p; q < k; q++) {
+                double total = 0.0, total1 = 0.0;
+                for (int64_t b0 = 0; b0 < n; b0 += PS_MOMENT_BLOCK) {
+                    double part = 0.0, part1 = 0.0;
+                    for (int64_t i = b0; i < n && i < b0 + PS_MOMENT_BLOCK; i++) {
+                        part += (w[i] * rows[p * stride + i]) * rows[q * stride + i];
+                        part1 += (1.0 * rows[p * stride + i]) * rows[q * stride + i];
+                    }
+                    total += part;
+                    total1 += part1;
+                }
+                ref[p * k + q] = ref[q * k + p] = total;
+                ones[p * k + q] = ones[q * k + p] = total1;
+            }
+        CHECK(st, ps_set_num_threads(1) == PS_OK);
+        CHECK(st, ps_weighted_gram(n, k, rows, stride, w, g1, work, ws) == PS_OK);
+        CHECK(st, ps_set_num_threads(2) == PS_OK);
+        CHECK(st, ps_weighted_gram(n, k, rows, stride, w, g2, work, ws) == PS_OK);
+        CHECK(st, ps_weighted_gram(n, k, rows, stride, NULL, g3, work, ws) == PS_OK);
+        CHECK(st, memcmp(g1, ref, sizeof g1) == 0 && memcmp(g2, ref, sizeof g2) == 0);
+        CHECK(st, memcmp(g3, ones, sizeof g3) == 0);
+        /* errors: nothing written */
+        double keep[36];
+        memcpy(keep, g1, sizeof keep);
+        CHECK(st, ps_weighted_gram(n, k, rows, stride, w, g1, work, ws - 1) == PS_ECAPACITY);
+        CHECK(st, ps_weighted_gram(n, k, rows, n - 1, w, g1, work, ws) == PS_EINVAL);
+        CHECK(st, ps_weighted_gram(-1, k, rows, stride, w, g1, work, ws) == PS_EINVAL);
+        CHECK(st, ps_weighted_gram(n, 0, rows, stride, w, g1, work, ws) == PS_EINVAL);
+        CHECK(st, ps_weighted_gram(n, k, NULL, stride, w, g1, work, ws) == PS_ENULL);
+        CHECK(st, ps_weighted_gram(n, k, rows, stride, w, NULL, work, ws) == PS_ENULL);
+        CHECK(st, ps_weighted_gram(n, k, rows, stride, w, g1, NULL, ws) == PS_ENULL);
+        CHECK(st, ps_weighted_gram(n, k, rows, stride, w, w + 10, work, ws) == PS_EINVAL);
+        CHECK(st, ps_weighted_gram(n, k, rows, stride, w, g1, rows + 5, ws) == PS_EINVAL);
+        CHECK(st, memcmp(keep, g1, sizeof keep) == 0);
+    }
+    /* no columns: zeros, no work needed */
+    double z[4] = {1.0, 1.0, 1.0, 1.0};
+    CHECK(st, ps_weighted_gram_work_size(0, 2) == 0);
+    CHECK(st, ps_weighted_gram(0, 2, NULL, 0, NULL, z, NULL, 0) == PS_OK);
+    CHECK(st, z[0] == 0.0 && z[1] == 0.0 && z[2] == 0.0 && z[3] == 0.0);
+    free(rows); free(w); free(work);
+    CHECK(st, ps_set_num_threads(before) == PS_OK);
+}
+
 int main(void)
 {
     check_state st = {0, 0};
@@ -273,5 +340,6 @@ int main(void)
     test_recurrence(&st);
     test_errors(&st);
     test_threads(&st);
+    test_gram(&st);
     return check_summary(&st, "C Lanczos tests");
 }

@@ -2,7 +2,7 @@
 
 Some analysis functions mix C kernel sweeps (OpenMP threads) with small
 dense numpy work, such as the tridiagonal eigenproblem of
-``estimate_kmax``.  A threaded OpenBLAS call there wakes OpenBLAS's own
+``estimate_kmax`` or the Gram matrices and fits of ``denoise``.  A threaded OpenBLAS call there wakes OpenBLAS's own
 threads, which then spin for about a tenth of a second waiting for more
 work, on the cores the kernels' threads need.  On 2 cores a lambda|mu pass
 of the 10^6-vertex bunny took 6.9-7.3 ms right after one ``np.linalg.eigh``

@@ -37,16 +37,25 @@ result) unless ``per_column=True``.
 """
 
 import numpy as np
-from numpy.polynomial import chebyshev as cheb
 
+from .._core import check as check_code
+from .._core import lib, ptr
 from .._core import validate as check
+from .._core.blas import one_blas_thread
 from ..apply import filter as apply_filter
 from ..apply import filter_internal
 from ..design import ChebyshevDesign
 from . import noise as noise_estimators
 from . import risk
 from .common import as_laplacian, mass_of
-from .moments import band_energies, chebyshev_interval, chebyshev_moments, chebyshev_terms, theta_edges
+from .moments import (
+    band_energies,
+    chebyshev_interval,
+    chebyshev_moments,
+    chebyshev_node_fit,
+    chebyshev_terms,
+    theta_edges,
+)
 
 # vertices above which the defaults cut the work: 128 mat-vecs of moments, one
 # probe, a degree-64 gain (on the 10^6-vertex bunny as good as 4 probes and a
@@ -58,7 +67,6 @@ LOCAL_VALID = 0.6  # the local estimate is used while sigma_spectral <= this x t
 # component of every Chebyshev term, (split degree + 1) x 8 bytes a vertex
 # (264 at the large-mesh degree 32: about 1 GB here)
 SPLIT_MAX = 4_000_000
-GRAM_BLOCK = 32768  # vertices per block of the split's Gram matrix (a few MB of terms)
 
 
 def noise_shape(L, edges, *, degree, kmax, probes=16, seed=0, mass=None):
@@ -144,7 +152,7 @@ def _fit(xs, ys, degree):
     M = 2 * degree + 2
     nodes = np.pi * (np.arange(M) + 0.5) / M
     vals = np.interp(nodes, np.concatenate([xs, [np.pi]]), np.concatenate([ys, [ys[-1]]]))
-    return cheb.chebfit(np.cos(nodes), vals, degree)
+    return chebyshev_node_fit(vals, degree)
 
 
 def gain_design(edges, G, kmax, degree):
@@ -204,14 +212,19 @@ def _monotone_qp(C, q, G0):
     return G
 
 
-def _weighted_gram(T, m, block=GRAM_BLOCK):
-    """``(T * m) @ T.T`` for a (terms, n) array T and weights m, summed over
-    blocks of vertices: no (terms, n) temporary (at 4 * 10^6 vertices and
-    33 terms that would be 1 GB)."""
-    G = np.zeros((T.shape[0], T.shape[0]))
-    for s in range(0, T.shape[1], block):
-        t = T[:, s : s + block]
-        G += (t * m[s : s + block]) @ t.T
+def _weighted_gram(T, m):
+    """``(T * m) @ T.T`` for a (terms, n) array T and weights m (n,), by the
+    C kernel ``ps_weighted_gram``: sums over fixed blocks of vertices, so
+    the same bits on any machine and in any thread (a BLAS product's bits
+    depend on its thread count), and no (terms, n) temporary (at 4 * 10^6
+    vertices and 33 terms that would be 1 GB)."""
+    T = np.ascontiguousarray(T, dtype=np.float64)
+    k, n = T.shape
+    w = np.ascontiguousarray(m, dtype=np.float64)
+    G = np.empty((k, k))
+    work_bytes = int(lib.ps_weighted_gram_work_size(n, k))
+    work = np.empty(max(-(-work_bytes // 8), 1))
+    check_code(lib.ps_weighted_gram(n, k, ptr(T), n, ptr(w), ptr(G), ptr(work), work_bytes), "Gram matrix")
     return G
 
 
@@ -269,7 +282,8 @@ def _split_gains(L, x, y, mu, edges, kint, tau, sigma, degree, mass, split_bands
     Gt = np.concatenate([[1.0], gt])
     # normal displacement sum_j (Gn_j - 1) n . H_j (a scalar per vertex), and
     # the tangential part of sum_j (Gt_j - 1) H_j = f_t(K) x - x
-    Dn = (Gn - 1.0) @ Hc @ Tn
+    # numpy's own loop, not a BLAS product (whose bits depend on its thread count)
+    Dn = np.einsum("j,ji->i", (Gn - 1.0) @ Hc, Tn)
     del Tn  # (degree + 1) x 8 bytes a vertex: not held through the filter below
     Dfull = filter_internal(L, x.copy(), ChebyshevDesign(Gt @ Hc, kmax=kint)) - x
     Dt = Dfull - _normal_components(Dfull, nrm)[:, None] * nrm
@@ -290,7 +304,7 @@ def _denoise_in_noise_axes(L, x, was_1d, *, noise, return_info, **kw):
     pilot, _ = denoise(L, x, geometry=False, **kw)
     m = mass_of(L, kw.get("mass"))
     R = x - pilot
-    _, Q = np.linalg.eigh((R * m[:, None]).T @ R)
+    _, Q = np.linalg.eigh(_weighted_gram(R.T, m))
     Q = Q[:, ::-1]  # strongest noise first
     Yq, sq, info = denoise(L, x @ Q, per_column=True, geometry=False, return_info=True, **kw)
     Y = Yq @ Q.T
@@ -301,6 +315,7 @@ def _denoise_in_noise_axes(L, x, was_1d, *, noise, return_info, **kw):
     return out, sq
 
 
+@one_blas_thread()
 def denoise(
     L,
     X,

@@ -162,6 +162,26 @@ def chebyshev_terms(L, X, degree, *, kmax, internal=False):
         yield j, v1
 
 
+def chebyshev_node_fit(values, degree):
+    """Chebyshev coefficients (in t = cos theta) of the least-squares fit of
+    ``degree`` < M to ``values`` at the M = len(values) Gauss-Chebyshev
+    nodes ``theta_m = pi (m + 1/2) / M``.  The polynomials are orthogonal
+    on these nodes, so the fit is the truncated DCT-II ``y`` of the values:
+    ``c_0 = y_0 / 2M``, ``c_j = y_j / M`` (scipy.fft).  numpy's ``chebfit``
+    finds the same coefficients (to 4e-15 here) by a BLAS least-squares
+    solve, whose bits depend on BLAS's thread count from about degree 128
+    on; these do not."""
+    import scipy.fft
+
+    values = np.asarray(values, dtype=np.float64)
+    M = values.size
+    if not 0 <= degree < M:
+        raise ValueError(f"degree {degree} needs more than {degree} nodes, got {M}")
+    c = scipy.fft.dct(values, type=2)[: degree + 1] / M
+    c[0] *= 0.5
+    return c
+
+
 def band_energies(mu, edges, kint):
     """Energy per band ``[edges[j], edges[j+1])`` from moments ``mu`` (shape
     (2N+1,) or (2N+1, d)), Jackson-damped; a last edge at or above ``kint``

@@ -45,6 +45,7 @@ from .moments import (
     band_energies,
     chebyshev_interval,
     chebyshev_moments,
+    chebyshev_node_fit,
     jackson,
     theta,
 )
@@ -66,7 +67,8 @@ def _complementary_bank(edges, kint, N, alpha=3.0):
     smooth ramp of width ``w = alpha pi / N`` centred on each edge, so
     neighbouring filters satisfy ``f_j^2 + f_{j+1}^2 = 1`` and their squares
     sum to one (Parseval for the bank).  Each is fitted by Chebyshev
-    least squares of degree N on 4N + 4 Chebyshev nodes."""
+    least squares of degree N on 4N + 4 Chebyshev nodes
+    (``chebyshev_node_fit``)."""
     th = theta(edges, kint)
     nb = th.size - 1
     widths = np.diff(th)
@@ -84,7 +86,7 @@ def _complementary_bank(edges, kint, N, alpha=3.0):
             if th[j + 1] >= np.pi
             else np.cos(0.5 * np.pi * _smoothstep((nodes - th[j + 1]) / w[j + 1] + 0.5))
         )
-        C[j] = np.polynomial.chebyshev.chebfit(np.cos(nodes), lo * hi, N)
+        C[j] = chebyshev_node_fit(lo * hi, N)
     return C
 
 
