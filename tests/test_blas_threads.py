@@ -66,11 +66,14 @@ def test_one_thread_inside_nested_blocks_and_the_setting_restored(blas_on_two_th
 
 
 def test_blocks_in_other_threads_leave_blas_alone(blas_on_two_threads):
-    inside = []
+    from pysmooth._core import blas
+
+    inside, depth = [], []
 
     def work():
         with one_blas_thread():
             inside.append(blas_threads())
+            depth.append(blas._state["depth"])  # the block did not take the limit
 
     threads = [threading.Thread(target=work) for _ in range(3)]
     for t in threads:
@@ -78,6 +81,7 @@ def test_blocks_in_other_threads_leave_blas_alone(blas_on_two_threads):
     for t in threads:
         t.join()
     assert inside == [[2]] * 3
+    assert depth == [0] * 3
     assert blas_threads() == [2]
     with one_blas_thread():  # the main thread's block still limits
         assert blas_threads() == [1]

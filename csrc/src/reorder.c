@@ -139,6 +139,18 @@ int ps_bfs_order(int64_t n, const int64_t *rowptr, const int32_t *col,
 #define PS_AHEAD_ROWPTR 16
 #define PS_AHEAD_ROW 8
 
+/* a[i] = map[a[i]] for the count entries of a, threaded. */
+static void relabel(int32_t *a, int64_t count, const int32_t *map)
+{
+    const int T = ps_internal_parallel_threads(count);
+    (void)T; /* without OpenMP */
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
+#endif
+    for (int64_t i = 0; i < count; i++)
+        a[i] = map[a[i]];
+}
+
 /* ----------------------------------------------------------- in parts */
 
 /* Bins of the coordinate histogram ps_split_vertices splits at. */
@@ -359,14 +371,7 @@ int ps_operator_bfs_renumber_parts(const ps_operator *K, const unsigned char *pa
         bfs_sweep(K, part, p, first[p], efirst[p], order, inverse, rowptr, col, val, rowscale,
                   diag);
     }
-    /* the columns into the new numbering, now complete */
-    const int Tm = ps_internal_parallel_threads(nnz);
-    (void)Tm; /* without OpenMP */
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(Tm) if (Tm > 1)
-#endif
-    for (int64_t k = 0; k < nnz; k++)
-        col[k] = inverse[col[k]];
+    relabel(col, nnz, inverse); /* the columns into the new numbering, now complete */
     return PS_OK;
 }
 
@@ -619,11 +624,6 @@ int ps_operator_sort_windows(const ps_operator *K, int32_t *order, int32_t *inve
         }
     }
     rowptr[n] = K->rowptr[n];
-    /* the numbering's inverse through rank */
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(T) if (T > 1)
-#endif
-    for (int64_t i = 0; i < n; i++)
-        inverse[i] = rank[inverse[i]];
+    relabel(inverse, n, rank); /* the numbering's inverse through rank */
     return PS_OK;
 }

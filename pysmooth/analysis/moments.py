@@ -168,7 +168,7 @@ def chebyshev_node_fit(values, degree):
     nodes ``theta_m = pi (m + 1/2) / M``.  The polynomials are orthogonal
     on these nodes, so the fit is the truncated DCT-II ``y`` of the values:
     ``c_0 = y_0 / 2M``, ``c_j = y_j / M`` (scipy.fft).  numpy's ``chebfit``
-    finds the same coefficients (to 4e-15 here) by a BLAS least-squares
+    finds the same coefficients (within 4e-15 up to degree 256) by a BLAS least-squares
     solve, whose bits depend on BLAS's thread count from about degree 128
     on; these do not."""
     import scipy.fft
