@@ -605,12 +605,15 @@ int ps_weighted_gram(int64_t n, int64_t k, const double *rows, int64_t stride,
  * mean.  The neighbours of row i are its entries k with col[k] != i and a
  * non-zero weight (val[k], or rowscale[i] when val is NULL): the graph of
  * K, as pysmooth's Laplacian.internal_pattern.  A row with fewer than two
- * neighbours (an empty row, say) gets (0, 0, 1).  The eigenvector is found
- * by cyclic Jacobi rotations (accurate when the two larger eigenvalues are
- * close, the usual case on a surface) of the covariance of the points
- * scaled by a power of two (no overflow, the same bits otherwise); its
- * sign makes its largest-magnitude component (the first of equal ones)
- * positive.  Coincident points (a zero covariance) give (1, 0, 0).  Rows
+ * neighbours (an empty row, say) gets (0, 0, 1).  The covariance is that
+ * of the points scaled by a power of two (no overflow, the same bits
+ * otherwise).  When its least eigenvalue is apart from the middle one by at
+ * least 1/64 of the trace (a surface, the usual case) the eigenvalue comes
+ * from Newton's steps on the characteristic cubic and the eigenvector from
+ * cross products; else from cyclic Jacobi rotations.  Either is accurate to
+ * about DBL_EPSILON times the norm over that gap, and also when the two
+ * larger eigenvalues are close.  Its sign makes its largest-magnitude
+ * component (the first of equal ones) positive.  Coincident points (a zero covariance) give (1, 0, 0).  Rows
  * are independent: bitwise the same for every thread count.  normals must
  * not overlap points or the arrays of K (PS_EINVAL); a non-finite
  * coordinate anywhere in points is PS_ENONFINITE.  On error nothing is

@@ -52,6 +52,19 @@ static inline void rotate(double a[3][3], double v[3][3], int p, int q, int r)
     }
 }
 
+/* u = v / norm, its sign making the largest-magnitude component (the
+ * first of equal ones) positive. */
+static inline void signed_unit(const double v[3], double norm, double u[3])
+{
+    int big = 0;
+    for (int j = 1; j < 3; j++)
+        if (fabs(v[j]) > fabs(v[big]))
+            big = j;
+    const double f = (v[big] < 0.0 ? -1.0 : 1.0) / norm;
+    for (int j = 0; j < 3; j++)
+        u[j] = f * v[j];
+}
+
 /* The unit eigenvector of the least eigenvalue of the symmetric a
  * (overwritten), into u: cyclic Jacobi rotations until every off-diagonal
  * entry is zero or negligible against its diagonal entries
@@ -85,14 +98,85 @@ static inline void least_axis(double a[3][3], double u[3])
         k = 1;
     if (a[2][2] < a[k][k])
         k = 2;
-    const double norm = sqrt(v[0][k] * v[0][k] + v[1][k] * v[1][k] + v[2][k] * v[2][k]);
-    int big = 0;
-    for (int j = 1; j < 3; j++)
-        if (fabs(v[j][k]) > fabs(v[big][k]))
-            big = j;
-    const double f = (v[big][k] < 0.0 ? -1.0 : 1.0) / norm;
-    for (int j = 0; j < 3; j++)
-        u[j] = f * v[j][k];
+    const double axis[3] = {v[0][k], v[1][k], v[2][k]};
+    signed_unit(axis, sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]), u);
+}
+
+/* The fast path of least_axis, for a least eigenvalue well apart from the
+ * other two (a surface's covariance, the usual case): 1 with the axis in
+ * u, 0 (u untouched) when it does not apply.
+ *
+ * The least eigenvalue l0 of the positive semi-definite a is the least root
+ * of q(l) = l^3 - t l^2 + m l - det (t the trace, m the sum of the
+ * principal 2 x 2 minors).  Left of l0 q is increasing and concave, so
+ * Newton's steps from below rise monotonically to it, quadratically once
+ * near; they start at det / m, below l0 and close to it when l0 is small
+ * against l1 and l2.  The axis is then the null vector of b = a - l0 I:
+ * the largest of the cross products of two of its rows.  An error e in l0 (rounding makes
+ * it about eps t) turns the axis by about e / (l1 - l0), so the path is
+ * taken only when the gap l1 - l0 (from the quadratic l0 leaves) is at
+ * least t / 64: the axis is then accurate to about 64 eps, as Jacobi's.
+ * Otherwise, and when the steps do not settle, least_axis rotates. */
+static inline int least_axis_fast(double a[3][3], double u[3])
+{
+    const double t = a[0][0] + a[1][1] + a[2][2];
+    if (!(t > 0.0))
+        return 0;
+    const double m01 = a[0][0] * a[1][1] - a[0][1] * a[0][1];
+    const double m02 = a[0][0] * a[2][2] - a[0][2] * a[0][2];
+    const double m12 = a[1][1] * a[2][2] - a[1][2] * a[1][2];
+    const double m = m01 + m02 + m12;
+    const double det = a[0][0] * m12 - a[0][1] * (a[0][1] * a[2][2] - a[0][2] * a[1][2]) +
+                       a[0][2] * (a[0][1] * a[1][2] - a[0][2] * a[1][1]);
+    if (!(m >= DBL_MIN)) /* rank one or zero (l0 = l1 = 0), or too small to tell */
+        return 0;
+    /* start from det / m = l0 / (1 + l0 / l1 + l0 / l2) <= l0 */
+    double l = det > 0.0 ? det / m : 0.0;
+    int settled = 0;
+    for (int it = 0; it < 8; it++) {
+        const double q = ((l - t) * l + m) * l - det;
+        const double dq = (3.0 * l - 2.0 * t) * l + m;
+        if (!(q < 0.0) || !(dq > 0.0)) { /* at the root (or rounding past it) */
+            settled = 1;
+            break;
+        }
+        const double step = q / dq;
+        l -= step;
+        if (-step <= DBL_EPSILON * t) {
+            settled = 1;
+            break;
+        }
+    }
+    if (!settled)
+        return 0;
+    /* l1 l2 = m - l0 (l1 + l2), l1 + l2 = t - l0: l1 the smaller root */
+    const double s = t - l, p = m - l * s, disc = s * s - 4.0 * p;
+    const double l1 = 2.0 * p / (s + sqrt(disc > 0.0 ? disc : 0.0));
+    if (!(l1 - l >= t / 64.0))
+        return 0;
+    const double b[3][3] = {{a[0][0] - l, a[0][1], a[0][2]},
+                            {a[1][0], a[1][1] - l, a[1][2]},
+                            {a[2][0], a[2][1], a[2][2] - l}};
+    static const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    double best[3] = {0.0, 0.0, 0.0}, best2 = 0.0;
+    for (int k = 0; k < 3; k++) {
+        const double *x = b[pairs[k][0]], *y = b[pairs[k][1]];
+        const double c[3] = {x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2],
+                             x[0] * y[1] - x[1] * y[0]};
+        const double c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+        if (c2 > best2) {
+            best2 = c2;
+            best[0] = c[0];
+            best[1] = c[1];
+            best[2] = c[2];
+        }
+    }
+    /* |b0 x b1|^2 + ... = (l1 - l0)^2 (l2 - l0)^2 in exact arithmetic: the
+     * best holds at least a third of it */
+    if (!(best2 >= DBL_MIN))
+        return 0;
+    signed_unit(best, sqrt(best2), u);
+    return 1;
 }
 
 /* The normal of row i into u (3 values). */
@@ -150,7 +234,8 @@ static inline void row_normal(const ps_operator *K, int64_t i, const double *pts
             s22 += d[2] * d[2];
         }
     double a[3][3] = {{s00, s01, s02}, {s01, s11, s12}, {s02, s12, s22}};
-    least_axis(a, u);
+    if (!least_axis_fast(a, u))
+        least_axis(a, u);
 }
 
 int ps_vertex_normals(const ps_operator *K, const double *points, double *normals)

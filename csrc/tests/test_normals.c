@@ -178,13 +178,17 @@ static void test_sphere(check_state *st)
  * them all (row 0's point and its 7 neighbours); the a are a box, then a
  * box whose two larger axes are equal or differ by 1e-9 relatively (the
  * case a closed-form eigenvector loses digits in), then a box of
- * coordinates 1e300 (covariance entries that would overflow unscaled). */
+ * coordinates 1e300 (covariance entries that would overflow unscaled),
+ * then two whose least variance a_2^2 is apart from the middle one by just
+ * above and just below 1/64 of the trace (the fast path and the Jacobi
+ * rotations, normals.c). */
 static void test_box(check_state *st)
 {
-    static const double axes[4][3] = {{3.0, 2.0, 0.1}, {1.0, 1.0, 0.01}, {1.0, 1.0 + 1e-9, 0.2},
-                                      {3e300, 2e300, 1e299}};
+    static const double axes[6][3] = {{3.0, 2.0, 0.1},        {1.0, 1.0, 0.01},
+                                      {1.0, 1.0 + 1e-9, 0.2}, {3e300, 2e300, 1e299},
+                                      {1.0, 0.7071, 0.68},    {1.0, 0.7071, 0.691}};
     unsigned seed = 11;
-    for (int t = 0; t < 4; t++)
+    for (int t = 0; t < 6; t++)
         for (int rep = 0; rep < 20; rep++) {
             double R[3][3], pts[24], nrm[24];
             rotation(&seed, R);
