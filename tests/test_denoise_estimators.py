@@ -277,6 +277,36 @@ def test_chebyshev_terms_are_the_recurrence_on_the_matrix():
     assert np.allclose(mu.sum(axis=1), dots, rtol=1e-10, atol=1e-12 * abs(dots[0]))
 
 
+@functools.lru_cache(maxsize=1)
+def _big_sphere():
+    return created("create_sphere", subdiv=7)[1:]  # 163842 vertices
+
+
+@pytest.mark.parametrize(
+    "weights, degree", [("uniform", 12), ("cotangent", 5), ("uniform", 1), ("uniform", 0)]
+)
+def test_normal_terms_are_the_terms_normal_components(weights, degree):
+    """The split's normal components of every term, by the C kernel
+    ps_chebyshev_normal_step from the third term on: bit for bit those of
+    chebyshev_terms' terms, summed by _normal_components; on an operator
+    past PS_PARALLEL_ROWS (threaded rows)."""
+    from pysmooth.analysis.denoising import _normal_components, _normal_terms
+
+    V, F = _big_sphere()
+    X, _ = noisy(V, 0.01, 4)
+    L = pysmooth.Laplacian.from_mesh(X, F, weights=weights)
+    x = L.kernel.to_internal(X)
+    nrm = noise.internal_vertex_normals(L, x, internal=True)
+    kint = float(L.kmax)
+    want = np.array(
+        [_normal_components(t, nrm) for _, t in chebyshev_terms(L, x, degree, kmax=kint, internal=True)]
+    )
+    got = _normal_terms(L, x, nrm, degree, kint)
+    assert got.shape == (degree + 1, L.n)
+    assert np.array_equal(got, want)
+    assert np.array_equal(x, L.kernel.to_internal(X))  # its input kept
+
+
 def _qp_oracle(C, q):
     """The same QP by SLSQP over the increments, G = 1 - cumsum(eps),
     eps >= 0, sum(eps) <= 1: an independent solver."""

@@ -546,6 +546,21 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
                              double *dots, void *work, size_t work_bytes);
 
 /*
+ * The same step for vertex coordinates (d = 3), with each row's component
+ * along a direction instead of the sums:
+ *   t_new = 2 S t1 - t0, written over t0 (n x 3, the bits of
+ *   ps_chebyshev_moment_step), and
+ *   comp[i] = (t_new[i,0] dirs[i,0] + t_new[i,2] dirs[i,2]) + t_new[i,1] dirs[i,1]
+ * in that order (numpy's einsum("ni,ni->n") order on AVX-512 machines,
+ * which pysmooth's Python layer keeps on every machine).  Rows are
+ * independent: the same bits for every thread count.  t0 and comp must not
+ * overlap each other, t1, dirs or the arrays of K: PS_EINVAL.
+ * Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE (alpha).
+ */
+int ps_chebyshev_normal_step(const ps_operator *K, double alpha, const double *t1,
+                             double *t0, const double *dirs, double *comp);
+
+/*
  * One step of the Lanczos recurrence for the largest eigenvalues of K,
  * self-adjoint in <x, y>_M = sum_i mass_i x_i y_i (mass NULL: all ones),
  * fused into one sweep over the rows (about the cost of ps_matvec on a
@@ -624,8 +639,8 @@ int ps_vertex_normals(const ps_operator *K, const double *points, double *normal
 /*
  * Threads.  Built with OpenMP (the default of the Makefile, CMake and the
  * Python build when the compiler supports it), the row loops of the filter
- * kernels, ps_matvec, ps_chebyshev_moment_step, ps_lanczos_step,
- * ps_weighted_gram (its blocks of columns),
+ * kernels, ps_matvec, ps_chebyshev_moment_step, ps_chebyshev_normal_step,
+ * ps_lanczos_step, ps_weighted_gram (its blocks of columns),
  * ps_vertex_normals, ps_operator_permute, ps_operator_sort_windows and
  * ps_gather_rows run on several threads for more than PS_PARALLEL_ROWS =
  * 65536 rows (smaller ones run serially: a pass then takes well under a

@@ -386,6 +386,49 @@ int ps_chebyshev_moment_step(const ps_operator *K, int64_t d, double alpha,
     return PS_OK;
 }
 
+int ps_chebyshev_normal_step(const ps_operator *K, double alpha, const double *t1,
+                             double *t0, const double *dirs, double *comp)
+{
+    int err = check_signal(K, 3, sizeof(double), t1, t0);
+    if (err)
+        return err;
+    if (dirs == NULL || comp == NULL)
+        return PS_ENULL;
+    if (!isfinite(alpha))
+        return PS_ENONFINITE;
+    /* t0 and comp (written) apart from each other, from t1, dirs and the
+     * arrays of K */
+    const uint64_t bytes = (uint64_t)K->n * 3u * sizeof(double);
+    ps_range w[2] = {{t0, bytes}, {comp, (uint64_t)K->n * sizeof(double)}};
+    ps_range r[6];
+    const int nk = ps_operator_ranges(K, r);
+    if (nk < 0)
+        return PS_EINVAL;
+    r[nk].p = t1;
+    r[nk].bytes = bytes;
+    r[nk + 1].p = dirs;
+    r[nk + 1].bytes = bytes;
+    if (t1 == t0 || !ps_apart(w, 2, r, nk + 2))
+        return PS_EINVAL;
+    const int T = ps_internal_parallel_threads(K->n);
+    PS_PARALLEL_FOR(T)
+    for (int64_t i = 0; i < K->n; i++) {
+        /* the arithmetic of moment_rows_n for d = 3 */
+        double g[3];
+        gather3_f64(K, i, t1, &g[0], &g[1], &g[2]);
+        const double di = K->diag[i];
+        const double *t1i = t1 + 3 * i, *ni = dirs + 3 * i;
+        double *t0i = t0 + 3 * i;
+        for (int c = 0; c < 3; c++)
+            t0i[c] = 2.0 * (t1i[c] - alpha * (di * t1i[c] - g[c])) - t0i[c];
+        /* one product a statement: no fused multiply-add */
+        const double p0 = t0i[0] * ni[0], p1 = t0i[1] * ni[1], p2 = t0i[2] * ni[2];
+        const double s02 = p0 + p2;
+        comp[i] = s02 + p1;
+    }
+    return PS_OK;
+}
+
 typedef struct lanczos_args {
     const ps_operator *K;
     int nt;             /* terms of the combination, 1 to 3 */

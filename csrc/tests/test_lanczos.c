@@ -4,7 +4,7 @@
  * V^T M K V), its argument and aliasing errors, and the same bits for one
  * and two threads on an operator past PS_PARALLEL_ROWS; and
  * ps_weighted_gram, the other block-summed kernel of the analysis, the same
- * ways. */
+ * ways; and ps_chebyshev_normal_step against the moment step. */
 #include "pysmooth.h"
 #include "check.h"
 
@@ -333,6 +333,52 @@ static void test_gram(check_state *st)
     CHECK(st, ps_set_num_threads(before) == PS_OK);
 }
 
+/* ps_chebyshev_normal_step: t0 the bits of ps_chebyshev_moment_step, comp
+ * the components in their stated order, on uniform and weighted rows and
+ * an empty one; its errors leave everything as it was. */
+static void test_normal_step(check_state *st)
+{
+    for (int w = 0; w < 2; w++) {
+        graph g;
+        CHECK(st, build(&g, w ? PS_WEIGHTS_INVERSE_LENGTH : PS_WEIGHTS_UNIFORM) == PS_OK);
+        double t1[3 * N], t0[3 * N], ref[3 * N], dirs[3 * N], comp[N], dots[6], work[6];
+        for (int k = 0; k < 3 * N; k++) {
+            t1[k] = sin(1.0 + k);
+            t0[k] = ref[k] = cos(2.0 * k);
+            dirs[k] = 0.3 + 0.1 * k;
+        }
+        const double a = 0.8;
+        CHECK(st, ps_chebyshev_moment_step(&g.K, 3, a, t1, ref, NULL, dots, work, sizeof work)
+                      == PS_OK);
+        CHECK(st, ps_chebyshev_normal_step(&g.K, a, t1, t0, dirs, comp) == PS_OK);
+        CHECK(st, memcmp(t0, ref, sizeof t0) == 0);
+        for (int i = 0; i < N; i++) {
+            const double p0 = ref[3 * i] * dirs[3 * i], p1 = ref[3 * i + 1] * dirs[3 * i + 1];
+            const double p2 = ref[3 * i + 2] * dirs[3 * i + 2], s02 = p0 + p2;
+            CHECK(st, comp[i] == s02 + p1);
+        }
+        /* errors: nothing written */
+        double before[3 * N], cb[N];
+        memcpy(before, t0, sizeof t0);
+        memcpy(cb, comp, sizeof comp);
+        const ps_operator *K = &g.K;
+        CHECK(st, ps_chebyshev_normal_step(NULL, a, t1, t0, dirs, comp) == PS_ENULL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, NULL, t0, dirs, comp) == PS_ENULL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, NULL, dirs, comp) == PS_ENULL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, t0, NULL, comp) == PS_ENULL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, t0, dirs, NULL) == PS_ENULL);
+        CHECK(st, ps_chebyshev_normal_step(K, NAN, t1, t0, dirs, comp) == PS_ENONFINITE);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, t1, dirs, comp) == PS_EINVAL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, t0, t0, comp) == PS_EINVAL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, t0, dirs, t0 + 5) == PS_EINVAL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, t0, dirs, t1 + 2) == PS_EINVAL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, t0, dirs, dirs) == PS_EINVAL);
+        CHECK(st, ps_chebyshev_normal_step(K, a, t1, t0, dirs,
+                                           (double *)(void *)(uintptr_t)K->diag) == PS_EINVAL);
+        CHECK(st, memcmp(before, t0, sizeof t0) == 0 && memcmp(cb, comp, sizeof comp) == 0);
+    }
+}
+
 int main(void)
 {
     check_state st = {0, 0};
@@ -341,5 +387,6 @@ int main(void)
     test_errors(&st);
     test_threads(&st);
     test_gram(&st);
+    test_normal_step(&st);
     return check_summary(&st, "C Lanczos tests");
 }

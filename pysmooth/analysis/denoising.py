@@ -239,6 +239,30 @@ def _normal_components(t, nrm, out=None, work=None):
     return out
 
 
+def _normal_terms(L, x, nrm, degree, kint):
+    """(degree + 1, n): the normal components ``nrm . T_j(I - 2K/kint) x`` of
+    the Chebyshev terms of x (both in the internal vertex order), in
+    ``_normal_components``'s order; from the third term on one sweep of the
+    C kernel ``ps_chebyshev_normal_step`` a term (the recurrence of
+    ``chebyshev_terms``, the same bits)."""
+    Tn = np.empty((degree + 1, x.shape[0]))
+    terms = chebyshev_terms(L, x, min(degree, 1), kmax=kint, internal=True)
+    t0 = next(terms)[1]
+    _normal_components(t0, nrm, out=Tn[0])
+    if degree < 1:
+        return Tn
+    t1 = next(terms)[1]
+    _normal_components(t1, nrm, out=Tn[1])
+    # the generator's own arrays (t0 a copy of x), left to this loop
+    op, a = L.kernel.op, 2.0 / float(kint)
+    for j in range(2, degree + 1):
+        check_code(
+            lib.ps_chebyshev_normal_step(op, a, ptr(t1), ptr(t0), ptr(nrm), ptr(Tn[j])), "normal terms"
+        )
+        t0, t1 = t1, t0
+    return Tn
+
+
 def _split_gains(L, x, y, mu, edges, kint, tau, sigma, degree, mass, split_bands=None, split_degree=None):
     """Band gains for the normal and the tangential part of the displacement
     (SURE, in the mass norm), over the hats H_j = h_j(K) x and the normals
@@ -261,12 +285,7 @@ def _split_gains(L, x, y, mu, edges, kint, tau, sigma, degree, mass, split_bands
     kernel = L.kernel
     nrm, m_i = noise_estimators.internal_vertex_normals(L, y, internal=True), kernel.to_internal(m)
     del y
-    # the normal component of every term
-    Tn = np.empty((degree + 1, x.shape[0]))
-    products = np.empty_like(nrm)
-    for j, t in chebyshev_terms(L, x, degree, kmax=kint, internal=True):
-        _normal_components(t, nrm, out=Tn[j], work=products)
-    del products
+    Tn = _normal_terms(L, x, nrm, degree, kint)
     k = np.arange(degree + 1)
     G_full = 0.5 * (mu[k[:, None] + k[None, :]] + mu[np.abs(k[:, None] - k[None, :])])
     Cf = Hc @ G_full @ Hc.T
