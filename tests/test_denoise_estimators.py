@@ -519,6 +519,47 @@ def test_internal_pattern_is_the_operators_graph(reorder):
 
 
 @pytest.mark.parametrize("weights", ["uniform", "cotangent"])
+@pytest.mark.parametrize("boundary", ["graph", "fixed"])
+def test_degrees_and_rings_without_the_pattern(weights, boundary):
+    """``kernel.degrees()`` and the local fit's neighbourhoods, made from
+    the sampled rows' entries only, are the full pattern's: its row lengths
+    (fixed rows empty, the zero cotangent weights of a grid's right angles
+    left out) and its rows and their 2- and 3-rings, entry for entry."""
+    import scipy.sparse as sp
+
+    from pysmooth.analysis.noise import _pattern_rows, _rings
+
+    sphere = created("create_sphere", subdiv=3)[1:]
+    grid_points = np.column_stack(
+        [np.repeat(np.arange(20.0), 20), np.tile(np.arange(20.0), 20), np.zeros(400)]
+    )
+    grid = grid_points, pysmooth.grids.gridmesh.grid_faces(20, 20)
+    for V, F in (sphere, grid):
+        L = pysmooth.Laplacian.from_mesh(V, F, weights=weights, boundary=boundary)
+        kernel = L.kernel
+        A = kernel.pattern()
+        assert np.array_equal(kernel.degrees(), np.diff(A.indptr))
+        if weights == "cotangent" and V is grid_points:
+            assert (L.weight_values() == 0).any()  # the right angles' zero weights
+        rows = np.sort(np.random.default_rng(3).choice(L.n, 50, replace=False))
+        R = _pattern_rows(kernel, rows)
+        assert np.array_equal(R.indptr, A[rows].indptr) and np.array_equal(R.indices, A[rows].indices)
+        for rings in (2, 3):
+            want = A[rows]
+            P = want
+            for _ in range(rings - 1):
+                P = P @ A
+                want = want + P
+            c = want.tocoo()
+            other = c.col != rows[c.row]  # the vertex itself left out
+            want = sp.csr_matrix((c.data[other], (c.row[other], c.col[other])), shape=want.shape)
+            want.sort_indices()
+            got = _rings(kernel, R, rows, rings)
+            assert np.array_equal(got.indptr, want.indptr) and np.array_equal(got.indices, want.indices)
+            assert got.nnz > R.nnz  # the rings reach further
+
+
+@pytest.mark.parametrize("weights", ["uniform", "cotangent"])
 @pytest.mark.parametrize("reorder", [True, False])
 def test_neighbours_are_the_patterns_rows(reorder, weights):
     """``kernel.neighbours(rows)`` gives the entries of ``pattern()[rows]``

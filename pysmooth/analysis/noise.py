@@ -62,13 +62,27 @@ def _padded(R, width):
     return idx, mask, keep
 
 
-def _rings(A, rows, rings):
+def _pattern_rows(kernel, rows):
+    """Rows ``rows`` (sorted, distinct) of the graph's 0/1 pattern
+    (``kernel.pattern()[rows]``, the same entries in the same order) as a
+    (len(rows), n) CSR matrix, from those rows' entries only."""
+    import scipy.sparse as sp
+
+    i, j = kernel.neighbours(rows)
+    indptr = np.zeros(len(rows) + 1, dtype=np.int64)
+    np.cumsum(np.bincount(np.searchsorted(rows, i), minlength=len(rows)), out=indptr[1:])
+    return sp.csr_matrix((np.ones(j.size), j, indptr), shape=(len(rows), kernel.n))
+
+
+def _rings(kernel, R, rows, rings):
     """Padded neighbourhoods (the vertex itself excluded) of ``rows`` up to
-    ``rings`` edges away."""
-    R = A[rows]
+    ``rings`` edges away; R: their rows of the pattern (``_pattern_rows``).
+    Each further ring multiplies by the pattern's rows that the last one
+    reached (the rest of ``R @ A`` is zero)."""
     P = R
     for _ in range(rings - 1):
-        P = P @ A
+        reach = np.unique(P.indices)
+        P = P[:, reach] @ _pattern_rows(kernel, reach)
         R = R + P
     R = R.tocsr()
     R.sum_duplicates()
@@ -101,13 +115,29 @@ def _frames(nrm):
     return t1, np.cross(nrm, t1)
 
 
-def _basis(u, v, order):
-    cols = [np.ones_like(u), u, v]
+def _basis(u, v, order, mask):
+    """The monomials 1, u, v (, u^2, uv, v^2 (, u^3, u^2 v, u v^2, v^3)) of
+    the padded tangent coordinates, shape ``u.shape + (terms,)``, zero where
+    ``mask`` is False.  The cubes (``pow``, by far the dearest) are taken of
+    the valid slots only."""
+    npar = {1: 3, 2: 6, 3: 10}[order]
+    B = np.empty(u.shape + (npar,))
+    B[..., 0] = 1.0
+    B[..., 1] = u
+    B[..., 2] = v
     if order >= 2:
-        cols += [u * u, u * v, v * v]
+        np.multiply(u, u, out=B[..., 3])
+        np.multiply(u, v, out=B[..., 4])
+        np.multiply(v, v, out=B[..., 5])
     if order >= 3:
-        cols += [u**3, u * u * v, u * v * v, v**3]
-    return np.stack(cols, -1)
+        np.multiply(B[..., 3], v, out=B[..., 7])
+        np.multiply(B[..., 4], v, out=B[..., 8])
+        for j, w in ((6, u), (9, v)):
+            cube = np.zeros(u.shape)
+            cube[mask] = w[mask] ** 3
+            B[..., j] = cube
+    B *= mask[..., None]
+    return B
 
 
 def _gradient(c, u, v, order):
@@ -155,13 +185,11 @@ def local_residuals(L, X, *, pilot=None, rings=2, order=3, sample=20000, seed=0,
     # in the operator's internal order (its graph is at hand there); the
     # rows returned are vertex numbers
     kernel = L.kernel
-    A = kernel.pattern()
     x, p = kernel.to_internal(x), (kernel.to_internal(p) if pilot is not None else None)
     p = x if p is None else p
     vertex = (lambda r: r) if kernel.order is None else (lambda r: kernel.order[r])
     rows = np.arange(n)
-    deg = np.diff(A.indptr)
-    rows = rows[deg >= 3]
+    rows = rows[kernel.degrees() >= 3]
     if sample is not None and rows.size > sample:
         rows = np.sort(np.random.default_rng(seed).choice(rows, sample, replace=False))
     sampled = rows.size
@@ -169,11 +197,12 @@ def local_residuals(L, X, *, pilot=None, rings=2, order=3, sample=20000, seed=0,
     empty = (np.zeros(0), vertex(rows[:0]))
     if sampled == 0:
         return (*empty, dict(fraction=0.0, edge=0.0)) if return_info else empty
-    idx1, mask1, keep1 = _padded(A[rows], width)
-    rows = rows[keep1]
+    A_rows = _pattern_rows(kernel, rows)
+    idx1, mask1, keep1 = _padded(A_rows, width)
+    rows, A_rows = rows[keep1], A_rows[keep1]
     nrm, flat = _normals(p, idx1, mask1, rows)
     edge = float(np.median(np.linalg.norm(p[idx1] - p[rows][:, None, :], axis=2)[mask1]))
-    R = _rings(A, rows, rings)
+    R = _rings(kernel, A_rows, rows, rings)
     idx, mask, keep = _padded(R, width)
     rows, nrm, flat = rows[keep], nrm[keep], flat[keep]
     ok = (mask.sum(1) >= npar + 3) & (flat < 0.25)
@@ -188,7 +217,7 @@ def local_residuals(L, X, *, pilot=None, rings=2, order=3, sample=20000, seed=0,
     h = np.einsum("nkj,nj->nk", D, nrm)
     scale = np.sqrt(np.where(mask, u * u + v * v, 0.0).sum(1) / mask.sum(1))[:, None]
     scale = np.maximum(scale, 1e-300)
-    B = _basis(u / scale, v / scale, order) * mask[..., None]
+    B = _basis(u / scale, v / scale, order, mask)
     G = np.einsum("nkp,nkq->npq", B, B)
     G += 1e-10 * np.trace(G, axis1=1, axis2=2)[:, None, None] * np.eye(npar)
     rhs = np.concatenate([np.einsum("nkp,nk->np", B, h * mask)[..., None], np.zeros((len(rows), npar, 1))], 2)
@@ -202,7 +231,7 @@ def local_residuals(L, X, *, pilot=None, rings=2, order=3, sample=20000, seed=0,
     up = np.einsum("nkj,nj->nk", Dp, t1)
     vp = np.einsum("nkj,nj->nk", Dp, t2)
     hp = np.einsum("nkj,nj->nk", Dp, nrm)
-    Bp = _basis(up / scale, vp / scale, order) * mask[..., None]
+    Bp = _basis(up / scale, vp / scale, order, mask)
     Gp = np.einsum("nkp,nkq->npq", Bp, Bp)
     Gp += 1e-10 * np.trace(Gp, axis1=1, axis2=2)[:, None, None] * np.eye(npar)
     cp = np.linalg.solve(Gp, np.einsum("nkp,nk->np", Bp, hp * mask)[..., None])[..., 0]

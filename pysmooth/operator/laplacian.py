@@ -62,6 +62,11 @@ class OperatorKernel:
         distinct, internal order) in its order, without building it."""
         return self._owner.internal_neighbours(rows)
 
+    def degrees(self):
+        """The number of neighbours of every internal row (the row lengths
+        of ``pattern()``), without building it."""
+        return self._owner.internal_degrees()
+
 
 class Laplacian:
     """The operator K of a mesh or graph, stored as CSR.
@@ -409,6 +414,18 @@ class Laplacian:
         w = self._val[k] if self._val is not None else np.repeat(self._rowscale[rows], count)
         keep = (w != 0) & (col != row)
         return row[keep], col[keep]
+
+    def internal_degrees(self):
+        """The number of off-diagonal non-zeros of every internal row (the
+        row lengths of ``internal_pattern``), without building it.  No row
+        holds its own column (``ps_operator_check``'s rule, which every
+        builder keeps), so only zero weights are left out."""
+        counts = np.diff(self._rowptr)
+        if self._val is None:
+            return np.where(self._rowscale != 0, counts, 0)
+        nonzero = np.zeros(self._val.size + 1, dtype=np.int64)
+        np.cumsum(self._val != 0, out=nonzero[1:])
+        return nonzero[self._rowptr[1:]] - nonzero[self._rowptr[:-1]]
 
     def to_scipy(self, *, copy=True):
         """K = diag(s) - W as a scipy.sparse CSR matrix in vertex order.
