@@ -16,7 +16,12 @@ CC=${CC:-gcc}
 SAN="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 # the flag list of every build (csrc/cflags.txt); -O1 -g given later wins
 PS_CFLAGS=$(grep -v '^[[:space:]]*#' "$ROOT/csrc/cflags.txt" | tr '\n' ' ')
-export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1}
+# intercept_tls_get_addr=0: LeakSanitizer's tracking of dynamic TLS blocks
+# can take a range of a newer glibc's layout for an older one's and crash
+# scanning it after every test has passed ("Tracer caught signal 11", DTLS
+# range ending near 0x2000...), depending only on where the blocks land
+# (clang's libomp uses such TLS).  The library itself keeps nothing in TLS.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-abort_on_error=1:detect_stack_use_after_return=1:strict_string_checks=1:intercept_tls_get_addr=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 echo "sanitize: building in $OUT"
 
