@@ -628,11 +628,11 @@ int ps_weighted_gram(int64_t n, int64_t k, const double *rows, int64_t stride,
  * cross products; else from cyclic Jacobi rotations.  Either is accurate to
  * about DBL_EPSILON times the norm over that gap, and also when the two
  * larger eigenvalues are close.  Its sign makes its largest-magnitude
- * component (the first of equal ones) positive.  Coincident points (a zero covariance) give (1, 0, 0).  Rows
- * are independent: bitwise the same for every thread count.  normals must
- * not overlap points or the arrays of K (PS_EINVAL); a non-finite
- * coordinate anywhere in points is PS_ENONFINITE.  On error nothing is
- * written.  Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE.
+ * component (the first of equal ones) positive.  Coincident points (a zero
+ * covariance) give (1, 0, 0).  Rows are independent: bitwise the same for
+ * every thread count.  normals must not overlap points or the arrays of K
+ * (PS_EINVAL); a non-finite coordinate anywhere in points is PS_ENONFINITE.
+ * On error nothing is written.  Errors: PS_ENULL, PS_EINVAL, PS_ENONFINITE.
  */
 int ps_vertex_normals(const ps_operator *K, const double *points, double *normals);
 
