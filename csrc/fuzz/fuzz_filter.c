@@ -158,9 +158,10 @@ static void check_moments(fuzz_input *in, const ps_operator *K, int64_t n, int64
     FUZZ_ASSERT(ps_chebyshev_moment_step(K, INT64_MAX / 4, a, t1, t0, NULL, dots, work, ws) ==
                 PS_EINVAL);
     FUZZ_ASSERT(memcmp(t0, t0c, sizeof(double) * (size_t)(n * d)) == 0);
+    /* ps_chebyshev_normal_step (d = 3) on a copy of t0: components in
+     * their order, and below the moment step's bits of t0 */
+    static double tn[MAXN * 3], dirs[MAXN * 3], comp[MAXN];
     if (d == 3) {
-        /* ps_chebyshev_normal_step: the same t0, components in their order */
-        static double tn[MAXN * 3], dirs[MAXN * 3], comp[MAXN];
         memcpy(tn, t0, sizeof(double) * (size_t)(n * 3));
         for (int64_t k = 0; k < n * 3; k++)
             dirs[k] = (double)(int8_t)take_u8(in) / 32.0;
@@ -173,15 +174,11 @@ static void check_moments(fuzz_input *in, const ps_operator *K, int64_t n, int64
             const double p2 = tn[3 * i + 2] * dirs[3 * i + 2], s02 = p0 + p2;
             FUZZ_ASSERT(comp[i] == s02 + p1);
         }
-        for (int64_t k = 0; k < n * 3; k++)
-            FUZZ_ASSERT(fabs(tn[k] - ref[k]) <= 1e-12 * (1.0 + fabs(ref[k])));
-        FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t0, with_mass ? mass : NULL, dots,
-                                             n > 0 ? work : NULL, ws) == PS_OK);
-        FUZZ_ASSERT(memcmp(tn, t0, sizeof(double) * (size_t)(n * 3)) == 0);
-    } else {
-        FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t0, with_mass ? mass : NULL, dots,
-                                             n > 0 ? work : NULL, ws) == PS_OK);
     }
+    FUZZ_ASSERT(ps_chebyshev_moment_step(K, d, a, t1, t0, with_mass ? mass : NULL, dots,
+                                         n > 0 ? work : NULL, ws) == PS_OK);
+    if (d == 3)
+        FUZZ_ASSERT(memcmp(tn, t0, sizeof(double) * (size_t)(n * 3)) == 0);
     for (int64_t k = 0; k < n * d; k++)
         FUZZ_ASSERT(fabs(t0[k] - ref[k]) <= 1e-12 * (1.0 + fabs(ref[k])));
     for (int64_t c = 0; c < 2 * d; c++)

@@ -133,9 +133,9 @@ def _basis(u, v, order, mask):
         np.multiply(B[..., 3], v, out=B[..., 7])
         np.multiply(B[..., 4], v, out=B[..., 8])
         for j, w in ((6, u), (9, v)):
-            cube = np.zeros(u.shape)
+            cube = B[..., j]
+            cube[...] = 0.0
             cube[mask] = w[mask] ** 3
-            B[..., j] = cube
     B *= mask[..., None]
     return B
 
