@@ -53,16 +53,20 @@ static inline void rotate(double a[3][3], double v[3][3], int p, int q, int r)
 }
 
 /* u = v / norm, its sign making the largest-magnitude component (the
- * first of equal ones) positive. */
+ * first of equal ones) positive.  The component is chosen after the
+ * division: two magnitudes that differ in v can round to equal ones. */
 static inline void signed_unit(const double v[3], double norm, double u[3])
 {
-    int big = 0;
-    for (int j = 1; j < 3; j++)
-        if (fabs(v[j]) > fabs(v[big]))
-            big = j;
-    const double f = (v[big] < 0.0 ? -1.0 : 1.0) / norm;
+    const double f = 1.0 / norm;
     for (int j = 0; j < 3; j++)
         u[j] = f * v[j];
+    int big = 0;
+    for (int j = 1; j < 3; j++)
+        if (fabs(u[j]) > fabs(u[big]))
+            big = j;
+    if (u[big] < 0.0)
+        for (int j = 0; j < 3; j++)
+            u[j] = -u[j];
 }
 
 /* The unit eigenvector of the least eigenvalue of the symmetric a

@@ -2,9 +2,10 @@
  * plane, rings on a sphere, a rotated box of points whose covariance is
  * known exactly, also with its two larger axes equal), the neighbour rule
  * (rows with 0 or 1 neighbours, zero weights, uniform rows of weight 0,
- * the diagonal entry), the sign rule, power-of-two scale invariance, the
- * argument errors with nothing written, and the same bits for one and two
- * threads on an operator past PS_PARALLEL_ROWS. */
+ * the diagonal entry), the sign rule (also for magnitudes equal only
+ * after rounding), power-of-two scale invariance, the argument errors with
+ * nothing written, and the same bits for one and two threads on an
+ * operator past PS_PARALLEL_ROWS. */
 #include "pysmooth.h"
 #include "check.h"
 
@@ -279,6 +280,27 @@ static void test_neighbours(check_state *st)
     csr_free(&h);
 }
 
+/* The sign rule where two components are equal only after rounding:
+ * three points (integers, exact) whose axis has |x| and |y| a few ulps
+ * apart before its division by the norm and equal after it.  The
+ * component that decides the sign is the output's (found by the fuzzer;
+ * before, -0.6966 0.6966 -0.1718 came out). */
+static void test_sign_tie(check_state *st)
+{
+    const double pts[9] = {-287872, -704,    876544,  -287872, -287872,
+                           -287872, 411200,  411200,  -287872};
+    double u[9];
+    csr g;
+    csr_init(&g, 3, 2);
+    csr_add(&g, 0, 1, 1.0);
+    csr_add(&g, 0, 2, 1.0);
+    const ps_operator K = csr_op(&g);
+    CHECK(st, ps_vertex_normals(&K, pts, u) == PS_OK);
+    CHECK(st, fabs(u[0]) == fabs(u[1]) && u[0] > 0.0 && u[1] < 0.0);
+    CHECK(st, signed_unit(u));
+    csr_free(&g);
+}
+
 /* Errors, with the output untouched. */
 static void test_errors(check_state *st)
 {
@@ -391,6 +413,7 @@ int main(void)
     test_sphere(&st);
     test_box(&st);
     test_neighbours(&st);
+    test_sign_tie(&st);
     test_errors(&st);
     test_threads(&st);
     return check_summary(&st, "C normals tests");
