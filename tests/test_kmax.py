@@ -18,7 +18,10 @@ def numpy_lanczos(L, steps, seed=0):
     the Ritz values, and beta of the last step."""
     r = np.sqrt(L.mass)
     S = sp.diags(r) @ L.to_scipy() @ sp.diags(1.0 / r)
-    q = np.random.default_rng(seed).standard_normal(L.n)
+    v = np.random.default_rng(seed).random(L.n) - 0.5  # on the internal rows
+    order = L.kernel.order if L.reordered else np.arange(L.n)
+    q = np.empty(L.n)
+    q[order] = r[order] * v
     q /= np.linalg.norm(q)
     q_prev = np.zeros(L.n)
     alpha, beta, b = [], [], 0.0

@@ -18,8 +18,10 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     margin, meant as an upper bound (capped by the Gershgorin bound L.kmax).
 
     ``steps`` Lanczos iterations on the symmetric form ``M^1/2 K M^-1/2``
-    from a seeded random start give the largest Ritz value theta and its
-    residual ``r = beta_m |s_m|`` (``s_m``: last entry of the Ritz vector).
+    from a seeded random start (``M^1/2 v``, v uniform in [-1/2, 1/2) on
+    the operator's internal rows, from ``numpy.random.default_rng(seed)``)
+    give the largest Ritz value theta and its residual ``r = beta_m |s_m|``
+    (``s_m``: last entry of the Ritz vector).
     Returned: ``theta + r + margin * theta``.  By default the plain
     three-term recurrence runs, each step one fused sweep of the C kernel
     ``ps_lanczos_step`` (the mat-vec, the recurrence and both dot products;
@@ -51,25 +53,27 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     m = mass_of(L, mass)
     steps = check.count(steps, "steps", minimum=1)
     steps = min(steps, L.n)
-    # symmetric form S = R K R^-1 (R = sqrt(M)): same eigenvalues
-    rng = np.random.default_rng(seed)
-    q = q_vertex = rng.standard_normal(L.n)
-    # in the operator's internal numbering (the spectrum does not depend
-    # on it): mat-vecs are then plain calls of the C kernel
+    # symmetric form S = R K R^-1 (R = sqrt(M)): same eigenvalues.  The
+    # start is drawn in v-space (v = q / R, where <q, S q> = <v, K v>_M) and
+    # in the operator's internal numbering (the spectrum depends on
+    # neither): uniform in [-1/2, 1/2), any random start does, and drawing it
+    # needs no normal deviates, no gather and no division by R
+    v = np.random.default_rng(seed).random(L.n)
+    v -= 0.5
     kernel = L.kernel
-    if kernel.reordered:
-        m, q = kernel.to_internal(m), kernel.to_internal(q)
-    r = np.sqrt(m)
+    m = np.ascontiguousarray(kernel.to_internal(m))
     if reorthogonalize:
+        r = np.sqrt(m)
+        q = r * v
         q /= np.sqrt(np.einsum("i,i", q, q))
         alpha, beta = _lanczos_reorthogonalized(kernel.op, r, q, steps)
     else:
-        # in v-space, v = q / r: <q, S q> = <v, K v>_M; no numpy vector work
-        # at all (a threaded BLAS call would also leave its threads spinning
-        # on the cores the C kernel's threads need), and q need not be a
-        # unit vector (its norm is the first sum of the first sweep)
-        spare = [r] if q is q_vertex else [r, q_vertex]  # arrays no longer needed
-        alpha, beta = _lanczos(kernel.op, np.ascontiguousarray(m), np.divide(q, r, out=q), spare, steps)
+        # mat-vecs are plain calls of the C kernel and there is no numpy
+        # vector work at all (a threaded BLAS call would also leave its
+        # threads spinning on the cores the C kernel's threads need); v
+        # need not be a unit vector (its norm is the first sum of the first
+        # sweep)
+        alpha, beta = _lanczos(kernel.op, m, v, steps)
     T = np.diag(alpha) + np.diag(beta[:-1], 1) + np.diag(beta[:-1], -1)
     ritz, Z = np.linalg.eigh(T)
     # residual of the top Ritz pair: ||S z - theta z|| = beta_m |s_m|
@@ -78,19 +82,16 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     return (bound, ritz) if return_ritz else bound
 
 
-def _lanczos(op, m, start, spare, steps):
+def _lanczos(op, m, start, steps):
     """``steps`` plain Lanczos steps in v-space (``v = q / sqrt(m)``: <q, S q>
     is <v, K v>_M) from ``start``, one fused C sweep each
     (``ps_lanczos_step``, the vectors normalised a step late so that no
     sweep waits for a norm; pysmooth.h gives the recurrence).  Returns the
     lists alpha and beta (``beta[-1]``: the norm of the last residual).
-
-    start and the arrays of the list spare (n values each, C-contiguous)
-    are overwritten: they are some of the five vectors the recurrence
-    needs (fresh arrays cost their page faults in the first sweeps, on the
-    10^6-vertex bunny up to 10 ms each)."""
+    start (n values, C-contiguous) is overwritten: it is one of the five
+    vectors the recurrence needs."""
     n = start.shape[0]
-    bufs = [spare[k] if k < len(spare) else np.empty(n) for k in range(4)]
+    bufs = [np.empty(n) for _ in range(4)]
     zs = bufs[2:]
     dots = np.empty(2)
     work_bytes = int(lib.ps_moment_work_size(n, 1))
