@@ -13,7 +13,7 @@ from .common import as_laplacian, mass_of
 
 
 @one_blas_thread()
-def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=False, reorthogonalize=False):
+def estimate_kmax(L, *, steps=24, mass=None, seed=0, margin=0.01, return_ritz=False, reorthogonalize=False):
     """A Lanczos estimate of the largest eigenvalue of K with a safety
     margin, meant as an upper bound (capped by the Gershgorin bound L.kmax).
 
@@ -40,9 +40,11 @@ def estimate_kmax(L, *, steps=30, mass=None, seed=0, margin=0.01, return_ritz=Fa
     space has not yet found the top of the spectrum, i.e. the start vector
     is nearly orthogonal to the top eigenvectors; extreme Ritz values
     converge first and a random start rules this out in practice.  The
-    relative ``margin`` (default 1 %) covers the remaining slack.  On the
-    test meshes 40 steps give bounds 1-2 % above the true value (1.51 for a
-    uniform Laplacian whose top eigenvalue is 1.49, Gershgorin says 2).
+    relative ``margin`` (default 1 %) covers the remaining slack.  The
+    default 24 steps give bounds 1.0-2.2 % above the top eigenvalue on
+    pymeshlab's sample meshes and spheres (30 steps: 1.0-2.0 %), 1.31 % on
+    a 10^6-vertex uniform Laplacian (1.5162 for a top of 1.4966; 30 steps:
+    1.25 %; Gershgorin says 2): the margin, not the steps, sets the slack.
     When the Krylov space is exhausted (beta ~ 0) the Ritz values are exact.
     Without a mass (not self-adjoint, no ``mass=`` given) the Gershgorin
     bound ``L.kmax`` is returned unchanged.
