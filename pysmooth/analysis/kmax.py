@@ -41,8 +41,9 @@ def estimate_kmax(L, *, steps=24, mass=None, seed=0, margin=0.01, return_ritz=Fa
     is nearly orthogonal to the top eigenvectors; extreme Ritz values
     converge first and a random start rules this out in practice.  The
     relative ``margin`` (default 1 %) covers the remaining slack.  The
-    default 24 steps give bounds 1.0-2.2 % above the top eigenvalue on
-    pymeshlab's sample meshes, spheres and a torus (30 steps: 1.0-2.0 %),
+    default 24 steps give bounds 1.0-2.0 % above the top eigenvalue on
+    pymeshlab's sample meshes, spheres and a torus (30 steps: 0.9-2.0 %;
+    ``benchmarks/kmax_bounds.py``),
     1.31 % on a 10^6-vertex uniform Laplacian (1.5162 against 1.4966, the
     largest Ritz value of 120 steps; 30 steps: 1.25 %; Gershgorin says 2):
     the margin, not the steps, sets the slack.
