@@ -52,8 +52,9 @@ def small_meshes():
 
 
 def row(name, weights, L, seeds):
-    """Per cent over the reference top for each step count, and the bounds of
-    the first seed; False when some bound lies below the top."""
+    """Prints per cent over the reference top for each step count and the
+    bounds of the first seed; returns (every bound at or above the top, the
+    largest difference in per cent points between the two step counts)."""
     top = max(
         float(pysmooth.estimate_kmax(L, steps=REFERENCE_STEPS, margin=0.0, seed=s, return_ritz=True)[1][-1])
         for s in seeds
@@ -71,8 +72,8 @@ def main(argv=None):
     ap.add_argument("--large", action="store_true", help="also the ~1M and ~4M-vertex bunnies")
     args = ap.parse_args(argv)
     steps = "  ".join(f"{f'{k} steps':>15s}" for k in STEPS)
-    bounds = "  ".join(f"{f'bound {k}':>6s}" for k in STEPS)
-    print(f"{'mesh':26s} {'weights':9s} {'vertices':>8s}  {'top':>6s}  {steps}   {bounds}")
+    first = "  ".join(f"{f'bound {k}':>6s}" for k in STEPS)
+    print(f"{'mesh':26s} {'weights':9s} {'vertices':>8s}  {'top':>6s}  {steps}   {first}")
     held, widest = True, 0.0
     cases = [(name, w, V, F) for name, V, F in small_meshes() for w in ("uniform", "cotangent")]
     for name, weights, V, F in cases:
