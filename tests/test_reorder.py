@@ -170,6 +170,48 @@ def test_thread_count_does_not_change_results():
         pysmooth.set_num_threads(0)
 
 
+def first_appearance_rows(n, faces):
+    """Each vertex's neighbours in the order the faces first name them:
+    face by face, edge (f[k], f[k+1]) by edge, the other end appended to
+    the row of each end unless already there (self-edges dropped)."""
+    rows = [[] for _ in range(n)]
+    for f in faces:
+        for k in range(len(f)):
+            a, b = int(f[k]), int(f[(k + 1) % len(f)])
+            if a == b:
+                continue
+            if b not in rows[a]:
+                rows[a].append(b)
+            if a not in rows[b]:
+                rows[b].append(a)
+    return rows
+
+
+@pytest.mark.parametrize("weights", ["uniform", "cotangent"])
+@pytest.mark.parametrize("subdiv", [3, 7])
+def test_rows_keep_their_neighbours_in_face_order(weights, subdiv):
+    """The order within a row is what makes renumbered and threaded results
+    bitwise equal, so the builder keeps it exactly: a scrambled sphere with
+    repeated faces and (uniform weights) triangles that repeat a vertex, in
+    each of the three places, among the others; serial and (subdiv 7, 2M
+    half-edges) threaded builds."""
+    _, V, F = created("create_sphere", subdiv=subdiv)
+    rng = np.random.default_rng(subdiv)
+    p = rng.permutation(len(V))
+    inv = np.empty_like(p)
+    inv[p] = np.arange(len(p))
+    V, F = V[p], inv[F].astype(np.int32)
+    F = F[rng.permutation(len(F))]
+    if weights == "uniform":  # cotangent rows left with one face could cancel
+        for k, (i, j) in enumerate([(0, 1), (1, 2), (2, 0)]):
+            F[k::11, j] = F[k::11, i]  # a repeated vertex in every 11th face
+    F = np.vstack([F, F[:40]])  # repeated faces
+    L = pysmooth.Laplacian.from_mesh(V, F, weights=weights, reorder=False)
+    rows = first_appearance_rows(len(V), F)
+    assert np.array_equal(np.diff(L._rowptr), [len(r) for r in rows])
+    assert np.array_equal(L._col, np.concatenate(rows))
+
+
 @pytest.mark.parametrize(
     "boundary,weights", [("meshlab", "uniform"), ("graph", "cotangent"), ("fixed", "inverse_length")]
 )

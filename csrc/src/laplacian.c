@@ -567,6 +567,40 @@ static inline void scatter_edge(int32_t a, int32_t b, int32_t c, int64_t *cur, i
     }
 }
 
+/* A triangle of three distinct vertices: each vertex's two entries side
+ * by side, where its edges ab, bc, ca in turn (scatter_edge) would put
+ * them (row a: b, c; row b: a, c; row c: b, a), with one cursor update a
+ * vertex instead of two.  The same entries in the same slots, so the same
+ * operator bit for bit, and a few per cent faster (docs/core.md, "memory
+ * layout and threads"). */
+static inline void scatter_triangle(int32_t a, int32_t b, int32_t c, int64_t *cur, int32_t *col,
+                                    double *val, const double *vertices, int weights)
+{
+    const int64_t pa = cur[a], pb = cur[b], pc = cur[c];
+    cur[a] = pa + 2;
+    cur[b] = pb + 2;
+    cur[c] = pc + 2;
+    col[pa] = b;
+    col[pa + 1] = c;
+    col[pb] = a;
+    col[pb + 1] = c;
+    col[pc] = b;
+    col[pc + 1] = a;
+    if (weights == PS_WEIGHTS_COTANGENT) {
+        const double *xa = vertices + 3 * (int64_t)a, *xb = vertices + 3 * (int64_t)b,
+                     *xc = vertices + 3 * (int64_t)c;
+        const double wab = 0.5 * cot_at(xa, xb, xc); /* edge ab: the angle at c */
+        const double wbc = 0.5 * cot_at(xb, xc, xa);
+        const double wca = 0.5 * cot_at(xc, xa, xb);
+        val[pa] = wab;
+        val[pa + 1] = wca;
+        val[pb] = wab;
+        val[pb + 1] = wbc;
+        val[pc] = wbc;
+        val[pc + 1] = wca;
+    }
+}
+
 /* Phase 1b, one thread's faces: scatters their half-edges with this
  * thread's cursors, edge k = (face[k], face[k+1]) of each face in turn. */
 static void scatter_faces(const face_view *v, int64_t f0, int64_t f1, int64_t *cur,
@@ -576,6 +610,10 @@ static void scatter_faces(const face_view *v, int64_t f0, int64_t f1, int64_t *c
         for (int64_t f = f0; f < f1; f++) {
             const int32_t *face = v->fvert + 3 * f;
             const int32_t a = face[0], b = face[1], c = face[2];
+            if (a != b && b != c && c != a) {
+                scatter_triangle(a, b, c, cur, col, val, vertices, weights);
+                continue;
+            }
             scatter_edge(a, b, c, cur, col, val, vertices, weights);
             scatter_edge(b, c, a, cur, col, val, vertices, weights);
             scatter_edge(c, a, b, cur, col, val, vertices, weights);
