@@ -669,20 +669,42 @@ static int build(int64_t n, const face_view *v, int64_t entries, const weight_ru
     if (bad < nf)
         return face_error(v, n, bad, weights);
     /* each thread's first slot per row: row i holds thread 0's entries,
-     * then thread 1's, ... */
-    rowptr[0] = 0;
-    if (T == 1) {
-        int64_t *c = w.cursor;
-        for (int64_t i = 0; i < n; i++) {
-            const int64_t here = c[i];
-            c[i] = rowptr[i];
-            rowptr[i + 1] = rowptr[i] + here;
+     * then thread 1's, ...; rows split between the threads, which first
+     * sum their rows' counts, then write the offsets from the sum of the
+     * blocks before */
+    int64_t block_base[PS_BUILD_MAX_THREADS];
+    block_base[0] = 0; /* all one thread needs */
+    if (T > 1) {
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+#endif
+        for (int t = 0; t < T; t++) {
+            int64_t r0, r1, sum = 0;
+            chunk(n, t, T, &r0, &r1);
+            for (int u = 0; u < T; u++) {
+                const int64_t *c = block64(w.cursor, u, n);
+                for (int64_t i = r0; i < r1; i++)
+                    sum += c[i];
+            }
+            block_base[t] = sum;
         }
-    } else {
-        for (int64_t i = 0; i < n; i++) {
-            int64_t base = rowptr[i];
-            for (int t = 0; t < T; t++) {
-                int64_t *c = w.cursor + (size_t)t * (size_t)n + i;
+        int64_t before = 0; /* the entries of the blocks before each */
+        for (int t = 0; t < T; t++) {
+            const int64_t here = block_base[t];
+            block_base[t] = before;
+            before += here;
+        }
+    }
+    rowptr[0] = 0;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static, 1) num_threads(T)
+#endif
+    for (int t = 0; t < T; t++) {
+        int64_t r0, r1, base = block_base[t];
+        chunk(n, t, T, &r0, &r1);
+        for (int64_t i = r0; i < r1; i++) {
+            for (int u = 0; u < T; u++) {
+                int64_t *c = block64(w.cursor, u, n) + i;
                 const int64_t here = *c;
                 *c = base;
                 base += here;
