@@ -206,7 +206,8 @@ def test_rows_keep_their_neighbours_in_face_order(weights, subdiv):
         for k, (i, j) in enumerate([(0, 1), (1, 2), (2, 0)]):
             F[k::11, j] = F[k::11, i]  # a repeated vertex in every 11th face
     F = np.vstack([F, F[:40]])  # repeated faces
-    L = pysmooth.Laplacian.from_mesh(V, F, weights=weights, reorder=False)
+    with pysmooth.num_threads(2):  # subdiv 7 is above the serial build's size
+        L = pysmooth.Laplacian.from_mesh(V, F, weights=weights, reorder=False)
     rows = first_appearance_rows(len(V), F)
     assert np.array_equal(np.diff(L._rowptr), [len(r) for r in rows])
     assert np.array_equal(L._col, np.concatenate(rows))
